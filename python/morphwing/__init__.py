@@ -1,0 +1,33 @@
+"""morphwing: flight dynamics and actuator loads of morphing-wing aircraft.
+
+The physics is stated in SPEC.md; the layers are described in
+docs/ARCHITECTURE.md. Everything is SI, body frame x forward, y right, z down.
+"""
+
+from ._core import __version__
+from .aero import AeroModel, OperatingPoint, SpanwiseLoading, SteadyResult, analyze
+from .aircraft import Aircraft, Reference
+from .config import load_aircraft, parse_aircraft
+from .errors import ConfigError, GeometryError, InputError, MorphwingError, SolverError
+from .geometry import Section, Surface, SurfaceMesh
+
+__all__ = [
+    "AeroModel",
+    "Aircraft",
+    "ConfigError",
+    "GeometryError",
+    "InputError",
+    "MorphwingError",
+    "OperatingPoint",
+    "Reference",
+    "Section",
+    "SolverError",
+    "SpanwiseLoading",
+    "SteadyResult",
+    "Surface",
+    "SurfaceMesh",
+    "__version__",
+    "analyze",
+    "load_aircraft",
+    "parse_aircraft",
+]

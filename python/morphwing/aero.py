@@ -1,0 +1,260 @@
+"""Steady vortex-lattice analysis of an aircraft, the way AVL users work.
+
+:class:`AeroModel` compiles the surfaces of an :class:`~morphwing.aircraft.Aircraft`
+into a factored vortex lattice (Rust core); :meth:`AeroModel.analyze` evaluates
+an :class:`OperatingPoint` and returns a frozen :class:`SteadyResult`.
+
+Axes and signs (SPEC.md section 1): body frame x forward, y right, z down.
+Angle of attack and sideslip define the velocity of the aircraft relative to
+the air, ``V_f = V (cos a cos b, sin b, sin a cos b)``; body rates (p, q, r)
+are in rad/s about x, y, z. Lift is the force along ``(sin a, 0, -cos a)``
+(normal to the velocity, in the stability x-z plane), induced drag the force
+opposing ``V_f``; CY, Cl, Cm, Cn are body-axis force and moment coefficients
+about the reference point (Cl, Cn on the span, Cm on the chord).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from . import _core
+from .aircraft import Aircraft
+from .errors import GeometryError, InputError
+
+#: Sea-level density of the ISA standard atmosphere, kg/m^3.
+RHO_SEA_LEVEL = 1.225
+
+
+def _vec3(name: str, value: Any) -> NDArray[np.float64]:
+    v = np.asarray(value, dtype=float)
+    if v.shape != (3,) or not np.all(np.isfinite(v)):
+        raise InputError(f"{name} = {value!r} is invalid: it must be 3 finite numbers")
+    return v
+
+
+@dataclass(frozen=True)
+class OperatingPoint:
+    """A steady flight condition.
+
+    Attributes:
+        speed: airspeed V, m/s (> 0).
+        alpha_deg: angle of attack, deg.
+        beta_deg: sideslip angle, deg.
+        rates: body rates (p, q, r), rad/s.
+        density: air density, kg/m^3.
+    """
+
+    speed: float
+    alpha_deg: float = 0.0
+    beta_deg: float = 0.0
+    rates: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    density: float = RHO_SEA_LEVEL
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.speed) and self.speed > 0.0):
+            raise InputError(f"speed = {self.speed!r} is invalid: it must be a finite number > 0 (m/s)")
+        for key in ("alpha_deg", "beta_deg"):
+            v = getattr(self, key)
+            if not (math.isfinite(v) and -90.0 < v < 90.0):
+                raise InputError(f"{key} = {v!r} is invalid: it must be finite and within (-90, 90) deg")
+        if not (math.isfinite(self.density) and self.density > 0.0):
+            raise InputError(f"density = {self.density!r} is invalid: it must be > 0 (kg/m^3)")
+        object.__setattr__(self, "rates", tuple(float(x) for x in _vec3("rates", self.rates)))
+
+    @property
+    def velocity_body(self) -> NDArray[np.float64]:
+        """Velocity of the body-frame origin relative to the air, m/s, body axes."""
+        a, b = math.radians(self.alpha_deg), math.radians(self.beta_deg)
+        return self.speed * np.array([math.cos(a) * math.cos(b), math.sin(b), math.sin(a) * math.cos(b)])
+
+    @property
+    def dynamic_pressure(self) -> float:
+        """0.5 rho V^2, Pa."""
+        return 0.5 * self.density * self.speed**2
+
+
+@dataclass(frozen=True)
+class SpanwiseLoading:
+    """Loading per strip (one spanwise station of one surface).
+
+    Attributes:
+        surface: name of the surface (mesh) of each strip.
+        point: (n_strips, 3) mean force point of the strip, m, body frame.
+        width: strip width along its bound legs, m.
+        chord: mean chord of the strip, m.
+        circulation: summed circulation of the strip's panels, m^2/s.
+        lift_per_span: lift of the strip per unit width, N/m.
+        cl: local lift coefficient, lift_per_span / (q chord).
+    """
+
+    surface: tuple[str, ...]
+    point: NDArray[np.float64] = field(repr=False)
+    width: NDArray[np.float64] = field(repr=False)
+    chord: NDArray[np.float64] = field(repr=False)
+    circulation: NDArray[np.float64] = field(repr=False)
+    lift_per_span: NDArray[np.float64] = field(repr=False)
+    cl: NDArray[np.float64] = field(repr=False)
+
+
+@dataclass(frozen=True)
+class SteadyResult:
+    """The result of a steady vortex-lattice analysis.
+
+    Coefficients (dimensionless) use the aircraft's reference area, span,
+    chord and point; ``force_body`` (N) and ``moment_body`` (N m, about the
+    reference point) are body-axis vectors. ``CD_i`` is the near-field
+    (Kutta-Joukowski) induced drag, ``CD_i_trefftz`` the Trefftz-plane estimate.
+    """
+
+    operating_point: OperatingPoint
+    CL: float
+    CD_i: float
+    CY: float
+    Cl: float
+    Cm: float
+    Cn: float
+    CD_i_trefftz: float
+    force_body: NDArray[np.float64] = field(repr=False)
+    moment_body: NDArray[np.float64] = field(repr=False)
+    gamma: NDArray[np.float64] = field(repr=False)
+    panel_force_body: NDArray[np.float64] = field(repr=False)
+    spanwise: SpanwiseLoading = field(repr=False)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The printed quantities as plain Python values (the CLI's ``--json``)."""
+        return {
+            "CL": self.CL,
+            "CD_i": self.CD_i,
+            "CY": self.CY,
+            "Cl": self.Cl,
+            "Cm": self.Cm,
+            "Cn": self.Cn,
+            "force_body": [float(x) for x in self.force_body],
+            "moment_body": [float(x) for x in self.moment_body],
+        }
+
+
+class AeroModel:
+    """The lifting surfaces of an aircraft as a factored vortex lattice.
+
+    Args:
+        aircraft: the aircraft (its surfaces at their described position).
+        trailing: direction of the trailing legs, body axes (default -x).
+    """
+
+    def __init__(self, aircraft: Aircraft, trailing: tuple[float, float, float] = (-1.0, 0.0, 0.0)):
+        self.aircraft = aircraft
+        meshes = aircraft.meshes()
+        self.mesh_names = tuple(m.name for m in meshes)
+        corners, strips, strip_mesh = [], [], []
+        offset = 0
+        for k, m in enumerate(meshes):
+            c = m.panel_corners()
+            corners.append(c)
+            strips.append(offset + np.repeat(np.arange(m.n_spanwise), m.n_chordwise))
+            strip_mesh.extend([k] * m.n_spanwise)
+            offset += m.n_spanwise
+        self.corners = np.ascontiguousarray(np.concatenate(corners), dtype=float)
+        self.strip_of_panel = np.ascontiguousarray(np.concatenate(strips), dtype=np.int64)
+        self.mesh_of_strip = np.asarray(strip_mesh, dtype=np.int64)
+        try:
+            self.lattice = _core.VortexLattice(self.corners, self.strip_of_panel, _vec3("trailing", trailing))
+        except GeometryError as e:
+            raise GeometryError(self._locate(str(e))) from None
+        self.collocation_points = self.lattice.collocation_points
+        self.force_points = self.lattice.force_points
+        self.normals = self.lattice.normals
+        self.bound_vectors = self.lattice.bound_vectors
+
+    def _locate(self, message: str) -> str:
+        """Add the surface and (chordwise, spanwise) indices to a panel error."""
+        words = message.split()
+        if len(words) > 1 and words[0] == "panel" and words[1].isdigit():
+            i = int(words[1])
+            sizes = [m.n_panels for m in self.aircraft.meshes()]
+            k = int(np.searchsorted(np.cumsum(sizes), i, side="right"))
+            local = i - sum(sizes[:k])
+            mesh = self.aircraft.meshes()[k]
+            j, c = divmod(local, mesh.n_chordwise)
+            return f"surface {mesh.name!r}, panel (chordwise {c}, spanwise {j}) [{message}]"
+        return message
+
+    @property
+    def n_panels(self) -> int:
+        return int(self.lattice.n_panels)
+
+    def onset(self, velocity_body: NDArray[np.float64], omega_body: NDArray[np.float64],
+              points: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Air velocity relative to ``points`` of the rigid aircraft:
+        ``-(V_f + omega x x)``, m/s, body axes (SPEC.md section 5)."""
+        return np.ascontiguousarray(-(velocity_body[None, :] + np.cross(omega_body[None, :], points)))
+
+    def analyze(self, op: OperatingPoint) -> SteadyResult:
+        """Solve the lattice at ``op`` and reduce the panel forces."""
+        v = op.velocity_body
+        w = np.asarray(op.rates, dtype=float)
+        gamma, panel_force, _ = self.lattice.solve(
+            self.onset(v, w, self.collocation_points), self.onset(v, w, self.force_points), op.density
+        )
+        ref = self.aircraft.reference
+        r = self.force_points - np.asarray(ref.point)[None, :]
+        force = panel_force.sum(axis=0)
+        moment = np.cross(r, panel_force).sum(axis=0)
+        a = math.radians(op.alpha_deg)
+        lift_dir = np.array([math.sin(a), 0.0, -math.cos(a)])
+        qs = op.dynamic_pressure * ref.area
+        drag_trefftz = self.lattice.trefftz_drag(gamma, op.density)
+        return SteadyResult(
+            operating_point=op,
+            CL=float(force @ lift_dir / qs),
+            CD_i=float(-force @ (v / op.speed) / qs),
+            CY=float(force[1] / qs),
+            Cl=float(moment[0] / (qs * ref.span)),
+            Cm=float(moment[1] / (qs * ref.chord)),
+            Cn=float(moment[2] / (qs * ref.span)),
+            CD_i_trefftz=float(drag_trefftz / qs),
+            force_body=force,
+            moment_body=moment,
+            gamma=gamma,
+            panel_force_body=panel_force,
+            spanwise=self._spanwise(gamma, panel_force, lift_dir, op.dynamic_pressure),
+        )
+
+    def _spanwise(self, gamma: NDArray[np.float64], panel_force: NDArray[np.float64],
+                  lift_dir: NDArray[np.float64], q: float) -> SpanwiseLoading:
+        s = self.strip_of_panel
+        n_strips = int(self.mesh_of_strip.size)
+        count = np.bincount(s, minlength=n_strips).astype(float)
+
+        def strip_sum(x: NDArray[np.float64]) -> NDArray[np.float64]:
+            return np.bincount(s, weights=x, minlength=n_strips)
+
+        point = np.stack([strip_sum(self.force_points[:, k]) for k in range(3)], axis=1) / count[:, None]
+        lead = self.lattice.chord_indices == 0
+        width = np.zeros(n_strips)
+        width[s[lead]] = np.linalg.norm(self.bound_vectors[lead], axis=1)
+        le = 0.5 * (self.corners[:, 0] + self.corners[:, 1])
+        te = 0.5 * (self.corners[:, 2] + self.corners[:, 3])
+        chord = strip_sum(np.linalg.norm(te - le, axis=1))
+        lift = strip_sum(panel_force @ lift_dir)
+        lift_per_span = lift / width
+        return SpanwiseLoading(
+            surface=tuple(self.mesh_names[k] for k in self.mesh_of_strip),
+            point=point,
+            width=width,
+            chord=chord,
+            circulation=strip_sum(gamma),
+            lift_per_span=lift_per_span,
+            cl=lift_per_span / (q * chord),
+        )
+
+
+def analyze(aircraft: Aircraft, op: OperatingPoint) -> SteadyResult:
+    """Steady vortex-lattice analysis of ``aircraft`` at ``op`` (builds an
+    :class:`AeroModel`; keep one to analyze many points on one geometry)."""
+    return AeroModel(aircraft).analyze(op)

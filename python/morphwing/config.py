@@ -1,0 +1,239 @@
+"""Reading aircraft files: TOML in, a validated :class:`~morphwing.aircraft.Aircraft` out.
+
+Every error is a :class:`~morphwing.errors.ConfigError` whose message names the
+file, the key path (``surface[1].sections[0].chord``), the value found and the
+rule it breaks. Unknown keys are errors too: a misspelt key never passes
+silently. The format is documented in ``docs/aircraft-format.md``.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+from .aircraft import Aircraft, Reference
+from .errors import ConfigError
+from .geometry import SPACINGS, Section, Surface, naca4_camber
+
+
+class Node:
+    """A table of the file being read, with its key path, for precise errors."""
+
+    def __init__(self, data: dict[str, Any], path: str, source: str) -> None:
+        self.data = data
+        self.path = path
+        self.source = source
+        self.used: set[str] = set()
+
+    def key(self, name: str) -> str:
+        return f"{self.path}.{name}" if self.path else name
+
+    def fail(self, name: str, value: Any, rule: str) -> ConfigError:
+        return ConfigError(f"{self.source}: {self.key(name)} = {value!r} is invalid: {rule}")
+
+    def missing(self, name: str, what: str) -> ConfigError:
+        where = f"[{self.path}]" if self.path else "the top level"
+        return ConfigError(f"{self.source}: {self.key(name)} is missing: {where} needs {what}")
+
+    def get(self, name: str, default: Any = ..., *, what: str = "it") -> Any:
+        self.used.add(name)
+        if name in self.data:
+            return self.data[name]
+        if default is ...:
+            raise self.missing(name, what)
+        return default
+
+    def has(self, name: str) -> bool:
+        return name in self.data
+
+    def number(self, name: str, default: Any = ..., *, rule: Callable[[float], bool] | None = None,
+               rule_text: str = "", what: str = "a number") -> float:
+        v = self.get(name, default, what=what)
+        if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+            raise self.fail(name, v, "it must be a finite number")
+        if rule is not None and not rule(float(v)):
+            raise self.fail(name, v, rule_text)
+        return float(v)
+
+    def integer(self, name: str, default: Any = ..., *, minimum: int = 1) -> int:
+        v = self.get(name, default, what="an integer")
+        if isinstance(v, bool) or not isinstance(v, int) or v < minimum:
+            raise self.fail(name, v, f"it must be an integer >= {minimum}")
+        return int(v)
+
+    def vector(self, name: str, default: Any = ..., *, n: int = 3) -> tuple[float, ...]:
+        v = self.get(name, default, what=f"a list of {n} numbers")
+        ok = isinstance(v, list) and len(v) == n and all(
+            isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x) for x in v
+        )
+        if not ok:
+            raise self.fail(name, v, f"it must be a list of {n} finite numbers")
+        return tuple(float(x) for x in v)
+
+    def string(self, name: str, default: Any = ..., *, choices: tuple[str, ...] | None = None) -> str:
+        v = self.get(name, default, what="a string")
+        if not isinstance(v, str):
+            raise self.fail(name, v, "it must be a string")
+        if choices is not None and v not in choices:
+            raise self.fail(name, v, f"it must be one of {', '.join(repr(c) for c in choices)}")
+        return v
+
+    def boolean(self, name: str, default: Any = ...) -> bool:
+        v = self.get(name, default, what="true or false")
+        if not isinstance(v, bool):
+            raise self.fail(name, v, "it must be true or false")
+        return v
+
+    def table(self, name: str, default: Any = ...) -> Node:
+        v = self.get(name, default, what="a table")
+        if not isinstance(v, dict):
+            raise self.fail(name, v, "it must be a table")
+        return Node(v, self.key(name), self.source)
+
+    def tables(self, name: str, *, required: bool = False) -> Iterator[Node]:
+        v = self.get(name, ... if required else [], what="one or more entries")
+        if not isinstance(v, list) or not all(isinstance(t, dict) for t in v):
+            raise self.fail(name, v, f"it must be an array of tables ([[{name}]])")
+        for i, t in enumerate(v):
+            yield Node(t, f"{self.key(name)}[{i}]", self.source)
+
+    def done(self) -> None:
+        """Reject keys that were never read."""
+        unknown = sorted(set(self.data) - self.used)
+        if unknown:
+            k = unknown[0]
+            raise ConfigError(
+                f"{self.source}: {self.key(k)} is not a known key"
+                + (f" (also unknown: {', '.join(unknown[1:])})" if len(unknown) > 1 else "")
+                + "; see docs/aircraft-format.md for the keys of this table"
+            )
+
+
+@contextmanager
+def _located(node: Node) -> Iterator[None]:
+    """Prefix errors raised by the geometry classes with the file and key path."""
+    try:
+        yield
+    except ConfigError as e:
+        msg = str(e)
+        if msg.startswith(node.source):
+            raise
+        raise ConfigError(f"{node.source}: {node.path}: {msg}") from None
+
+
+def _reference(node: Node) -> Reference:
+    positive = {"rule": lambda v: v > 0.0, "rule_text": "it must be > 0"}
+    ref = Reference(
+        area=node.number("area", **positive),
+        span=node.number("span", **positive),
+        chord=node.number("chord", **positive),
+        point=node.vector("point", [0.0, 0.0, 0.0]),  # type: ignore[arg-type]
+    )
+    node.done()
+    return ref
+
+
+def _section(node: Node) -> Section:
+    camber = node.get("camber", None)
+    if camber is not None:
+        if not isinstance(camber, str):
+            raise node.fail("camber", camber, "it must be a string like 'NACA2412'")
+        with _located(node):
+            try:
+                naca4_camber(camber)
+            except ConfigError as e:
+                raise node.fail("camber", camber, str(e).split("is invalid: ", 1)[-1]) from None
+    sec = Section(
+        le=node.vector("le"),  # type: ignore[arg-type]
+        chord=node.number("chord", rule=lambda v: v > 0.0, rule_text="a chord must be > 0 (m)"),
+        twist_deg=node.number("twist_deg", 0.0),
+        camber=camber,
+    )
+    node.done()
+    return sec
+
+
+def _per_interval(node: Node, name: str, n_int: int, default: Any, check: Callable[[Any], bool],
+                  rule: str) -> tuple[Any, ...]:
+    v = node.get(name, default)
+    if isinstance(v, list):
+        if len(v) != n_int:
+            raise node.fail(name, v, f"a list needs one entry per interval between sections ({n_int})")
+        items = v
+    else:
+        items = [v] * n_int
+    for k, item in enumerate(items):
+        if not check(item):
+            raise node.fail(name if not isinstance(v, list) else f"{name}[{k}]", item, rule)
+    return tuple(items)
+
+
+def _surface(node: Node, bodies: set[str] | None) -> Surface:
+    name = node.string("name")
+    secs = list(node.tables("sections", required=True))
+    if len(secs) < 2:
+        raise node.fail("sections", node.data["sections"], "a surface needs at least 2 sections")
+    sections = tuple(_section(s) for s in secs)
+    n_int = len(sections) - 1
+    spanwise = _per_interval(
+        node, "spanwise", n_int, ...,
+        lambda x: isinstance(x, int) and not isinstance(x, bool) and x >= 1,
+        "a panel count must be an integer >= 1",
+    )
+    spacing = _per_interval(node, "spacing", n_int, "uniform", lambda x: x in SPACINGS,
+                            f"it must be one of {', '.join(SPACINGS)}")
+    body = node.get("body", None)
+    if body is not None:
+        if not isinstance(body, str):
+            raise node.fail("body", body, "it must be the name of a [[body]]")
+        if bodies is not None and body not in bodies:
+            raise node.fail("body", body, f"no [[body]] has this name (bodies: {', '.join(sorted(bodies))})")
+    with _located(node):
+        surf = Surface(
+            name=name,
+            sections=sections,
+            chordwise=node.integer("chordwise"),
+            spanwise=spanwise,
+            spacing=spacing,
+            chordwise_spacing=node.string("chordwise_spacing", "uniform", choices=SPACINGS),
+            mirror=node.boolean("mirror", False),
+            body=body,
+        )
+    node.done()
+    return surf
+
+
+def parse_aircraft(data: dict[str, Any], source: str = "<aircraft>") -> Aircraft:
+    """Validate a parsed aircraft table (as from ``tomllib``)."""
+    root = Node(data, "", source)
+    name = root.string("name", "aircraft")
+    reference = _reference(root.table("reference"))
+    surfaces = [_surface(s, None) for s in root.tables("surface", required=True)]
+    seen: dict[str, int] = {}
+    for i, s in enumerate(surfaces):
+        if s.name in seen:
+            raise ConfigError(
+                f"{source}: surface[{i}].name = {s.name!r} is invalid: "
+                f"surface[{seen[s.name]}] has the same name; names must be unique"
+            )
+        seen[s.name] = i
+    root.done()
+    return Aircraft(name=name, reference=reference, surfaces=tuple(surfaces))
+
+
+def load_aircraft(path: str | Path) -> Aircraft:
+    """Read and validate an aircraft TOML file (see ``docs/aircraft-format.md``)."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as e:
+        raise ConfigError(f"{path}: cannot read the aircraft file: {e.strerror}") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise ConfigError(f"{path}: not valid TOML: {e}") from None
+    return parse_aircraft(data, str(path))

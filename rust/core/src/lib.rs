@@ -1,0 +1,15 @@
+//! morphwing-core: the physics of morphing-wing flight, free of Python.
+//!
+//! Everything here works in the body frame F of the aircraft (x forward,
+//! y right, z down), SI units, radians. The Python extension
+//! (`rust/py`, the `morphwing._core` module) only converts arrays and errors.
+//!
+//! * [`vlm`]: the vortex-lattice method of SPEC.md section 5: Biot-Savart
+//!   kernels, the frozen [`vlm::Lattice`], and the factor-once
+//!   [`vlm::SteadySolver`].
+#![forbid(unsafe_code)]
+
+pub mod error;
+pub mod vlm;
+
+pub use error::{CoreError, CoreResult};

@@ -1,0 +1,242 @@
+//! Biot-Savart kernels of straight vortex filaments, for unit circulation.
+//!
+//! The velocity induced at `p` by a straight filament from `a` to `b` with
+//! circulation `gamma` (positive by the right-hand rule about a -> b) is
+//!
+//! ```text
+//! v = gamma / (4 pi) * (r1 x r2) / |r1 x r2|^2 * r0 . (r1/|r1| - r2/|r2|)
+//! r0 = b - a,  r1 = p - a,  r2 = p - b
+//! ```
+//!
+//! (Katz and Plotkin, *Low-Speed Aerodynamics*, 2nd ed., Eq. 10.115). A
+//! semi-infinite filament from `a` along the unit vector `d` is its limit
+//! `b = a + L d`, `L -> infinity`:
+//!
+//! ```text
+//! v = gamma / (4 pi) * (d x r1) / |d x r1|^2 * (1 + d . r1 / |r1|)
+//! ```
+//!
+//! A horseshoe vortex is the sum of the leg from infinity (far along `d`) to
+//! `a`, the bound leg `a -> b`, and the leg from `b` to infinity along `d`.
+//!
+//! **Singular core.** On a filament's line the velocity is singular. Points
+//! closer to the line than the core radius `core` get no velocity from that
+//! filament (a cut-off, not a smoothing): this removes the self-induction of
+//! a bound leg at its own midpoint and the legs of a horseshoe at points that
+//! lie on them. Callers pass `core` as a fraction [`CORE_FRACTION`] of the
+//! bound leg's length, so the cut-off scales with the mesh.
+
+/// Core radius of a horseshoe, as a fraction of its bound-leg length.
+pub const CORE_FRACTION: f64 = 1e-6;
+
+const INV_4PI: f64 = 0.25 * std::f64::consts::FRAC_1_PI;
+
+#[inline(always)]
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+#[inline(always)]
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+#[inline(always)]
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// Velocity at `p` induced by the finite filament `a -> b`, unit circulation.
+#[inline(always)]
+pub fn segment(p: [f64; 3], a: [f64; 3], b: [f64; 3], core: f64) -> [f64; 3] {
+    let r1 = sub(p, a);
+    let r2 = sub(p, b);
+    segment_from(r1, r2, (dot(r1, r1)).sqrt(), (dot(r2, r2)).sqrt(), core)
+}
+
+/// Velocity at `p` induced by the semi-infinite filament from `a` along the
+/// unit vector `d`, unit circulation (positive about `d`).
+#[inline(always)]
+pub fn semi_infinite(p: [f64; 3], a: [f64; 3], d: [f64; 3], core: f64) -> [f64; 3] {
+    let r = sub(p, a);
+    semi_from(r, (dot(r, r)).sqrt(), d, core)
+}
+
+/// Velocity at `p` induced by the horseshoe `infinity -> a -> b -> infinity`
+/// with trailing legs along the unit vector `d`, unit circulation.
+#[inline(always)]
+pub fn horseshoe(p: [f64; 3], a: [f64; 3], b: [f64; 3], d: [f64; 3], core: f64) -> [f64; 3] {
+    let r1 = sub(p, a);
+    let r2 = sub(p, b);
+    let n1 = dot(r1, r1).sqrt();
+    let n2 = dot(r2, r2).sqrt();
+    let vb = segment_from(r1, r2, n1, n2, core);
+    let va = semi_from(r1, n1, d, core);
+    let vc = semi_from(r2, n2, d, core);
+    [
+        vb[0] + vc[0] - va[0],
+        vb[1] + vc[1] - va[1],
+        vb[2] + vc[2] - va[2],
+    ]
+}
+
+/// Finite filament from precomputed `r1 = p - a`, `r2 = p - b` and norms.
+#[inline(always)]
+fn segment_from(r1: [f64; 3], r2: [f64; 3], n1: f64, n2: f64, core: f64) -> [f64; 3] {
+    let c = cross(r1, r2);
+    let c2 = dot(c, c);
+    let r0 = sub(r1, r2); // = b - a
+    let l2 = dot(r0, r0);
+    // Distance to the line is |c| / |r0|: inside the core, no velocity.
+    let inside = c2 <= core * core * l2 || n1 == 0.0 || n2 == 0.0;
+    let scale = if inside {
+        0.0
+    } else {
+        INV_4PI * (dot(r0, r1) / n1 - dot(r0, r2) / n2) / c2
+    };
+    [c[0] * scale, c[1] * scale, c[2] * scale]
+}
+
+/// Semi-infinite filament from precomputed `r = p - a` and its norm.
+#[inline(always)]
+fn semi_from(r: [f64; 3], n: f64, d: [f64; 3], core: f64) -> [f64; 3] {
+    let c = cross(d, r);
+    let c2 = dot(c, c);
+    let inside = c2 <= core * core || n == 0.0;
+    let scale = if inside {
+        0.0
+    } else {
+        INV_4PI * (1.0 + dot(d, r) / n) / c2
+    };
+    [c[0] * scale, c[1] * scale, c[2] * scale]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    fn norm(v: [f64; 3]) -> f64 {
+        dot(v, v).sqrt()
+    }
+
+    /// Closed form on the perpendicular bisector of a segment of length L at
+    /// distance h: |v| = (1 / 4 pi h) * 2 (L/2) / sqrt(h^2 + (L/2)^2)
+    /// (Katz and Plotkin 2001, Eq. 2.69 with cos b1 = -cos b2), direction by
+    /// the right-hand rule.
+    #[test]
+    fn finite_segment_matches_closed_form_on_bisector() {
+        for &(l, h) in &[(1.0, 0.3), (2.0, 5.0), (0.01, 1.0), (3.0, 1e-3)] {
+            let a = [0.0, -l / 2.0, 0.0];
+            let b = [0.0, l / 2.0, 0.0];
+            // Filament along +y, point at -x (aft): right-hand rule gives +z.
+            let v = segment([-h, 0.0, 0.0], a, b, 1e-9);
+            let expected = 1.0 / (4.0 * PI * h) * l / (h * h + l * l / 4.0).sqrt();
+            assert!((v[2] - expected).abs() <= 1e-14 * expected.max(1.0), "{v:?} {expected}");
+            assert!(v[0].abs() < 1e-16 && v[1].abs() < 1e-16);
+        }
+    }
+
+    /// General position: Biot-Savart integrated by the midpoint rule over
+    /// 200000 sub-segments (an independent computation) agrees with the
+    /// closed form.
+    #[test]
+    fn finite_segment_matches_quadrature_off_axis() {
+        let a = [0.3, -0.7, 0.2];
+        let b = [-0.4, 0.9, -0.1];
+        let p = [0.5, 0.2, 0.8];
+        let v = segment(p, a, b, 1e-9);
+        let n = 200_000;
+        let mut q = [0.0; 3];
+        let dl = sub(b, a).map(|x| x / n as f64);
+        for k in 0..n {
+            let t = (k as f64 + 0.5) / n as f64;
+            let x = [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])];
+            let r = sub(p, x);
+            let r3 = norm(r).powi(3);
+            let c = cross(dl, r);
+            for i in 0..3 {
+                q[i] += c[i] / (4.0 * PI * r3);
+            }
+        }
+        for i in 0..3 {
+            assert!((v[i] - q[i]).abs() < 1e-9, "{v:?} vs {q:?}");
+        }
+    }
+
+    /// Reversing a filament reverses its velocity (antisymmetry of
+    /// Biot-Savart in the direction of circulation).
+    #[test]
+    fn reversed_segment_reverses_velocity() {
+        let a = [0.1, 0.2, 0.3];
+        let b = [1.0, -0.5, 0.7];
+        let p = [-0.3, 0.4, 1.1];
+        let v = segment(p, a, b, 1e-9);
+        let w = segment(p, b, a, 1e-9);
+        for i in 0..3 {
+            assert!((v[i] + w[i]).abs() < 1e-15);
+        }
+    }
+
+    /// Semi-infinite filament: the limit of a long finite filament, and at
+    /// the foot of the perpendicular through its start exactly half the
+    /// infinite line's 1 / (2 pi h).
+    #[test]
+    fn semi_infinite_is_limit_of_long_segment() {
+        let a = [0.2, 0.1, -0.3];
+        let d = [-1.0, 0.0, 0.0];
+        let p = [0.0, 0.9, 0.4];
+        let v = semi_infinite(p, a, d, 1e-9);
+        let far = [a[0] - 1e7, a[1], a[2]];
+        let w = segment(p, a, far, 1e-9);
+        for i in 0..3 {
+            assert!((v[i] - w[i]).abs() < 1e-12, "{v:?} {w:?}");
+        }
+        let h = 0.7;
+        let v = semi_infinite([0.0, h, 0.0], [0.0, 0.0, 0.0], [1.0, 0.0, 0.0], 1e-9);
+        assert!((norm(v) - 1.0 / (4.0 * PI * h)).abs() < 1e-15);
+    }
+
+    /// Far field: the velocity of a bound vortex (finite segment) decays as
+    /// 1/r^2, of a horseshoe ahead of the wing also as 1/r^2 and behind it
+    /// tends to the 2D vortex pair, 1/r^0 along the wake: check the ratios.
+    #[test]
+    fn far_field_decay() {
+        let a = [0.0, -0.5, 0.0];
+        let b = [0.0, 0.5, 0.0];
+        let d = [-1.0, 0.0, 0.0];
+        let v1 = norm(segment([0.0, 0.0, 100.0], a, b, 1e-9));
+        let v2 = norm(segment([0.0, 0.0, 200.0], a, b, 1e-9));
+        assert!((v1 / v2 - 4.0).abs() < 1e-3, "{}", v1 / v2);
+        let h1 = norm(horseshoe([100.0, 0.0, 0.0], a, b, d, 1e-9));
+        let h2 = norm(horseshoe([200.0, 0.0, 0.0], a, b, d, 1e-9));
+        assert!((h1 / h2 - 4.0).abs() < 1e-2, "{}", h1 / h2);
+        // Far behind, on the centreline: the vortex pair of span 1 induces
+        // 2 * 1 / (2 pi * 0.5) = 2 / pi downwash.
+        let w = horseshoe([-1e6, 0.0, 0.0], a, b, d, 1e-9);
+        assert!((w[2] - 2.0 / PI).abs() < 1e-6, "{w:?}");
+    }
+
+    /// The singular core: a point on a filament's line, or at its endpoint,
+    /// gets zero (finite) velocity, not NaN.
+    #[test]
+    fn singular_core_handled() {
+        let a = [0.0, -0.5, 0.0];
+        let b = [0.0, 0.5, 0.0];
+        let d = [-1.0, 0.0, 0.0];
+        for p in [[0.0, 0.0, 0.0], a, b, [0.0, 2.0, 0.0], [-3.0, 0.5, 0.0], [-3.0, -0.5, 0.0]] {
+            let v = segment(p, a, b, 1e-6);
+            assert!(v.iter().all(|x| *x == 0.0 || x.is_finite()));
+            let h = horseshoe(p, a, b, d, 1e-6);
+            assert!(h.iter().all(|x| x.is_finite()), "{p:?} {h:?}");
+        }
+        // At the bound leg's midpoint the bound leg contributes nothing; the
+        // two trailing legs induce 2 * 1/(4 pi * 0.5) downwash (+z).
+        let h = horseshoe([0.0, 0.0, 0.0], a, b, d, 1e-6);
+        assert!((h[2] - 1.0 / PI).abs() < 1e-14, "{h:?}");
+    }
+}

@@ -1,0 +1,18 @@
+//! The vortex-lattice method (SPEC.md section 5).
+//!
+//! * [`kernels`]: Biot-Savart velocity of straight and semi-infinite
+//!   filaments and of horseshoe vortices, for unit circulation.
+//! * [`lattice`]: the frozen panel geometry ([`Lattice`]).
+//! * [`solver`]: influence-matrix assembly, the factor-once
+//!   [`SteadySolver`], Kutta-Joukowski panel forces, totals about a point,
+//!   Trefftz-plane induced drag.
+
+pub mod kernels;
+pub mod lattice;
+pub mod solver;
+
+pub use lattice::Lattice;
+pub use solver::{
+    assemble_normalwash, assemble_velocity, induced_velocity, total_force_moment, trefftz_drag, Solution,
+    SteadySolver,
+};

@@ -1,0 +1,418 @@
+//! Influence matrices, the factor-once steady solver, and panel forces.
+
+use super::kernels::horseshoe;
+use super::lattice::Lattice;
+use crate::error::{check_finite, check_len, CoreError, CoreResult};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::lu::partial_pivoting::{factor, solve};
+use faer::perm::PermRef;
+use faer::{Accum, Conj, MatMut, MatRef, Par};
+use rayon::prelude::*;
+
+/// Factorizations with a ratio of smallest to largest pivot below this are
+/// refused as singular or too badly conditioned to trust.
+pub const PIVOT_RATIO_THRESHOLD: f64 = 1e-12;
+
+/// Below this many panels the factorization runs on one thread.
+const PARALLEL_MIN_PANELS: usize = 192;
+
+fn par_for(n: usize) -> Par {
+    if n >= PARALLEL_MIN_PANELS {
+        Par::rayon(0)
+    } else {
+        Par::Seq
+    }
+}
+
+/// Write the velocity that unit-circulation horseshoe `j` of `lattice`
+/// induces at each point `(px[i], py[i], pz[i])` into `vx, vy, vz`.
+#[inline(always)]
+fn horseshoe_column(
+    lat: &Lattice,
+    j: usize,
+    p: [&[f64]; 3],
+    vx: &mut [f64],
+    vy: &mut [f64],
+    vz: &mut [f64],
+) {
+    let a = [lat.bound_a[0][j], lat.bound_a[1][j], lat.bound_a[2][j]];
+    let b = [lat.bound_b[0][j], lat.bound_b[1][j], lat.bound_b[2][j]];
+    let d = lat.trailing;
+    let core = lat.core[j];
+    let (px, py, pz) = (p[0], p[1], p[2]);
+    let m = vx.len().min(vy.len()).min(vz.len()).min(px.len()).min(py.len()).min(pz.len());
+    for i in 0..m {
+        let v = horseshoe([px[i], py[i], pz[i]], a, b, d, core);
+        vx[i] = v[0];
+        vy[i] = v[1];
+        vz[i] = v[2];
+    }
+}
+
+/// The normal-wash influence matrix, column-major `n x n`: entry `(i, j)` is
+/// the velocity that unit circulation on horseshoe `j` induces at collocation
+/// point `i`, along normal `i`.
+pub fn assemble_normalwash(lat: &Lattice, out: &mut [f64]) {
+    let n = lat.len();
+    let arch = pulp::Arch::new();
+    let p = [&lat.collocation[0][..], &lat.collocation[1][..], &lat.collocation[2][..]];
+    let nrm = [&lat.normal[0][..], &lat.normal[1][..], &lat.normal[2][..]];
+    out[..n * n]
+        .par_chunks_mut(n)
+        .enumerate()
+        .for_each_init(
+            || vec![0.0; 3 * n],
+            |buf, (j, col)| {
+                let (vx, rest) = buf.split_at_mut(n);
+                let (vy, vz) = rest.split_at_mut(n);
+                arch.dispatch(
+                    #[inline(always)]
+                    || {
+                        horseshoe_column(lat, j, p, vx, vy, vz);
+                        for i in 0..col.len() {
+                            col[i] = vx[i] * nrm[0][i] + vy[i] * nrm[1][i] + vz[i] * nrm[2][i];
+                        }
+                    },
+                )
+            },
+        );
+}
+
+/// The velocity influence matrix at `points` (structure of arrays), column-major
+/// `3m x n`: rows `0..m` hold the x components, `m..2m` y, `2m..3m` z, of the
+/// velocity that unit circulation on horseshoe `j` induces at point `i`.
+pub fn assemble_velocity(lat: &Lattice, points: [&[f64]; 3], out: &mut [f64]) {
+    let n = lat.len();
+    let m = points[0].len();
+    let arch = pulp::Arch::new();
+    out[..3 * m * n]
+        .par_chunks_mut(3 * m)
+        .enumerate()
+        .for_each(|(j, col)| {
+            let (vx, rest) = col.split_at_mut(m);
+            let (vy, vz) = rest.split_at_mut(m);
+            arch.dispatch(
+                #[inline(always)]
+                || horseshoe_column(lat, j, points, vx, vy, vz),
+            )
+        });
+}
+
+/// Velocity induced at `points` (`m x 3`, row-major) by the lattice carrying
+/// circulations `gamma`, summed without forming a matrix.
+pub fn induced_velocity(lat: &Lattice, points: &[f64], gamma: &[f64]) -> CoreResult<Vec<f64>> {
+    let n = lat.len();
+    check_len("gamma", gamma, n, 1)?;
+    if points.len() % 3 != 0 {
+        return Err(CoreError::Shape {
+            name: "points",
+            expected: "m x 3 numbers".into(),
+            got: format!("{} numbers", points.len()),
+        });
+    }
+    check_finite("points", points)?;
+    check_finite("gamma", gamma)?;
+    let d = lat.trailing;
+    let mut out = vec![0.0; points.len()];
+    out.par_chunks_mut(3)
+        .zip(points.par_chunks(3))
+        .for_each(|(v, p)| {
+            let p = [p[0], p[1], p[2]];
+            let mut s = [0.0; 3];
+            for j in 0..n {
+                let a = [lat.bound_a[0][j], lat.bound_a[1][j], lat.bound_a[2][j]];
+                let b = [lat.bound_b[0][j], lat.bound_b[1][j], lat.bound_b[2][j]];
+                let w = horseshoe(p, a, b, d, lat.core[j]);
+                for k in 0..3 {
+                    s[k] += gamma[j] * w[k];
+                }
+            }
+            v.copy_from_slice(&s);
+        });
+    Ok(out)
+}
+
+/// Circulations and forces of one solve.
+#[derive(Debug, Clone, Default)]
+pub struct Solution {
+    /// Circulation of each horseshoe, m^2/s.
+    pub gamma: Vec<f64>,
+    /// Force on each panel's bound leg, `n x 3` row-major, N, body axes.
+    pub force: Vec<f64>,
+    /// Local air velocity at each force point (onset plus induced),
+    /// `n x 3`, m/s, body axes.
+    pub velocity: Vec<f64>,
+}
+
+/// A lattice with its influence matrix factored once: each new onset costs
+/// two triangular solves and one matrix-vector product.
+#[derive(Debug, Clone)]
+pub struct SteadySolver {
+    lattice: Lattice,
+    /// LU factors of the normal-wash matrix, column-major `n x n`.
+    lu: Vec<f64>,
+    perm_fwd: Vec<usize>,
+    perm_bwd: Vec<usize>,
+    /// Velocity influence at the force points, column-major `3n x n`.
+    wash_force: Vec<f64>,
+    pivot_ratio: f64,
+}
+
+impl SteadySolver {
+    /// Assemble and factor. Fails if the system is singular.
+    pub fn new(lattice: Lattice) -> CoreResult<Self> {
+        let n = lattice.len();
+        let mut lu = vec![0.0; n * n];
+        assemble_normalwash(&lattice, &mut lu);
+        let mut wash_force = vec![0.0; 3 * n * n];
+        let fp = [
+            &lattice.force_point[0][..],
+            &lattice.force_point[1][..],
+            &lattice.force_point[2][..],
+        ];
+        assemble_velocity(&lattice, fp, &mut wash_force);
+        let (perm_fwd, perm_bwd, pivot_ratio) = factor_in_place(&mut lu, n)?;
+        Ok(Self {
+            lattice,
+            lu,
+            perm_fwd,
+            perm_bwd,
+            wash_force,
+            pivot_ratio,
+        })
+    }
+
+    /// The lattice solved.
+    pub fn lattice(&self) -> &Lattice {
+        &self.lattice
+    }
+
+    /// Ratio of the smallest to the largest pivot magnitude of the LU
+    /// factorization (a cheap conditioning indicator, 1 for the identity).
+    pub fn pivot_ratio(&self) -> f64 {
+        self.pivot_ratio
+    }
+
+    /// Solve for an onset flow and evaluate the panel forces.
+    ///
+    /// * `onset_collocation`, `onset_force`: `n x 3` air velocity relative to
+    ///   each collocation point and each force point, m/s, body axes
+    ///   (SPEC.md section 5: `-(V_f + omega x x_i + xdot_i) + wind`).
+    /// * `density`: air density, kg/m^3.
+    pub fn solve(&self, onset_collocation: &[f64], onset_force: &[f64], density: f64) -> CoreResult<Solution> {
+        let mut out = Solution::default();
+        self.solve_into(onset_collocation, onset_force, density, &mut out)?;
+        Ok(out)
+    }
+
+    /// [`Self::solve`] into a reused [`Solution`].
+    pub fn solve_into(
+        &self,
+        onset_collocation: &[f64],
+        onset_force: &[f64],
+        density: f64,
+        out: &mut Solution,
+    ) -> CoreResult<()> {
+        let n = self.lattice.len();
+        check_len("onset_collocation", onset_collocation, n, 3)?;
+        check_len("onset_force", onset_force, n, 3)?;
+        check_finite("onset_collocation", onset_collocation)?;
+        check_finite("onset_force", onset_force)?;
+        if !(density.is_finite() && density >= 0.0) {
+            return Err(CoreError::InvalidArgument {
+                name: "density",
+                value: density,
+                rule: "air density must be finite and >= 0 kg/m^3",
+            });
+        }
+        let lat = &self.lattice;
+        out.gamma.resize(n, 0.0);
+        for i in 0..n {
+            let u = &onset_collocation[3 * i..3 * i + 3];
+            out.gamma[i] = -(u[0] * lat.normal[0][i] + u[1] * lat.normal[1][i] + u[2] * lat.normal[2][i]);
+        }
+        self.solve_gamma_in_place(&mut out.gamma);
+        // Induced velocity at the force points: one product with the 3n x n
+        // velocity influence matrix.
+        let mut induced = vec![0.0; 3 * n];
+        faer::linalg::matmul::matmul(
+            MatMut::from_column_major_slice_mut(&mut induced, 3 * n, 1),
+            Accum::Replace,
+            MatRef::from_column_major_slice(&self.wash_force, 3 * n, n),
+            MatRef::from_column_major_slice(&out.gamma, n, 1),
+            1.0,
+            Par::Seq,
+        );
+        out.force.resize(3 * n, 0.0);
+        out.velocity.resize(3 * n, 0.0);
+        for i in 0..n {
+            let v = [
+                onset_force[3 * i] + induced[i],
+                onset_force[3 * i + 1] + induced[n + i],
+                onset_force[3 * i + 2] + induced[2 * n + i],
+            ];
+            let l = [
+                lat.bound_b[0][i] - lat.bound_a[0][i],
+                lat.bound_b[1][i] - lat.bound_a[1][i],
+                lat.bound_b[2][i] - lat.bound_a[2][i],
+            ];
+            let g = density * out.gamma[i];
+            out.force[3 * i] = g * (v[1] * l[2] - v[2] * l[1]);
+            out.force[3 * i + 1] = g * (v[2] * l[0] - v[0] * l[2]);
+            out.force[3 * i + 2] = g * (v[0] * l[1] - v[1] * l[0]);
+            out.velocity[3 * i..3 * i + 3].copy_from_slice(&v);
+        }
+        Ok(())
+    }
+
+    /// Overwrite `rhs` (length n) with the solution of `A x = rhs`.
+    pub fn solve_gamma_in_place(&self, rhs: &mut [f64]) {
+        let n = self.lattice.len();
+        let lu = MatRef::from_column_major_slice(&self.lu, n, n);
+        let perm = PermRef::new_checked(&self.perm_fwd, &self.perm_bwd, n);
+        let par = Par::Seq;
+        let mut buf = MemBuffer::new(solve::solve_in_place_scratch::<usize, f64>(n, 1, par));
+        solve::solve_in_place_with_conj(
+            lu,
+            lu,
+            perm,
+            Conj::No,
+            MatMut::from_column_major_slice_mut(rhs, n, 1),
+            par,
+            MemStack::new(&mut buf),
+        );
+    }
+}
+
+/// LU-factor the column-major `n x n` matrix in place; return the row
+/// permutation and the pivot ratio, or an error if the matrix is singular.
+fn factor_in_place(a: &mut [f64], n: usize) -> CoreResult<(Vec<usize>, Vec<usize>, f64)> {
+    let par = par_for(n);
+    let mut fwd = vec![0usize; n];
+    let mut bwd = vec![0usize; n];
+    let mut buf = MemBuffer::new(factor::lu_in_place_scratch::<usize, f64>(n, n, par, Default::default()));
+    factor::lu_in_place(
+        MatMut::from_column_major_slice_mut(a, n, n),
+        &mut fwd,
+        &mut bwd,
+        par,
+        MemStack::new(&mut buf),
+        Default::default(),
+    );
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+    for i in 0..n {
+        let d = a[i + n * i].abs();
+        lo = lo.min(d);
+        hi = hi.max(d);
+    }
+    let ratio = if hi > 0.0 && lo.is_finite() { lo / hi } else { 0.0 };
+    if !(ratio >= PIVOT_RATIO_THRESHOLD) {
+        return Err(CoreError::SingularSystem {
+            pivot_ratio: ratio,
+            threshold: PIVOT_RATIO_THRESHOLD,
+        });
+    }
+    Ok((fwd, bwd, ratio))
+}
+
+/// Total force and its moment about `point` from per-panel forces applied at
+/// the lattice's force points (N and N m, body axes).
+pub fn total_force_moment(lat: &Lattice, force: &[f64], point: [f64; 3]) -> CoreResult<([f64; 3], [f64; 3])> {
+    let n = lat.len();
+    check_len("force", force, n, 3)?;
+    let mut f = [0.0; 3];
+    let mut m = [0.0; 3];
+    for i in 0..n {
+        let fi = [force[3 * i], force[3 * i + 1], force[3 * i + 2]];
+        let r = [
+            lat.force_point[0][i] - point[0],
+            lat.force_point[1][i] - point[1],
+            lat.force_point[2][i] - point[2],
+        ];
+        for k in 0..3 {
+            f[k] += fi[k];
+        }
+        m[0] += r[1] * fi[2] - r[2] * fi[1];
+        m[1] += r[2] * fi[0] - r[0] * fi[2];
+        m[2] += r[0] * fi[1] - r[1] * fi[0];
+    }
+    Ok((f, m))
+}
+
+/// Induced drag from the Trefftz plane, N: the force along the trailing
+/// direction `d` that the far wake's trailing vortices imply.
+///
+/// Each strip carries the summed circulation of its panels; far downstream
+/// its two trailing legs are 2D point vortices in the plane normal to `d`,
+/// at the strip's bound-leg ends projected onto that plane. With `w_s` the
+/// velocity they induce at strip `s`'s midpoint, the drag is
+/// `sum_s rho Gamma_s ((w_s / 2) x l_s) . d` (the Kutta-Joukowski force with
+/// half the far-wake downwash; Katz and Plotkin 2001, Sec. 12.3; Drela,
+/// *Flight Vehicle Aerodynamics*, 2014, Sec. 5.5).
+pub fn trefftz_drag(lat: &Lattice, gamma: &[f64], density: f64) -> CoreResult<f64> {
+    let n = lat.len();
+    check_len("gamma", gamma, n, 1)?;
+    check_finite("gamma", gamma)?;
+    let s_count = lat.n_strips;
+    let d = lat.trailing;
+    let mut g = vec![0.0; s_count];
+    let mut ends = vec![[0.0f64; 6]; s_count];
+    let mut count = vec![0.0f64; s_count];
+    for i in 0..n {
+        let s = lat.strip[i];
+        g[s] += gamma[i];
+        for k in 0..3 {
+            ends[s][k] += lat.bound_a[k][i];
+            ends[s][3 + k] += lat.bound_b[k][i];
+        }
+        count[s] += 1.0;
+    }
+    let project = |p: [f64; 3]| -> [f64; 3] {
+        let t = p[0] * d[0] + p[1] * d[1] + p[2] * d[2];
+        [p[0] - t * d[0], p[1] - t * d[1], p[2] - t * d[2]]
+    };
+    let mut a = vec![[0.0; 3]; s_count];
+    let mut b = vec![[0.0; 3]; s_count];
+    for s in 0..s_count {
+        let e = ends[s].map(|x| x / count[s]);
+        a[s] = project([e[0], e[1], e[2]]);
+        b[s] = project([e[3], e[4], e[5]]);
+    }
+    // 2D vortex of strength `gam` about `axis` through `c`, at `p` (in-plane).
+    let vortex2d = |p: [f64; 3], c: [f64; 3], axis: [f64; 3], gam: f64, core2: f64| -> [f64; 3] {
+        let r = [p[0] - c[0], p[1] - c[1], p[2] - c[2]];
+        let r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+        if r2 <= core2 {
+            return [0.0; 3];
+        }
+        let k = gam / (2.0 * std::f64::consts::PI * r2);
+        [
+            k * (axis[1] * r[2] - axis[2] * r[1]),
+            k * (axis[2] * r[0] - axis[0] * r[2]),
+            k * (axis[0] * r[1] - axis[1] * r[0]),
+        ]
+    };
+    let mut drag = 0.0;
+    for s in 0..s_count {
+        let l = [b[s][0] - a[s][0], b[s][1] - a[s][1], b[s][2] - a[s][2]];
+        let width2 = l[0] * l[0] + l[1] * l[1] + l[2] * l[2];
+        let mid = [(a[s][0] + b[s][0]) / 2.0, (a[s][1] + b[s][1]) / 2.0, (a[s][2] + b[s][2]) / 2.0];
+        let core2 = 1e-12 * width2;
+        let mut w = [0.0; 3];
+        for t in 0..s_count {
+            // Leg from infinity into a: circulation about -d; leg out of b: about +d.
+            let va = vortex2d(mid, a[t], d, -g[t], core2);
+            let vb = vortex2d(mid, b[t], d, g[t], core2);
+            for k in 0..3 {
+                w[k] += va[k] + vb[k];
+            }
+        }
+        let f = [
+            0.5 * (w[1] * l[2] - w[2] * l[1]),
+            0.5 * (w[2] * l[0] - w[0] * l[2]),
+            0.5 * (w[0] * l[1] - w[1] * l[0]),
+        ];
+        drag += density * g[s] * (f[0] * d[0] + f[1] * d[1] + f[2] * d[2]);
+    }
+    Ok(drag)
+}

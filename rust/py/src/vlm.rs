@@ -1,0 +1,222 @@
+//! Bindings of the vortex-lattice core.
+
+use std::sync::Arc;
+
+use morphwing_core::vlm::{self, Lattice, SteadySolver};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+
+use crate::arrays::{slice, view_f64, view_i64};
+use crate::errors::{InputError, PyCoreError};
+
+fn rows3<'py>(py: Python<'py>, v: Vec<f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let n = v.len() / 3;
+    Ok(PyArray1::from_vec(py, v).reshape([n, 3])?)
+}
+
+/// A vortex lattice with its influence matrix assembled and LU-factored.
+///
+/// One horseshoe vortex per quadrilateral panel (SPEC.md section 5). Build it
+/// once per geometry; each `solve` with a new onset reuses the factorization.
+#[derive(Debug)]
+#[pyclass(frozen, module = "morphwing._core")]
+pub struct VortexLattice {
+    inner: Arc<SteadySolver>,
+}
+
+#[pymethods]
+impl VortexLattice {
+    /// `corners`: (n, 4, 3) float64, corners `[le_a, le_b, te_a, te_b]` of
+    /// each panel, m, body axes. `strips`: (n,) int64 strip of each panel
+    /// (panels of a strip from leading to trailing edge). `trailing`: unit
+    /// direction of the trailing legs, body axes.
+    #[new]
+    #[pyo3(signature = (corners, strips, trailing = [-1.0, 0.0, 0.0]))]
+    fn new(
+        py: Python<'_>,
+        corners: &Bound<'_, PyAny>,
+        strips: &Bound<'_, PyAny>,
+        trailing: [f64; 3],
+    ) -> PyResult<Self> {
+        let c = view_f64(corners, "corners", &[None, Some(4), Some(3)])?;
+        let n = c.shape()[0];
+        let s = view_i64(strips, "strips", Some(n))?;
+        let strip_ids = slice(&s, "strips")?;
+        if let Some(k) = strip_ids.iter().position(|&v| v < 0) {
+            return Err(InputError::new_err(format!(
+                "strips[{k}] = {} is invalid: strip ids must be >= 0",
+                strip_ids[k]
+            )));
+        }
+        let strip_ids: Vec<usize> = strip_ids.iter().map(|&v| v as usize).collect();
+        let corners = slice(&c, "corners")?;
+        let solver = py
+            .detach(|| Lattice::new(corners, &strip_ids, trailing).and_then(SteadySolver::new))
+            .map_err(PyCoreError::from)?;
+        Ok(Self {
+            inner: Arc::new(solver),
+        })
+    }
+
+    /// Number of panels.
+    #[getter]
+    fn n_panels(&self) -> usize {
+        self.inner.lattice().len()
+    }
+
+    /// Number of strips.
+    #[getter]
+    fn n_strips(&self) -> usize {
+        self.inner.lattice().n_strips()
+    }
+
+    /// Unit direction of the trailing legs, body axes.
+    #[getter]
+    fn trailing(&self) -> [f64; 3] {
+        self.inner.lattice().trailing()
+    }
+
+    /// Smallest over largest LU pivot magnitude (conditioning indicator).
+    #[getter]
+    fn pivot_ratio(&self) -> f64 {
+        self.inner.pivot_ratio()
+    }
+
+    /// (n, 3) collocation points, m, body axes.
+    #[getter]
+    fn collocation_points<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        rows3(py, self.inner.lattice().collocation_points())
+    }
+
+    /// (n, 3) unit normals, body axes.
+    #[getter]
+    fn normals<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        rows3(py, self.inner.lattice().normals())
+    }
+
+    /// (n, 3) force points (bound-leg midpoints), m, body axes.
+    #[getter]
+    fn force_points<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        rows3(py, self.inner.lattice().force_points())
+    }
+
+    /// (n, 3) bound-leg vectors b - a, m, body axes.
+    #[getter]
+    fn bound_vectors<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        rows3(py, self.inner.lattice().bound_vectors())
+    }
+
+    /// ((n, 3), (n, 3)) bound-leg endpoints a and b, m, body axes.
+    #[getter]
+    #[allow(clippy::type_complexity)]
+    fn bound_legs<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>)> {
+        let (a, b) = self.inner.lattice().bound_legs();
+        Ok((rows3(py, a)?, rows3(py, b)?))
+    }
+
+    /// (n,) panel areas, m^2.
+    #[getter]
+    fn areas<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.inner.lattice().areas())
+    }
+
+    /// (n,) strip of each panel.
+    #[getter]
+    fn strips<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
+        let v: Vec<i64> = self.inner.lattice().strips().iter().map(|&s| s as i64).collect();
+        PyArray1::from_vec(py, v)
+    }
+
+    /// (n,) position of each panel in its strip from the leading edge.
+    #[getter]
+    fn chord_indices<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
+        let v: Vec<i64> = self.inner.lattice().chord_indices().iter().map(|&s| s as i64).collect();
+        PyArray1::from_vec(py, v)
+    }
+
+    /// Solve for the onset flow; return `(gamma, force, velocity)`.
+    ///
+    /// `onset_collocation`, `onset_force`: (n, 3) air velocity relative to
+    /// each collocation point and force point, m/s, body axes. `density`:
+    /// kg/m^3. Returns the circulations (n,) m^2/s, the panel forces (n, 3)
+    /// N, and the local velocity at the force points (n, 3) m/s.
+    #[allow(clippy::type_complexity)]
+    fn solve<'py>(
+        &self,
+        py: Python<'py>,
+        onset_collocation: &Bound<'py, PyAny>,
+        onset_force: &Bound<'py, PyAny>,
+        density: f64,
+    ) -> PyResult<(
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray2<f64>>,
+        Bound<'py, PyArray2<f64>>,
+    )> {
+        let n = Some(self.inner.lattice().len());
+        let uc = view_f64(onset_collocation, "onset_collocation", &[n, Some(3)])?;
+        let uf = view_f64(onset_force, "onset_force", &[n, Some(3)])?;
+        let (uc, uf) = (slice(&uc, "onset_collocation")?, slice(&uf, "onset_force")?);
+        let sol = py
+            .detach(|| self.inner.solve(uc, uf, density))
+            .map_err(PyCoreError::from)?;
+        Ok((
+            PyArray1::from_vec(py, sol.gamma),
+            rows3(py, sol.force)?,
+            rows3(py, sol.velocity)?,
+        ))
+    }
+
+    /// Trefftz-plane induced drag, N, along the trailing direction.
+    fn trefftz_drag(&self, py: Python<'_>, gamma: &Bound<'_, PyAny>, density: f64) -> PyResult<f64> {
+        let n = Some(self.inner.lattice().len());
+        let g = view_f64(gamma, "gamma", &[n])?;
+        let g = slice(&g, "gamma")?;
+        Ok(py
+            .detach(|| vlm::trefftz_drag(self.inner.lattice(), g, density))
+            .map_err(PyCoreError::from)?)
+    }
+
+    /// Velocity (m, 3), m/s, induced at `points` (m, 3) by circulations `gamma` (n,).
+    fn induced_velocity<'py>(
+        &self,
+        py: Python<'py>,
+        points: &Bound<'py, PyAny>,
+        gamma: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        induced_velocity_impl(py, self.inner.lattice(), points, gamma)
+    }
+
+    /// The (n, n) normal-wash influence matrix (a fresh assembly).
+    fn normalwash_matrix<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let lat = self.inner.lattice();
+        let n = lat.len();
+        let mut a = vec![0.0; n * n];
+        py.detach(|| vlm::assemble_normalwash(lat, &mut a));
+        // Column-major n x n is the transpose of a row-major array.
+        let arr = PyArray1::from_vec(py, a).reshape([n, n])?;
+        Ok(arr.transpose()?.cast_into::<PyArray2<f64>>()?)
+    }
+
+    fn __repr__(&self) -> String {
+        let lat = self.inner.lattice();
+        format!("VortexLattice(n_panels={}, n_strips={})", lat.len(), lat.n_strips())
+    }
+}
+
+fn induced_velocity_impl<'py>(
+    py: Python<'py>,
+    lat: &Lattice,
+    points: &Bound<'py, PyAny>,
+    gamma: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let p = view_f64(points, "points", &[None, Some(3)])?;
+    let g = view_f64(gamma, "gamma", &[Some(lat.len())])?;
+    let (p, g) = (slice(&p, "points")?, slice(&g, "gamma")?);
+    let v = py
+        .detach(|| vlm::induced_velocity(lat, p, g))
+        .map_err(PyCoreError::from)?;
+    rows3(py, v)
+}
