@@ -48,6 +48,12 @@ class VortexLattice:
         onset_force: NDArray[np.float64],
         density: float,
     ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]: ...
+    def solve_rigid(
+        self,
+        velocity_body: tuple[float, float, float] | list[float] | NDArray[np.float64],
+        omega_body: tuple[float, float, float] | list[float] | NDArray[np.float64],
+        density: float,
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]: ...
     def trefftz_drag(self, gamma: NDArray[np.float64], density: float) -> float: ...
     def induced_velocity(
         self, points: NDArray[np.float64], gamma: NDArray[np.float64]

@@ -198,9 +198,7 @@ class AeroModel:
         """Solve the lattice at ``op`` and reduce the panel forces."""
         v = op.velocity_body
         w = np.asarray(op.rates, dtype=float)
-        gamma, panel_force, _ = self.lattice.solve(
-            self.onset(v, w, self.collocation_points), self.onset(v, w, self.force_points), op.density
-        )
+        gamma, panel_force, _ = self.lattice.solve_rigid(v, w, op.density)
         ref = self.aircraft.reference
         r = self.force_points - np.asarray(ref.point)[None, :]
         force = panel_force.sum(axis=0)

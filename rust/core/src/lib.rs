@@ -7,9 +7,10 @@
 //! * [`vlm`]: the vortex-lattice method of SPEC.md section 5: Biot-Savart
 //!   kernels, the frozen [`vlm::Lattice`], and the factor-once
 //!   [`vlm::SteadySolver`].
-#![forbid(unsafe_code)]
+#![deny(unsafe_code)]
 
 pub mod error;
+mod simd;
 pub mod vlm;
 
 pub use error::{CoreError, CoreResult};

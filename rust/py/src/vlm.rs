@@ -11,7 +11,7 @@ use crate::errors::{InputError, PyCoreError};
 
 fn rows3<'py>(py: Python<'py>, v: Vec<f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let n = v.len() / 3;
-    Ok(PyArray1::from_vec(py, v).reshape([n, 3])?)
+    PyArray1::from_vec(py, v).reshape([n, 3])
 }
 
 /// A vortex lattice with its influence matrix assembled and LU-factored.
@@ -133,7 +133,13 @@ impl VortexLattice {
     /// (n,) position of each panel in its strip from the leading edge.
     #[getter]
     fn chord_indices<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
-        let v: Vec<i64> = self.inner.lattice().chord_indices().iter().map(|&s| s as i64).collect();
+        let v: Vec<i64> = self
+            .inner
+            .lattice()
+            .chord_indices()
+            .iter()
+            .map(|&s| s as i64)
+            .collect();
         PyArray1::from_vec(py, v)
     }
 
@@ -162,6 +168,37 @@ impl VortexLattice {
         let sol = py
             .detach(|| self.inner.solve(uc, uf, density))
             .map_err(PyCoreError::from)?;
+        Ok((
+            PyArray1::from_vec(py, sol.gamma),
+            rows3(py, sol.force)?,
+            rows3(py, sol.velocity)?,
+        ))
+    }
+
+    /// Solve for the rigid-body onset `-(V_f + omega x x)`; return
+    /// `(gamma, force, velocity)` as `solve` does.
+    ///
+    /// Superposes six unit solutions made on the first call, so each further
+    /// call costs O(n). `velocity_body`: V_f, m/s; `omega_body`: rad/s;
+    /// body axes; `density`: kg/m^3.
+    #[allow(clippy::type_complexity)]
+    fn solve_rigid<'py>(
+        &self,
+        py: Python<'py>,
+        velocity_body: [f64; 3],
+        omega_body: [f64; 3],
+        density: f64,
+    ) -> PyResult<(
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray2<f64>>,
+        Bound<'py, PyArray2<f64>>,
+    )> {
+        let mut sol = vlm::Solution::default();
+        py.detach(|| {
+            self.inner
+                .solve_rigid(velocity_body, omega_body, density, &mut sol)
+        })
+        .map_err(PyCoreError::from)?;
         Ok((
             PyArray1::from_vec(py, sol.gamma),
             rows3(py, sol.force)?,
@@ -202,7 +239,11 @@ impl VortexLattice {
 
     fn __repr__(&self) -> String {
         let lat = self.inner.lattice();
-        format!("VortexLattice(n_panels={}, n_strips={})", lat.len(), lat.n_strips())
+        format!(
+            "VortexLattice(n_panels={}, n_strips={})",
+            lat.len(),
+            lat.n_strips()
+        )
     }
 }
 

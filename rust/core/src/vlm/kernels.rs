@@ -68,19 +68,65 @@ pub fn semi_infinite(p: [f64; 3], a: [f64; 3], d: [f64; 3], core: f64) -> [f64; 
 
 /// Velocity at `p` induced by the horseshoe `infinity -> a -> b -> infinity`
 /// with trailing legs along the unit vector `d`, unit circulation.
+///
+/// The same sum as [`segment`] `(a, b)` plus the two [`semi_infinite`] legs,
+/// arranged for speed: the three legs share `r1 = p - a`, `r2 = p - b` and
+/// their norms, and the five reciprocals the legs need come from a single
+/// division (the hot loop is bound by division and square-root throughput).
 #[inline(always)]
 pub fn horseshoe(p: [f64; 3], a: [f64; 3], b: [f64; 3], d: [f64; 3], core: f64) -> [f64; 3] {
     let r1 = sub(p, a);
     let r2 = sub(p, b);
-    let n1 = dot(r1, r1).sqrt();
-    let n2 = dot(r2, r2).sqrt();
-    let vb = segment_from(r1, r2, n1, n2, core);
-    let va = semi_from(r1, n1, d, core);
-    let vc = semi_from(r2, n2, d, core);
+    let r0 = sub(r1, r2); // = b - a
+    let s1 = dot(r1, r1);
+    let s2 = dot(r2, r2);
+    let n1 = s1.sqrt();
+    let n2 = s2.sqrt();
+    // Bound leg a -> b.
+    let cb = cross(r1, r2);
+    let cb2 = dot(cb, cb);
+    // Trailing legs: from a (circulation about -d) and from b (about +d).
+    let ca = cross(d, r1);
+    let ca2 = dot(ca, ca);
+    let cc = cross(d, r2);
+    let cc2 = dot(cc, cc);
+    let core2 = core * core;
+    let in_b = cb2 <= core2 * dot(r0, r0) || s1 == 0.0 || s2 == 0.0;
+    let in_a = ca2 <= core2 || s1 == 0.0;
+    let in_c = cc2 <= core2 || s2 == 0.0;
+    // Guarded denominators (1 where a leg is cut off or a norm vanishes).
+    let gn1 = if s1 == 0.0 { 1.0 } else { n1 };
+    let gn2 = if s2 == 0.0 { 1.0 } else { n2 };
+    let gb = if in_b { 1.0 } else { cb2 };
+    let ga = if in_a { 1.0 } else { ca2 };
+    let gc = if in_c { 1.0 } else { cc2 };
+    let n12 = gn1 * gn2;
+    let ac = ga * gc;
+    let q = 1.0 / (n12 * gb * ac);
+    let inv_n1 = q * gn2 * gb * ac;
+    let inv_n2 = q * gn1 * gb * ac;
+    let inv_b = q * n12 * ac;
+    let inv_a = q * n12 * gb * gc;
+    let inv_c = q * n12 * gb * ga;
+    let kb = if in_b {
+        0.0
+    } else {
+        INV_4PI * (dot(r0, r1) * inv_n1 - dot(r0, r2) * inv_n2) * inv_b
+    };
+    let ka = if in_a {
+        0.0
+    } else {
+        -INV_4PI * (1.0 + dot(d, r1) * inv_n1) * inv_a
+    };
+    let kc = if in_c {
+        0.0
+    } else {
+        INV_4PI * (1.0 + dot(d, r2) * inv_n2) * inv_c
+    };
     [
-        vb[0] + vc[0] - va[0],
-        vb[1] + vc[1] - va[1],
-        vb[2] + vc[2] - va[2],
+        kb * cb[0] + ka * ca[0] + kc * cc[0],
+        kb * cb[1] + ka * ca[1] + kc * cc[1],
+        kb * cb[2] + ka * ca[2] + kc * cc[2],
     ]
 }
 
@@ -136,7 +182,10 @@ mod tests {
             // Filament along +y, point at -x (aft): right-hand rule gives +z.
             let v = segment([-h, 0.0, 0.0], a, b, 1e-9);
             let expected = 1.0 / (4.0 * PI * h) * l / (h * h + l * l / 4.0).sqrt();
-            assert!((v[2] - expected).abs() <= 1e-14 * expected.max(1.0), "{v:?} {expected}");
+            assert!(
+                (v[2] - expected).abs() <= 1e-14 * expected.max(1.0),
+                "{v:?} {expected}"
+            );
             assert!(v[0].abs() < 1e-16 && v[1].abs() < 1e-16);
         }
     }
@@ -155,7 +204,11 @@ mod tests {
         let dl = sub(b, a).map(|x| x / n as f64);
         for k in 0..n {
             let t = (k as f64 + 0.5) / n as f64;
-            let x = [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])];
+            let x = [
+                a[0] + t * (b[0] - a[0]),
+                a[1] + t * (b[1] - a[1]),
+                a[2] + t * (b[2] - a[2]),
+            ];
             let r = sub(p, x);
             let r3 = norm(r).powi(3);
             let c = cross(dl, r);
@@ -221,6 +274,34 @@ mod tests {
         assert!((w[2] - 2.0 / PI).abs() < 1e-6, "{w:?}");
     }
 
+    /// The fused horseshoe kernel equals the sum of its three legs computed
+    /// one by one, at points near and far, on and off the legs.
+    #[test]
+    fn horseshoe_equals_sum_of_legs() {
+        let a = [0.1, -0.6, 0.05];
+        let b = [-0.2, 0.7, -0.1];
+        let d = [-0.995, 0.0, 0.0998749217771909];
+        let core = 1e-6;
+        let mut k = 0u64;
+        let mut next = || {
+            k = k
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (k >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
+        };
+        for _ in 0..2000 {
+            let p = [next(), next(), next() * 0.3];
+            let h = horseshoe(p, a, b, d, core);
+            let s1 = semi_infinite(p, a, d, core);
+            let s2 = segment(p, a, b, core);
+            let s3 = semi_infinite(p, b, d, core);
+            for i in 0..3 {
+                let e = s2[i] + s3[i] - s1[i];
+                assert!((h[i] - e).abs() <= 1e-12 * (1.0 + e.abs()), "{p:?}: {h:?}");
+            }
+        }
+    }
+
     /// The singular core: a point on a filament's line, or at its endpoint,
     /// gets zero (finite) velocity, not NaN.
     #[test]
@@ -228,7 +309,14 @@ mod tests {
         let a = [0.0, -0.5, 0.0];
         let b = [0.0, 0.5, 0.0];
         let d = [-1.0, 0.0, 0.0];
-        for p in [[0.0, 0.0, 0.0], a, b, [0.0, 2.0, 0.0], [-3.0, 0.5, 0.0], [-3.0, -0.5, 0.0]] {
+        for p in [
+            [0.0, 0.0, 0.0],
+            a,
+            b,
+            [0.0, 2.0, 0.0],
+            [-3.0, 0.5, 0.0],
+            [-3.0, -0.5, 0.0],
+        ] {
             let v = segment(p, a, b, 1e-6);
             assert!(v.iter().all(|x| *x == 0.0 || x.is_finite()));
             let h = horseshoe(p, a, b, d, 1e-6);

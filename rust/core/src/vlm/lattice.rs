@@ -203,7 +203,9 @@ impl Lattice {
     }
 
     fn aos(v: &[Vec<f64>; 3]) -> Vec<f64> {
-        (0..v[0].len()).flat_map(|i| [v[0][i], v[1][i], v[2][i]]).collect()
+        (0..v[0].len())
+            .flat_map(|i| [v[0][i], v[1][i], v[2][i]])
+            .collect()
     }
 
     /// Collocation points, `n x 3` row-major, m.

@@ -8,13 +8,16 @@ use faer::linalg::lu::partial_pivoting::{factor, solve};
 use faer::perm::PermRef;
 use faer::{Accum, Conj, MatMut, MatRef, Par};
 use rayon::prelude::*;
+use std::sync::OnceLock;
 
 /// Factorizations with a ratio of smallest to largest pivot below this are
 /// refused as singular or too badly conditioned to trust.
 pub const PIVOT_RATIO_THRESHOLD: f64 = 1e-12;
 
-/// Below this many panels the factorization runs on one thread.
-const PARALLEL_MIN_PANELS: usize = 192;
+/// Below this many panels dense kernels run on one thread (measured on the
+/// 2-core development machine: a threaded LU is slower than a sequential one
+/// at 800 panels; see benches/README.md).
+const PARALLEL_MIN_PANELS: usize = 2000;
 
 fn par_for(n: usize) -> Par {
     if n >= PARALLEL_MIN_PANELS {
@@ -27,20 +30,19 @@ fn par_for(n: usize) -> Par {
 /// Write the velocity that unit-circulation horseshoe `j` of `lattice`
 /// induces at each point `(px[i], py[i], pz[i])` into `vx, vy, vz`.
 #[inline(always)]
-fn horseshoe_column(
-    lat: &Lattice,
-    j: usize,
-    p: [&[f64]; 3],
-    vx: &mut [f64],
-    vy: &mut [f64],
-    vz: &mut [f64],
-) {
+fn horseshoe_column(lat: &Lattice, j: usize, p: [&[f64]; 3], vx: &mut [f64], vy: &mut [f64], vz: &mut [f64]) {
     let a = [lat.bound_a[0][j], lat.bound_a[1][j], lat.bound_a[2][j]];
     let b = [lat.bound_b[0][j], lat.bound_b[1][j], lat.bound_b[2][j]];
     let d = lat.trailing;
     let core = lat.core[j];
     let (px, py, pz) = (p[0], p[1], p[2]);
-    let m = vx.len().min(vy.len()).min(vz.len()).min(px.len()).min(py.len()).min(pz.len());
+    let m = vx
+        .len()
+        .min(vy.len())
+        .min(vz.len())
+        .min(px.len())
+        .min(py.len())
+        .min(pz.len());
     for i in 0..m {
         let v = horseshoe([px[i], py[i], pz[i]], a, b, d, core);
         vx[i] = v[0];
@@ -54,28 +56,28 @@ fn horseshoe_column(
 /// point `i`, along normal `i`.
 pub fn assemble_normalwash(lat: &Lattice, out: &mut [f64]) {
     let n = lat.len();
-    let arch = pulp::Arch::new();
-    let p = [&lat.collocation[0][..], &lat.collocation[1][..], &lat.collocation[2][..]];
+    let p = [
+        &lat.collocation[0][..],
+        &lat.collocation[1][..],
+        &lat.collocation[2][..],
+    ];
     let nrm = [&lat.normal[0][..], &lat.normal[1][..], &lat.normal[2][..]];
-    out[..n * n]
-        .par_chunks_mut(n)
-        .enumerate()
-        .for_each_init(
-            || vec![0.0; 3 * n],
-            |buf, (j, col)| {
-                let (vx, rest) = buf.split_at_mut(n);
-                let (vy, vz) = rest.split_at_mut(n);
-                arch.dispatch(
-                    #[inline(always)]
-                    || {
-                        horseshoe_column(lat, j, p, vx, vy, vz);
-                        for i in 0..col.len() {
-                            col[i] = vx[i] * nrm[0][i] + vy[i] * nrm[1][i] + vz[i] * nrm[2][i];
-                        }
-                    },
-                )
+    out[..n * n].par_chunks_mut(n).enumerate().for_each(|(j, col)| {
+        let a = [lat.bound_a[0][j], lat.bound_a[1][j], lat.bound_a[2][j]];
+        let b = [lat.bound_b[0][j], lat.bound_b[1][j], lat.bound_b[2][j]];
+        let (d, core) = (lat.trailing, lat.core[j]);
+        crate::simd::dispatch(
+            #[inline(always)]
+            || {
+                let m = col.len().min(p[0].len()).min(p[1].len()).min(p[2].len());
+                let m = m.min(nrm[0].len()).min(nrm[1].len()).min(nrm[2].len());
+                for i in 0..m {
+                    let v = horseshoe([p[0][i], p[1][i], p[2][i]], a, b, d, core);
+                    col[i] = v[0] * nrm[0][i] + v[1] * nrm[1][i] + v[2] * nrm[2][i];
+                }
             },
-        );
+        )
+    });
 }
 
 /// The velocity influence matrix at `points` (structure of arrays), column-major
@@ -84,14 +86,13 @@ pub fn assemble_normalwash(lat: &Lattice, out: &mut [f64]) {
 pub fn assemble_velocity(lat: &Lattice, points: [&[f64]; 3], out: &mut [f64]) {
     let n = lat.len();
     let m = points[0].len();
-    let arch = pulp::Arch::new();
     out[..3 * m * n]
         .par_chunks_mut(3 * m)
         .enumerate()
         .for_each(|(j, col)| {
             let (vx, rest) = col.split_at_mut(m);
             let (vy, vz) = rest.split_at_mut(m);
-            arch.dispatch(
+            crate::simd::dispatch(
                 #[inline(always)]
                 || horseshoe_column(lat, j, points, vx, vy, vz),
             )
@@ -156,22 +157,46 @@ pub struct SteadySolver {
     /// Velocity influence at the force points, column-major `3n x n`.
     wash_force: Vec<f64>,
     pivot_ratio: f64,
+    /// Solutions for the six unit rigid-body motions, made on first use.
+    rigid: OnceLock<RigidBasis>,
+}
+
+/// Circulations and induced velocities at the force points for the six unit
+/// rigid-body motions (V_f = e_k, then omega = e_k), each column-major with
+/// one column per motion: the system is linear in (V_f, omega), so any rigid
+/// onset is their superposition.
+#[derive(Debug, Clone)]
+struct RigidBasis {
+    /// `n x 6` circulations.
+    gamma: Vec<f64>,
+    /// `3n x 6` induced velocities at the force points (x block, y, z).
+    induced: Vec<f64>,
 }
 
 impl SteadySolver {
     /// Assemble and factor. Fails if the system is singular.
+    ///
+    /// The factorization (sequential: it runs at the core's floating-point
+    /// rate) overlaps the assembly of the velocity influence at the force
+    /// points on the other thread.
     pub fn new(lattice: Lattice) -> CoreResult<Self> {
         let n = lattice.len();
         let mut lu = vec![0.0; n * n];
         assemble_normalwash(&lattice, &mut lu);
-        let mut wash_force = vec![0.0; 3 * n * n];
-        let fp = [
-            &lattice.force_point[0][..],
-            &lattice.force_point[1][..],
-            &lattice.force_point[2][..],
-        ];
-        assemble_velocity(&lattice, fp, &mut wash_force);
-        let (perm_fwd, perm_bwd, pivot_ratio) = factor_in_place(&mut lu, n)?;
+        let (factored, wash_force) = rayon::join(
+            || factor_in_place(&mut lu, n),
+            || {
+                let mut w = vec![0.0; 3 * n * n];
+                let fp = [
+                    &lattice.force_point[0][..],
+                    &lattice.force_point[1][..],
+                    &lattice.force_point[2][..],
+                ];
+                assemble_velocity(&lattice, fp, &mut w);
+                w
+            },
+        );
+        let (perm_fwd, perm_bwd, pivot_ratio) = factored?;
         Ok(Self {
             lattice,
             lu,
@@ -179,6 +204,7 @@ impl SteadySolver {
             perm_bwd,
             wash_force,
             pivot_ratio,
+            rigid: OnceLock::new(),
         })
     }
 
@@ -199,7 +225,12 @@ impl SteadySolver {
     ///   each collocation point and each force point, m/s, body axes
     ///   (SPEC.md section 5: `-(V_f + omega x x_i + xdot_i) + wind`).
     /// * `density`: air density, kg/m^3.
-    pub fn solve(&self, onset_collocation: &[f64], onset_force: &[f64], density: f64) -> CoreResult<Solution> {
+    pub fn solve(
+        &self,
+        onset_collocation: &[f64],
+        onset_force: &[f64],
+        density: f64,
+    ) -> CoreResult<Solution> {
         let mut out = Solution::default();
         self.solve_into(onset_collocation, onset_force, density, &mut out)?;
         Ok(out)
@@ -218,13 +249,7 @@ impl SteadySolver {
         check_len("onset_force", onset_force, n, 3)?;
         check_finite("onset_collocation", onset_collocation)?;
         check_finite("onset_force", onset_force)?;
-        if !(density.is_finite() && density >= 0.0) {
-            return Err(CoreError::InvalidArgument {
-                name: "density",
-                value: density,
-                rule: "air density must be finite and >= 0 kg/m^3",
-            });
-        }
+        check_density(density)?;
         let lat = &self.lattice;
         out.gamma.resize(n, 0.0);
         for i in 0..n {
@@ -241,8 +266,17 @@ impl SteadySolver {
             MatRef::from_column_major_slice(&self.wash_force, 3 * n, n),
             MatRef::from_column_major_slice(&out.gamma, n, 1),
             1.0,
-            Par::Seq,
+            par_for(n),
         );
+        self.panel_forces(onset_force, &induced, density, out);
+        Ok(())
+    }
+
+    /// Kutta-Joukowski forces on the bound legs from the onset and induced
+    /// velocities at the force points (`induced` in x, y, z blocks of n).
+    fn panel_forces(&self, onset_force: &[f64], induced: &[f64], density: f64, out: &mut Solution) {
+        let lat = &self.lattice;
+        let n = lat.len();
         out.force.resize(3 * n, 0.0);
         out.velocity.resize(3 * n, 0.0);
         for i in 0..n {
@@ -262,6 +296,108 @@ impl SteadySolver {
             out.force[3 * i + 2] = g * (v[0] * l[1] - v[1] * l[0]);
             out.velocity[3 * i..3 * i + 3].copy_from_slice(&v);
         }
+    }
+
+    fn rigid_basis(&self) -> &RigidBasis {
+        self.rigid.get_or_init(|| {
+            let lat = &self.lattice;
+            let n = lat.len();
+            // Right-hand sides -(u . n) for u = -e_k and u = -(e_k x x_c).
+            let mut gamma = vec![0.0; 6 * n];
+            for i in 0..n {
+                let nv = [lat.normal[0][i], lat.normal[1][i], lat.normal[2][i]];
+                let x = [
+                    lat.collocation[0][i],
+                    lat.collocation[1][i],
+                    lat.collocation[2][i],
+                ];
+                // (e_k x x) . n = e_k . (x x n)
+                let xn = [
+                    x[1] * nv[2] - x[2] * nv[1],
+                    x[2] * nv[0] - x[0] * nv[2],
+                    x[0] * nv[1] - x[1] * nv[0],
+                ];
+                for k in 0..3 {
+                    gamma[k * n + i] = nv[k];
+                    gamma[(3 + k) * n + i] = xn[k];
+                }
+            }
+            let lu = MatRef::from_column_major_slice(&self.lu, n, n);
+            let perm = PermRef::new_checked(&self.perm_fwd, &self.perm_bwd, n);
+            let par = par_for(n);
+            let mut buf = MemBuffer::new(solve::solve_in_place_scratch::<usize, f64>(n, 6, par));
+            solve::solve_in_place_with_conj(
+                lu,
+                lu,
+                perm,
+                Conj::No,
+                MatMut::from_column_major_slice_mut(&mut gamma, n, 6),
+                par,
+                MemStack::new(&mut buf),
+            );
+            let mut induced = vec![0.0; 3 * n * 6];
+            faer::linalg::matmul::matmul(
+                MatMut::from_column_major_slice_mut(&mut induced, 3 * n, 6),
+                Accum::Replace,
+                MatRef::from_column_major_slice(&self.wash_force, 3 * n, n),
+                MatRef::from_column_major_slice(&gamma, n, 6),
+                1.0,
+                par,
+            );
+            RigidBasis { gamma, induced }
+        })
+    }
+
+    /// Solve for the rigid-body onset `-(V_f + omega x x)` (no wind, no
+    /// morphing) by superposing the six unit solutions: after the first call
+    /// on a lattice this costs O(n), without touching the n x n system.
+    ///
+    /// `velocity_body`: V_f, m/s; `omega_body`: rad/s; body axes.
+    pub fn solve_rigid(
+        &self,
+        velocity_body: [f64; 3],
+        omega_body: [f64; 3],
+        density: f64,
+        out: &mut Solution,
+    ) -> CoreResult<()> {
+        check_finite("velocity_body", &velocity_body)?;
+        check_finite("omega_body", &omega_body)?;
+        check_density(density)?;
+        let lat = &self.lattice;
+        let n = lat.len();
+        let basis = self.rigid_basis();
+        let c = [
+            velocity_body[0],
+            velocity_body[1],
+            velocity_body[2],
+            omega_body[0],
+            omega_body[1],
+            omega_body[2],
+        ];
+        out.gamma.clear();
+        out.gamma.resize(n, 0.0);
+        let mut induced = vec![0.0; 3 * n];
+        for (k, ck) in c.iter().enumerate() {
+            for (g, b) in out.gamma.iter_mut().zip(&basis.gamma[k * n..(k + 1) * n]) {
+                *g += ck * b;
+            }
+            for (v, b) in induced.iter_mut().zip(&basis.induced[k * 3 * n..(k + 1) * 3 * n]) {
+                *v += ck * b;
+            }
+        }
+        let mut onset = vec![0.0; 3 * n];
+        let (v, w) = (velocity_body, omega_body);
+        for i in 0..n {
+            let x = [
+                lat.force_point[0][i],
+                lat.force_point[1][i],
+                lat.force_point[2][i],
+            ];
+            onset[3 * i] = -(v[0] + w[1] * x[2] - w[2] * x[1]);
+            onset[3 * i + 1] = -(v[1] + w[2] * x[0] - w[0] * x[2]);
+            onset[3 * i + 2] = -(v[2] + w[0] * x[1] - w[1] * x[0]);
+        }
+        self.panel_forces(&onset, &induced, density, out);
         Ok(())
     }
 
@@ -284,13 +420,30 @@ impl SteadySolver {
     }
 }
 
+fn check_density(density: f64) -> CoreResult<()> {
+    if density.is_finite() && density >= 0.0 {
+        Ok(())
+    } else {
+        Err(CoreError::InvalidArgument {
+            name: "density",
+            value: density,
+            rule: "air density must be finite and >= 0 kg/m^3",
+        })
+    }
+}
+
 /// LU-factor the column-major `n x n` matrix in place; return the row
 /// permutation and the pivot ratio, or an error if the matrix is singular.
-fn factor_in_place(a: &mut [f64], n: usize) -> CoreResult<(Vec<usize>, Vec<usize>, f64)> {
+pub fn factor_in_place(a: &mut [f64], n: usize) -> CoreResult<(Vec<usize>, Vec<usize>, f64)> {
     let par = par_for(n);
     let mut fwd = vec![0usize; n];
     let mut bwd = vec![0usize; n];
-    let mut buf = MemBuffer::new(factor::lu_in_place_scratch::<usize, f64>(n, n, par, Default::default()));
+    let mut buf = MemBuffer::new(factor::lu_in_place_scratch::<usize, f64>(
+        n,
+        n,
+        par,
+        Default::default(),
+    ));
     factor::lu_in_place(
         MatMut::from_column_major_slice_mut(a, n, n),
         &mut fwd,
@@ -306,7 +459,7 @@ fn factor_in_place(a: &mut [f64], n: usize) -> CoreResult<(Vec<usize>, Vec<usize
         hi = hi.max(d);
     }
     let ratio = if hi > 0.0 && lo.is_finite() { lo / hi } else { 0.0 };
-    if !(ratio >= PIVOT_RATIO_THRESHOLD) {
+    if ratio.is_nan() || ratio < PIVOT_RATIO_THRESHOLD {
         return Err(CoreError::SingularSystem {
             pivot_ratio: ratio,
             threshold: PIVOT_RATIO_THRESHOLD,
@@ -396,7 +549,11 @@ pub fn trefftz_drag(lat: &Lattice, gamma: &[f64], density: f64) -> CoreResult<f6
     for s in 0..s_count {
         let l = [b[s][0] - a[s][0], b[s][1] - a[s][1], b[s][2] - a[s][2]];
         let width2 = l[0] * l[0] + l[1] * l[1] + l[2] * l[2];
-        let mid = [(a[s][0] + b[s][0]) / 2.0, (a[s][1] + b[s][1]) / 2.0, (a[s][2] + b[s][2]) / 2.0];
+        let mid = [
+            (a[s][0] + b[s][0]) / 2.0,
+            (a[s][1] + b[s][1]) / 2.0,
+            (a[s][2] + b[s][2]) / 2.0,
+        ];
         let core2 = 1e-12 * width2;
         let mut w = [0.0; 3];
         for t in 0..s_count {
