@@ -1,7 +1,19 @@
 """Type stubs of the Rust extension ``morphwing._core``."""
 
+from typing import final
+
 import numpy as np
 from numpy.typing import NDArray
+
+__all__ = [
+    "ConfigError",
+    "GeometryError",
+    "InputError",
+    "MorphwingError",
+    "SolverError",
+    "VortexLattice",
+    "__version__",
+]
 
 __version__: str
 
@@ -11,6 +23,7 @@ class InputError(MorphwingError): ...
 class GeometryError(MorphwingError): ...
 class SolverError(MorphwingError): ...
 
+@final
 class VortexLattice:
     def __new__(
         cls,

@@ -32,10 +32,14 @@ class Reference:
         for key in ("area", "span", "chord"):
             v = getattr(self, key)
             if not (isinstance(v, int | float) and math.isfinite(v) and v > 0.0):
-                raise ConfigError(f"reference.{key} = {v!r} is invalid: it must be a finite number > 0")
+                raise ConfigError(
+                    f"reference.{key} = {v!r} is invalid: it must be a finite number > 0"
+                )
         pt = tuple(float(v) for v in self.point)
         if len(pt) != 3 or not all(math.isfinite(v) for v in pt):
-            raise ConfigError(f"reference.point = {self.point!r} is invalid: it must be 3 finite numbers")
+            raise ConfigError(
+                f"reference.point = {self.point!r} is invalid: it must be 3 finite numbers"
+            )
         object.__setattr__(self, "point", pt)
 
 

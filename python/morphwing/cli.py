@@ -34,11 +34,17 @@ def _aero_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--alpha-deg", type=float, default=0.0, help="angle of attack, deg (default 0)")
     p.add_argument("--beta-deg", type=float, default=0.0, help="sideslip angle, deg (default 0)")
     p.add_argument(
-        "--rates", type=float, nargs=3, default=(0.0, 0.0, 0.0), metavar=("P", "Q", "R"),
+        "--rates",
+        type=float,
+        nargs=3,
+        default=(0.0, 0.0, 0.0),
+        metavar=("P", "Q", "R"),
         help="body rates p q r, rad/s (default 0 0 0)",
     )
     p.add_argument(
-        "--density", type=float, default=RHO_SEA_LEVEL,
+        "--density",
+        type=float,
+        default=RHO_SEA_LEVEL,
         help=f"air density, kg/m^3 (default {RHO_SEA_LEVEL}, ISA sea level)",
     )
     p.add_argument("--json", action="store_true", help="print a JSON object instead of a table")
@@ -47,11 +53,20 @@ def _aero_parser(sub: argparse._SubParsersAction) -> None:
 
 def _print_table(name: str, n_panels: int, r: SteadyResult) -> None:
     op = r.operating_point
-    print(f"{name}: {n_panels} panels; V = {op.speed:g} m/s, alpha = {op.alpha_deg:g} deg, "
-          f"beta = {op.beta_deg:g} deg, p q r = {op.rates[0]:g} {op.rates[1]:g} {op.rates[2]:g} rad/s, "
-          f"rho = {op.density:g} kg/m^3")
-    rows = [("CL", r.CL), ("CD_i", r.CD_i), ("CD_i (Trefftz)", r.CD_i_trefftz), ("CY", r.CY),
-            ("Cl", r.Cl), ("Cm", r.Cm), ("Cn", r.Cn)]
+    print(
+        f"{name}: {n_panels} panels; V = {op.speed:g} m/s, alpha = {op.alpha_deg:g} deg, "
+        f"beta = {op.beta_deg:g} deg, p q r = {' '.join(f'{x:g}' for x in op.rates)} rad/s, "
+        f"rho = {op.density:g} kg/m^3"
+    )
+    rows = [
+        ("CL", r.CL),
+        ("CD_i", r.CD_i),
+        ("CD_i (Trefftz)", r.CD_i_trefftz),
+        ("CY", r.CY),
+        ("Cl", r.Cl),
+        ("Cm", r.Cm),
+        ("Cn", r.Cn),
+    ]
     for k, v in rows:
         print(f"  {k:<15s} {v: .6f}")
     f, m = r.force_body, r.moment_body
@@ -61,8 +76,13 @@ def _print_table(name: str, n_panels: int, r: SteadyResult) -> None:
 
 def _aero(args: argparse.Namespace) -> int:
     aircraft = load_aircraft(args.aircraft)
-    op = OperatingPoint(speed=args.speed, alpha_deg=args.alpha_deg, beta_deg=args.beta_deg,
-                        rates=tuple(args.rates), density=args.density)
+    op = OperatingPoint(
+        speed=args.speed,
+        alpha_deg=args.alpha_deg,
+        beta_deg=args.beta_deg,
+        rates=tuple(args.rates),
+        density=args.density,
+    )
     model = AeroModel(aircraft)
     result = model.analyze(op)
     if args.json:
@@ -75,7 +95,9 @@ def _aero(args: argparse.Namespace) -> int:
         args.out.mkdir(parents=True, exist_ok=True)
         data = result.to_dict() | {"CD_i_trefftz": result.CD_i_trefftz, "n_panels": model.n_panels}
         (args.out / "aero.json").write_text(json.dumps(data, indent=2) + "\n")
-        plot_spanwise_loading(result, aircraft.name).savefig(args.out / "spanwise_loading.png", dpi=150)
+        plot_spanwise_loading(result, aircraft.name).savefig(
+            args.out / "spanwise_loading.png", dpi=150
+        )
         if not args.json:
             print(f"wrote {args.out / 'aero.json'} and {args.out / 'spanwise_loading.png'}")
     return 0

@@ -9,11 +9,12 @@ silently. The format is documented in ``docs/aircraft-format.md``.
 from __future__ import annotations
 
 import math
-import tomllib
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
+
+import tomllib
 
 from .aircraft import Aircraft, Reference
 from .errors import ConfigError
@@ -50,8 +51,15 @@ class Node:
     def has(self, name: str) -> bool:
         return name in self.data
 
-    def number(self, name: str, default: Any = ..., *, rule: Callable[[float], bool] | None = None,
-               rule_text: str = "", what: str = "a number") -> float:
+    def number(
+        self,
+        name: str,
+        default: Any = ...,
+        *,
+        rule: Callable[[float], bool] | None = None,
+        rule_text: str = "",
+        what: str = "a number",
+    ) -> float:
         v = self.get(name, default, what=what)
         if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
             raise self.fail(name, v, "it must be a finite number")
@@ -67,14 +75,21 @@ class Node:
 
     def vector(self, name: str, default: Any = ..., *, n: int = 3) -> tuple[float, ...]:
         v = self.get(name, default, what=f"a list of {n} numbers")
-        ok = isinstance(v, list) and len(v) == n and all(
-            isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x) for x in v
+        ok = (
+            isinstance(v, list)
+            and len(v) == n
+            and all(
+                isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x)
+                for x in v
+            )
         )
         if not ok:
             raise self.fail(name, v, f"it must be a list of {n} finite numbers")
         return tuple(float(x) for x in v)
 
-    def string(self, name: str, default: Any = ..., *, choices: tuple[str, ...] | None = None) -> str:
+    def string(
+        self, name: str, default: Any = ..., *, choices: tuple[str, ...] | None = None
+    ) -> str:
         v = self.get(name, default, what="a string")
         if not isinstance(v, str):
             raise self.fail(name, v, "it must be a string")
@@ -157,12 +172,15 @@ def _section(node: Node) -> Section:
     return sec
 
 
-def _per_interval(node: Node, name: str, n_int: int, default: Any, check: Callable[[Any], bool],
-                  rule: str) -> tuple[Any, ...]:
+def _per_interval(
+    node: Node, name: str, n_int: int, default: Any, check: Callable[[Any], bool], rule: str
+) -> tuple[Any, ...]:
     v = node.get(name, default)
     if isinstance(v, list):
         if len(v) != n_int:
-            raise node.fail(name, v, f"a list needs one entry per interval between sections ({n_int})")
+            raise node.fail(
+                name, v, f"a list needs one entry per interval between sections ({n_int})"
+            )
         items = v
     else:
         items = [v] * n_int
@@ -180,18 +198,29 @@ def _surface(node: Node, bodies: set[str] | None) -> Surface:
     sections = tuple(_section(s) for s in secs)
     n_int = len(sections) - 1
     spanwise = _per_interval(
-        node, "spanwise", n_int, ...,
+        node,
+        "spanwise",
+        n_int,
+        ...,
         lambda x: isinstance(x, int) and not isinstance(x, bool) and x >= 1,
         "a panel count must be an integer >= 1",
     )
-    spacing = _per_interval(node, "spacing", n_int, "uniform", lambda x: x in SPACINGS,
-                            f"it must be one of {', '.join(SPACINGS)}")
+    spacing = _per_interval(
+        node,
+        "spacing",
+        n_int,
+        "uniform",
+        lambda x: x in SPACINGS,
+        f"it must be one of {', '.join(SPACINGS)}",
+    )
     body = node.get("body", None)
     if body is not None:
         if not isinstance(body, str):
             raise node.fail("body", body, "it must be the name of a [[body]]")
         if bodies is not None and body not in bodies:
-            raise node.fail("body", body, f"no [[body]] has this name (bodies: {', '.join(sorted(bodies))})")
+            raise node.fail(
+                "body", body, f"no [[body]] has this name (bodies: {', '.join(sorted(bodies))})"
+            )
     with _located(node):
         surf = Surface(
             name=name,

@@ -124,7 +124,9 @@ class Section:
             raise ConfigError(f"le = {self.le!r} is invalid: it must be three finite numbers (m)")
         object.__setattr__(self, "le", le)
         if not (math.isfinite(self.chord) and self.chord > 0.0):
-            raise ConfigError(f"chord = {self.chord!r} is invalid: it must be a finite number > 0 (m)")
+            raise ConfigError(
+                f"chord = {self.chord!r} is invalid: it must be a finite number > 0 (m)"
+            )
         if not math.isfinite(self.twist_deg):
             raise ConfigError(f"twist_deg = {self.twist_deg!r} is invalid: it must be finite")
         if self.camber is not None:
@@ -200,7 +202,8 @@ class Surface:
         object.__setattr__(self, "sections", secs)
         if len(secs) < 2:
             raise ConfigError(
-                f"surface {self.name!r}: sections has {len(secs)} entries; a surface needs at least 2"
+                f"surface {self.name!r}: sections has {len(secs)} entries; "
+                "a surface needs at least 2"
             )
         n_int = len(secs) - 1
         span = self.spanwise
@@ -234,7 +237,8 @@ class Surface:
             )
         if self.chordwise_spacing not in SPACINGS:
             raise ConfigError(
-                f"surface {self.name!r}: chordwise_spacing = {self.chordwise_spacing!r} is invalid: "
+                f"surface {self.name!r}: chordwise_spacing = {self.chordwise_spacing!r} "
+                "is invalid: "
                 f"it must be one of {', '.join(SPACINGS)}"
             )
         object.__setattr__(self, "spanwise", span_t)
@@ -303,4 +307,3 @@ class Surface:
             image[..., 1] *= -1.0
             meshes.append(SurfaceMesh(f"{self.name}:mirror", np.ascontiguousarray(image)))
         return meshes
-

@@ -1,0 +1,196 @@
+//! Properties of the assembled and solved vortex lattice.
+
+use morphwing_core::vlm::{induced_velocity, total_force_moment, trefftz_drag, Lattice, SteadySolver};
+use morphwing_core::CoreError;
+
+/// A swept, tapered, dihedral wing (both halves) of `nc x ns` panels per half.
+fn wing(nc: usize, ns: usize) -> (Vec<f64>, Vec<usize>) {
+    let mut corners = Vec::new();
+    let mut strips = Vec::new();
+    let point = |eta: f64, xi: f64| -> [f64; 3] {
+        // eta in [-1, 1] across the span, xi in [0, 1] along the chord.
+        let y = 3.0 * eta;
+        let chord = 1.2 - 0.5 * eta.abs();
+        let x_le = -0.6 * eta.abs();
+        let z = -0.2 * eta.abs();
+        [x_le - xi * chord, y, z]
+    };
+    let mut s = 0;
+    for j in 0..2 * ns {
+        let ea = -1.0 + j as f64 / ns as f64;
+        let eb = -1.0 + (j + 1) as f64 / ns as f64;
+        for i in 0..nc {
+            let (xa, xb) = (i as f64 / nc as f64, (i + 1) as f64 / nc as f64);
+            for p in [point(ea, xa), point(eb, xa), point(ea, xb), point(eb, xb)] {
+                corners.extend_from_slice(&p);
+            }
+            strips.push(s);
+        }
+        s += 1;
+    }
+    (corners, strips)
+}
+
+fn rigid_onset(points: &[f64], v: [f64; 3], w: [f64; 3]) -> Vec<f64> {
+    points
+        .chunks(3)
+        .flat_map(|x| {
+            [
+                -(v[0] + w[1] * x[2] - w[2] * x[1]),
+                -(v[1] + w[2] * x[0] - w[0] * x[2]),
+                -(v[2] + w[0] * x[1] - w[1] * x[0]),
+            ]
+        })
+        .collect()
+}
+
+fn solver() -> SteadySolver {
+    let (c, s) = wing(4, 10);
+    SteadySolver::new(Lattice::new(&c, &s, [-1.0, 0.0, 0.0]).unwrap()).unwrap()
+}
+
+/// The defining property of the solve: onset plus induced velocity has no
+/// component along the normal at any collocation point (SPEC.md section 5,
+/// A Gamma = -(u . n)), checked with the summed kernel, independent of the
+/// assembled matrix.
+#[test]
+fn no_penetration_at_collocation_points() {
+    let s = solver();
+    let lat = s.lattice();
+    let (v, w) = ([30.0, 1.5, 2.0], [0.3, -0.2, 0.1]);
+    let xc = lat.collocation_points();
+    let sol = s.solve(&rigid_onset(&xc, v, w), &rigid_onset(&lat.force_points(), v, w), 1.2).unwrap();
+    let ind = induced_velocity(lat, &xc, &sol.gamma).unwrap();
+    let u = rigid_onset(&xc, v, w);
+    let nrm = lat.normals();
+    for i in 0..lat.len() {
+        let vn: f64 = (0..3).map(|k| (u[3 * i + k] + ind[3 * i + k]) * nrm[3 * i + k]).sum();
+        assert!(vn.abs() < 1e-11 * 30.0, "panel {i}: normal velocity {vn}");
+    }
+}
+
+/// The stored velocity influence at the force points reproduces the summed
+/// kernel, and the Kutta-Joukowski force uses it: F_i = rho Gamma_i (V_i x l_i).
+#[test]
+fn local_velocity_and_forces_match_direct_sum() {
+    let s = solver();
+    let lat = s.lattice();
+    let (v, w) = ([25.0, -1.0, 3.0], [0.0, 0.4, 0.0]);
+    let xf = lat.force_points();
+    let uf = rigid_onset(&xf, v, w);
+    let sol = s.solve(&rigid_onset(&lat.collocation_points(), v, w), &uf, 1.1).unwrap();
+    let ind = induced_velocity(lat, &xf, &sol.gamma).unwrap();
+    let l = lat.bound_vectors();
+    for i in 0..lat.len() {
+        let vl: Vec<f64> = (0..3).map(|k| uf[3 * i + k] + ind[3 * i + k]).collect();
+        for k in 0..3 {
+            assert!((vl[k] - sol.velocity[3 * i + k]).abs() < 1e-12 * 30.0);
+        }
+        let li = &l[3 * i..3 * i + 3];
+        let f = [
+            1.1 * sol.gamma[i] * (vl[1] * li[2] - vl[2] * li[1]),
+            1.1 * sol.gamma[i] * (vl[2] * li[0] - vl[0] * li[2]),
+            1.1 * sol.gamma[i] * (vl[0] * li[1] - vl[1] * li[0]),
+        ];
+        for k in 0..3 {
+            assert!((f[k] - sol.force[3 * i + k]).abs() < 1e-10 * (1.0 + f[k].abs()));
+        }
+    }
+}
+
+/// Superposition: the rigid-onset fast path (six unit solutions) equals the
+/// general solve of the same onset (the system is linear in V_f and omega).
+#[test]
+fn rigid_superposition_equals_general_solve() {
+    let s = solver();
+    let lat = s.lattice();
+    for (v, w) in [([30.0, 0.0, 2.0], [0.0; 3]), ([22.0, 3.0, -1.0], [0.5, -0.3, 0.2])] {
+        let general = s
+            .solve(&rigid_onset(&lat.collocation_points(), v, w), &rigid_onset(&lat.force_points(), v, w), 1.225)
+            .unwrap();
+        let mut fast = Default::default();
+        s.solve_rigid(v, w, 1.225, &mut fast).unwrap();
+        let scale = general.force.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for (a, b) in general.force.iter().zip(&fast.force) {
+            assert!((a - b).abs() <= 1e-12 * scale, "{a} vs {b}");
+        }
+        for (a, b) in general.gamma.iter().zip(&fast.gamma) {
+            assert!((a - b).abs() <= 1e-12 * (1.0 + a.abs()));
+        }
+    }
+}
+
+/// Mirror symmetry: a wing symmetric about the x-z plane in symmetric flight
+/// has zero side force, rolling and yawing moment to round-off.
+#[test]
+fn symmetric_wing_has_no_lateral_load() {
+    let s = solver();
+    let mut sol = Default::default();
+    s.solve_rigid([30.0, 0.0, 2.5], [0.0, 0.3, 0.0], 1.225, &mut sol).unwrap();
+    let (f, m) = total_force_moment(s.lattice(), &sol.force, [0.0; 3]).unwrap();
+    let scale = f[2].abs();
+    assert!(f[1].abs() < 1e-12 * scale && m[0].abs() < 1e-12 * scale && m[2].abs() < 1e-12 * scale);
+    assert!(f[2] < 0.0, "a positive angle of attack lifts (-z): {f:?}");
+}
+
+/// The Trefftz-plane drag of a planar lattice agrees with the near-field
+/// Kutta-Joukowski drag (both are the induced drag; Katz and Plotkin 2001,
+/// Sec. 12.3) to within the difference of the two estimates.
+#[test]
+fn trefftz_and_near_field_drag_agree() {
+    let (nc, ns) = (4, 24);
+    let mut corners = Vec::new();
+    let mut strips = Vec::new();
+    for j in 0..2 * ns {
+        let ya = -4.0 + 8.0 * j as f64 / (2 * ns) as f64;
+        let yb = -4.0 + 8.0 * (j + 1) as f64 / (2 * ns) as f64;
+        for i in 0..nc {
+            let (xa, xb) = (-(i as f64) / nc as f64, -((i + 1) as f64) / nc as f64);
+            corners.extend_from_slice(&[xa, ya, 0.0, xa, yb, 0.0, xb, ya, 0.0, xb, yb, 0.0]);
+            strips.push(j);
+        }
+    }
+    let s = SteadySolver::new(Lattice::new(&corners, &strips, [-1.0, 0.0, 0.0]).unwrap()).unwrap();
+    let mut sol = Default::default();
+    let alpha: f64 = 0.05;
+    s.solve_rigid([30.0 * alpha.cos(), 0.0, 30.0 * alpha.sin()], [0.0; 3], 1.0, &mut sol).unwrap();
+    let (f, _) = total_force_moment(s.lattice(), &sol.force, [0.0; 3]).unwrap();
+    let near = -(f[0] * alpha.cos() + f[2] * alpha.sin());
+    let far = trefftz_drag(s.lattice(), &sol.gamma, 1.0).unwrap();
+    assert!(near > 0.0 && far > 0.0);
+    assert!((near - far).abs() < 0.03 * far, "near {near} far {far}");
+}
+
+/// Bad input is refused with the panel and the reason, never a panic.
+#[test]
+fn degenerate_panels_are_refused() {
+    let (mut c, s) = wing(1, 2);
+    // Panel 1: collapse its leading edge (le_b onto le_a).
+    let (a, b) = (12, 12 + 3);
+    let le_a = [c[a], c[a + 1], c[a + 2]];
+    c[b..b + 3].copy_from_slice(&le_a);
+    match Lattice::new(&c, &s, [-1.0, 0.0, 0.0]) {
+        Err(CoreError::DegeneratePanel { panel: 1, reason }) => assert!(reason.contains("leading edge")),
+        other => panic!("expected a degenerate panel 1, got {other:?}"),
+    }
+    let (mut c, s) = wing(1, 2);
+    c[7] = f64::NAN;
+    assert!(matches!(Lattice::new(&c, &s, [-1.0, 0.0, 0.0]), Err(CoreError::NotFinite { index: 7, .. })));
+    let (c, s) = wing(1, 2);
+    assert!(matches!(Lattice::new(&c[..20], &s, [-1.0, 0.0, 0.0]), Err(CoreError::Shape { .. })));
+    assert!(matches!(Lattice::new(&c, &s, [0.0; 3]), Err(CoreError::InvalidArgument { .. })));
+    // Zero area: all corners on one line.
+    let line = [0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.5, 0.0, 0.0, 1.5, 0.0];
+    assert!(matches!(Lattice::new(&line, &[0], [-1.0, 0.0, 0.0]), Err(CoreError::DegeneratePanel { .. })));
+}
+
+/// Two identical panels on top of each other make the system singular: the
+/// factorization reports it instead of returning garbage.
+#[test]
+fn coincident_panels_make_a_singular_system() {
+    let p = [0.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0, -1.0, 1.0, 0.0];
+    let mut c = p.to_vec();
+    c.extend_from_slice(&p);
+    let lat = Lattice::new(&c, &[0, 1], [-1.0, 0.0, 0.0]).unwrap();
+    assert!(matches!(SteadySolver::new(lat), Err(CoreError::SingularSystem { .. })));
+}

@@ -1,0 +1,76 @@
+"""The morphwing command line."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+import morphwing as mw
+from conftest import REPO
+from morphwing.cli import main
+
+EXAMPLE = REPO / "examples" / "simple_wing.toml"
+KEYS = ["CL", "CD_i", "CY", "Cl", "Cm", "Cn", "force_body", "moment_body"]
+
+
+def test_aero_json_has_exactly_the_documented_keys(capsys):
+    assert main(["aero", str(EXAMPLE), "--speed", "30", "--alpha-deg", "1", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert list(data) == KEYS
+    r = mw.analyze(mw.load_aircraft(EXAMPLE), mw.OperatingPoint(30.0, 1.0))
+    assert data["CL"] == r.CL and data["force_body"] == list(r.force_body)
+
+
+def test_aero_table_and_outputs(tmp_path, capsys):
+    args = [
+        "aero",
+        str(EXAMPLE),
+        "--speed",
+        "40",
+        "--alpha-deg",
+        "3",
+        "--beta-deg",
+        "2",
+        "--rates",
+        "0.1",
+        "0",
+        "0.05",
+        "--density",
+        "1.0",
+        "--out",
+        str(tmp_path),
+    ]
+    assert main(args) == 0
+    out = capsys.readouterr().out
+    for key in ("CL", "CD_i", "CY", "Cl", "Cm", "Cn", "force_body", "moment_body"):
+        assert key in out
+    assert json.loads((tmp_path / "aero.json").read_text())["n_panels"] == 24
+    assert (tmp_path / "spanwise_loading.png").stat().st_size > 10_000
+
+
+def test_bad_file_gives_one_line_error(tmp_path, capsys):
+    bad = tmp_path / "bad.toml"
+    bad.write_text(EXAMPLE.read_text().replace("chordwise = 1", "chordwise = 0"))
+    assert main(["aero", str(bad), "--speed", "30"]) == 2
+    err = capsys.readouterr().err
+    assert "surface[0].chordwise = 0 is invalid" in err and "Traceback" not in err
+
+
+def test_console_script_help():
+    out = subprocess.run(
+        [sys.executable, "-m", "morphwing.cli", "aero", "--help"],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
+    for opt in ("--speed", "--alpha-deg", "--beta-deg", "--rates", "--density", "--json"):
+        assert opt in out
+
+
+@pytest.mark.parametrize("speed", ["0", "-3"])
+def test_bad_speed(capsys, speed):
+    assert main(["aero", str(EXAMPLE), "--speed", speed]) == 2
+    assert "speed" in capsys.readouterr().err

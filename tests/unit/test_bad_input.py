@@ -1,0 +1,82 @@
+"""Bad input reaches a specific exception of the package tree, never a panic."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import morphwing as mw
+from morphwing import _core
+
+
+def square_panel(x=0.0):
+    return np.array([[[x, 0, 0], [x, 1, 0], [x - 1, 0, 0], [x - 1, 1, 0]]], dtype=float)
+
+
+def test_exception_tree():
+    for cls in (mw.ConfigError, mw.InputError, mw.GeometryError, mw.SolverError):
+        assert issubclass(cls, mw.MorphwingError)
+    assert issubclass(mw.MorphwingError, Exception)
+
+
+def test_wrong_dtype_and_shape_name_the_argument():
+    with pytest.raises(
+        mw.InputError, match=r"corners: expected a float64 .* got int64 array of shape"
+    ):
+        _core.VortexLattice(square_panel().astype(np.int64), np.zeros(1, dtype=np.int64))
+    with pytest.raises(mw.InputError, match=r"corners: expected shape \(n, 4, 3\)"):
+        _core.VortexLattice(np.zeros((2, 3, 3)), np.zeros(2, dtype=np.int64))
+    with pytest.raises(mw.InputError, match="strips"):
+        _core.VortexLattice(square_panel(), np.zeros(2, dtype=np.int64))
+    with pytest.raises(mw.InputError, match="C-contiguous"):
+        _core.VortexLattice(
+            np.asfortranarray(np.repeat(square_panel(), 2, axis=0)), np.arange(2, dtype=np.int64)
+        )
+    lat = _core.VortexLattice(square_panel(), np.zeros(1, dtype=np.int64))
+    with pytest.raises(mw.InputError, match=r"onset_collocation: expected shape \(1, 3\)"):
+        lat.solve(np.zeros((2, 3)), np.zeros((1, 3)), 1.2)
+    with pytest.raises(mw.InputError, match="density"):
+        lat.solve(np.zeros((1, 3)), np.zeros((1, 3)), -1.0)
+    with pytest.raises(mw.InputError, match=r"onset_force\[1\] is not finite"):
+        lat.solve(np.zeros((1, 3)), np.array([[0.0, np.nan, 0.0]]), 1.2)
+
+
+def test_degenerate_panels_are_named():
+    bad = square_panel()
+    bad[0, 1] = bad[0, 0]  # leading edge of zero length
+    with pytest.raises(mw.GeometryError, match="panel 0 is degenerate"):
+        _core.VortexLattice(bad, np.zeros(1, dtype=np.int64))
+    nan = square_panel()
+    nan[0, 2, 1] = np.nan
+    with pytest.raises(mw.InputError, match=r"corners\[7\] is not finite"):
+        _core.VortexLattice(nan, np.zeros(1, dtype=np.int64))
+
+
+def test_singular_system():
+    """Two coincident panels: the influence matrix is singular."""
+    two = np.concatenate([square_panel(), square_panel()])
+    with pytest.raises(mw.SolverError, match="singular"):
+        _core.VortexLattice(two, np.arange(2, dtype=np.int64))
+
+
+def test_mirror_image_overlapping_a_centreline_fin_is_singular():
+    """A vertical surface on the centreline, mirrored, overlaps itself: the
+    user gets a SolverError that says where to look, not a wrong answer."""
+    fin = mw.Surface(
+        "fin",
+        (mw.Section((0, 0, 0), 1.0), mw.Section((0, 0, -1), 1.0)),
+        chordwise=1,
+        spanwise=2,
+        mirror=True,
+    )
+    with pytest.raises(mw.SolverError, match="coincident panels"):
+        mw.AeroModel(mw.Aircraft("f", mw.Reference(1, 1, 1), (fin,)))
+
+
+def test_operating_point_validation():
+    with pytest.raises(mw.InputError, match="speed"):
+        mw.OperatingPoint(speed=0.0)
+    with pytest.raises(mw.InputError, match="alpha_deg"):
+        mw.OperatingPoint(speed=10.0, alpha_deg=float("nan"))
+    with pytest.raises(mw.InputError, match="rates"):
+        mw.OperatingPoint(speed=10.0, rates=(1.0, 2.0))  # type: ignore[arg-type]

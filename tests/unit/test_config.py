@@ -1,0 +1,107 @@
+"""The aircraft file: every error names the file, the key path, the value and the rule."""
+
+from __future__ import annotations
+
+import textwrap
+
+import pytest
+
+import morphwing as mw
+
+GOOD = """
+name = "test"
+[reference]
+area = 2.0
+span = 4.0
+chord = 0.5
+point = [0.1, 0.0, 0.0]
+
+[[surface]]
+name = "wing"
+sections = [
+  { le = [0.0, 0.0, 0.0], chord = 0.5, twist_deg = 1.0, camber = "NACA2412" },
+  { le = [-0.1, 2.0, -0.1], chord = 0.4 },
+]
+chordwise = 2
+spanwise = 6
+spacing = "cosine"
+mirror = true
+"""
+
+
+def write(tmp_path, text):
+    p = tmp_path / "aircraft.toml"
+    p.write_text(textwrap.dedent(text))
+    return p
+
+
+def test_good_file_loads(tmp_path):
+    ac = mw.load_aircraft(write(tmp_path, GOOD))
+    assert ac.name == "test"
+    assert ac.reference.point == (0.1, 0.0, 0.0)
+    (wing,) = ac.surfaces
+    assert wing.sections[0].camber == "NACA2412" and wing.mirror
+    assert ac.n_panels == 2 * 2 * 6
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "key", "rule"),
+    [
+        ("chord = 0.4 }", "chord = -0.4 }", "surface[0].sections[1].chord", "> 0"),
+        ("spanwise = 6", "spanwise = 0", "surface[0].spanwise", ">= 1"),
+        ("chordwise = 2", "chordwise = 1.5", "surface[0].chordwise", "integer"),
+        ('spacing = "cosine"', 'spacing = "log"', "surface[0].spacing", "one of"),
+        ("area = 2.0", "area = 0.0", "reference.area", "> 0"),
+        ("point = [0.1, 0.0, 0.0]", "point = [0.1, 0.0]", "reference.point", "3 finite numbers"),
+        (
+            'camber = "NACA2412"',
+            'camber = "NACA24"',
+            "surface[0].sections[0].camber",
+            "NACA 4-digit",
+        ),
+        ("mirror = true", 'mirror = "yes"', "surface[0].mirror", "true or false"),
+        (
+            "mirror = true",
+            "mirror = true\nspanwise_count = 3",
+            "surface[0].spanwise_count",
+            "not a known key",
+        ),
+        ("area = 2.0", "area = 2.0\nspan_ref = 3", "reference.span_ref", "not a known key"),
+        ("spanwise = 6", "spanwise = [6, 7]", "surface[0].spanwise", "one entry per interval"),
+    ],
+)
+def test_errors_name_file_key_and_rule(tmp_path, old, new, key, rule):
+    path = write(tmp_path, GOOD.replace(old, new, 1))
+    with pytest.raises(mw.ConfigError) as err:
+        mw.load_aircraft(path)
+    msg = str(err.value)
+    assert str(path) in msg and key in msg and rule in msg, msg
+
+
+def test_missing_keys(tmp_path):
+    with pytest.raises(mw.ConfigError, match=r"reference is missing"):
+        mw.load_aircraft(write(tmp_path, GOOD.split("[reference]")[0] + "[[surface]]\nname='x'\n"))
+    with pytest.raises(mw.ConfigError, match=r"surface\[0\]\.chordwise is missing"):
+        mw.load_aircraft(write(tmp_path, GOOD.replace("chordwise = 2\n", "")))
+    with pytest.raises(mw.ConfigError, match=r"surface is missing"):
+        mw.load_aircraft(write(tmp_path, GOOD.split("[[surface]]")[0]))
+
+
+def test_duplicate_surface_names(tmp_path):
+    text = GOOD + GOOD[GOOD.index("[[surface]]") :]
+    with pytest.raises(mw.ConfigError, match=r"surface\[1\]\.name = 'wing'.*same name"):
+        mw.load_aircraft(write(tmp_path, text))
+
+
+def test_malformed_toml_and_missing_file(tmp_path):
+    with pytest.raises(mw.ConfigError, match="not valid TOML"):
+        mw.load_aircraft(write(tmp_path, "name = [unclosed"))
+    with pytest.raises(mw.ConfigError, match="cannot read"):
+        mw.load_aircraft(tmp_path / "nope.toml")
+
+
+def test_example_files_load():
+    from conftest import REPO
+
+    for path in sorted((REPO / "examples").glob("*.toml")):
+        assert mw.load_aircraft(path).n_panels > 0

@@ -1,0 +1,114 @@
+"""Sections, spacing laws, camber and meshing."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import morphwing as mw
+from morphwing.geometry import naca4_mean_line, spacing
+
+
+@pytest.mark.parametrize("kind", ["uniform", "cosine", "sine", "neg-sine"])
+def test_spacing_laws_span_the_interval(kind):
+    t = spacing(kind, 7)
+    assert t[0] == 0.0 and t[-1] == 1.0 and np.all(np.diff(t) > 0)
+
+
+def test_spacing_clustering():
+    """cosine clusters at both ends, sine at the end, neg-sine at the start."""
+    n = 10
+    cos, sin, neg = spacing("cosine", n), spacing("sine", n), spacing("neg-sine", n)
+    assert np.diff(cos)[0] < 1 / n and np.diff(cos)[-1] < 1 / n
+    assert np.diff(sin)[-1] < np.diff(sin)[0]
+    assert np.diff(neg)[0] < np.diff(neg)[-1]
+
+
+def test_naca_mean_line_peaks_at_declared_camber():
+    """NACA 2412: maximum camber 2% of chord at 40% chord (Abbott and von
+    Doenhoff 1959, Sec. 6.4), zero at both ends."""
+    x = np.linspace(0.0, 1.0, 100_001)
+    z = naca4_mean_line("NACA2412", x)
+    assert z.max() == pytest.approx(0.02, rel=1e-9)
+    assert x[np.argmax(z)] == pytest.approx(0.4, abs=1e-4)
+    assert z[0] == 0.0 and abs(z[-1]) < 1e-15
+
+
+def _single(**kw):
+    secs = (
+        mw.Section((0.0, 0.0, 0.0), 1.0, kw.pop("twist", 0.0), kw.pop("camber", None)),
+        mw.Section((0.0, 2.0, 0.0), 1.0, 0.0),
+    )
+    return mw.Surface(
+        "s", secs, chordwise=kw.pop("chordwise", 2), spanwise=kw.pop("spanwise", 3), **kw
+    )
+
+
+def test_mesh_shapes_and_chord_direction():
+    (mesh,) = _single().mesh()
+    assert mesh.points.shape == (3, 4, 3)
+    assert mesh.n_panels == 6
+    # Leading edge at x = 0, trailing edge at x = -1 (chord along -x).
+    assert np.allclose(mesh.points[0, :, 0], 0.0) and np.allclose(mesh.points[-1, :, 0], -1.0)
+
+
+def test_positive_twist_raises_the_leading_edge():
+    """Positive twist_deg is nose-up incidence: the trailing edge lies below
+    (+z) the leading edge, by chord * sin(twist)."""
+    (mesh,) = _single(twist=5.0).mesh()
+    root_te = mesh.points[-1, 0]
+    assert root_te[2] == pytest.approx(math.sin(math.radians(5.0)), rel=1e-12)
+    assert root_te[0] == pytest.approx(-math.cos(math.radians(5.0)), rel=1e-12)
+
+
+def test_camber_is_upwards():
+    (mesh,) = _single(camber="NACA4412", chordwise=10).mesh()
+    assert mesh.points[5, 0, 2] < 0.0  # mid-chord point above the chord line (-z)
+
+
+def test_mirror_image_keeps_normals_up():
+    """The mirror image reverses the spanwise order so that both halves'
+    panel normals point up (-z) and a positive circulation lifts on both."""
+    ac = mw.Aircraft("m", mw.Reference(4.0, 4.0, 1.0), (_single(mirror=True),))
+    model = mw.AeroModel(ac)
+    assert np.all(model.normals[:, 2] < -0.999)
+    assert np.all(model.bound_vectors[:, 1] > 0.0)
+    left = model.force_points[:, 1] < 0
+    assert left.sum() == (~left).sum()
+
+
+def test_per_interval_panel_counts_and_spacing():
+    """spanwise and spacing apply to each interval between sections (AVL
+    style), so a kinked wing gets its own clustering on each panel."""
+    secs = (
+        mw.Section((0, 0, 0), 1.0),
+        mw.Section((0, 1, 0), 1.0),
+        mw.Section((-0.5, 3, -0.3), 0.5),
+    )
+    surf = mw.Surface("k", secs, chordwise=1, spanwise=(2, 5), spacing=("uniform", "cosine"))
+    (mesh,) = surf.mesh()
+    y = mesh.points[0, :, 1]
+    assert mesh.n_spanwise == 7
+    assert np.allclose(y[:3], [0.0, 0.5, 1.0])
+    assert np.isclose(y[3] - y[2], 2.0 * 0.5 * (1 - math.cos(math.pi / 5)))
+
+
+def test_surface_rejects_bad_descriptions():
+    with pytest.raises(mw.ConfigError, match="at least 2"):
+        mw.Surface("s", (mw.Section((0, 0, 0), 1.0),), chordwise=1, spanwise=1)
+    with pytest.raises(mw.ConfigError, match="chord"):
+        mw.Section((0, 0, 0), 0.0)
+    with pytest.raises(mw.ConfigError, match="spanwise"):
+        _single(spanwise=0)
+    with pytest.raises(mw.ConfigError, match="chordwise"):
+        _single(chordwise=0)
+    with pytest.raises(mw.ConfigError, match="spacing"):
+        _single(spacing="log")
+    with pytest.raises(mw.ConfigError, match="NACA"):
+        _single(camber="NACA23012")
+    with pytest.raises(mw.ConfigError, match="same y and z"):
+        mw.Surface(
+            "s", (mw.Section((0, 0, 0), 1.0), mw.Section((1, 0, 0), 1.0)), chordwise=1, spanwise=1
+        )
