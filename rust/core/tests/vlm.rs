@@ -59,12 +59,20 @@ fn no_penetration_at_collocation_points() {
     let lat = s.lattice();
     let (v, w) = ([30.0, 1.5, 2.0], [0.3, -0.2, 0.1]);
     let xc = lat.collocation_points();
-    let sol = s.solve(&rigid_onset(&xc, v, w), &rigid_onset(&lat.force_points(), v, w), 1.2).unwrap();
+    let sol = s
+        .solve(
+            &rigid_onset(&xc, v, w),
+            &rigid_onset(&lat.force_points(), v, w),
+            1.2,
+        )
+        .unwrap();
     let ind = induced_velocity(lat, &xc, &sol.gamma).unwrap();
     let u = rigid_onset(&xc, v, w);
     let nrm = lat.normals();
     for i in 0..lat.len() {
-        let vn: f64 = (0..3).map(|k| (u[3 * i + k] + ind[3 * i + k]) * nrm[3 * i + k]).sum();
+        let vn: f64 = (0..3)
+            .map(|k| (u[3 * i + k] + ind[3 * i + k]) * nrm[3 * i + k])
+            .sum();
         assert!(vn.abs() < 1e-11 * 30.0, "panel {i}: normal velocity {vn}");
     }
 }
@@ -78,7 +86,9 @@ fn local_velocity_and_forces_match_direct_sum() {
     let (v, w) = ([25.0, -1.0, 3.0], [0.0, 0.4, 0.0]);
     let xf = lat.force_points();
     let uf = rigid_onset(&xf, v, w);
-    let sol = s.solve(&rigid_onset(&lat.collocation_points(), v, w), &uf, 1.1).unwrap();
+    let sol = s
+        .solve(&rigid_onset(&lat.collocation_points(), v, w), &uf, 1.1)
+        .unwrap();
     let ind = induced_velocity(lat, &xf, &sol.gamma).unwrap();
     let l = lat.bound_vectors();
     for i in 0..lat.len() {
@@ -104,9 +114,16 @@ fn local_velocity_and_forces_match_direct_sum() {
 fn rigid_superposition_equals_general_solve() {
     let s = solver();
     let lat = s.lattice();
-    for (v, w) in [([30.0, 0.0, 2.0], [0.0; 3]), ([22.0, 3.0, -1.0], [0.5, -0.3, 0.2])] {
+    for (v, w) in [
+        ([30.0, 0.0, 2.0], [0.0; 3]),
+        ([22.0, 3.0, -1.0], [0.5, -0.3, 0.2]),
+    ] {
         let general = s
-            .solve(&rigid_onset(&lat.collocation_points(), v, w), &rigid_onset(&lat.force_points(), v, w), 1.225)
+            .solve(
+                &rigid_onset(&lat.collocation_points(), v, w),
+                &rigid_onset(&lat.force_points(), v, w),
+                1.225,
+            )
             .unwrap();
         let mut fast = Default::default();
         s.solve_rigid(v, w, 1.225, &mut fast).unwrap();
@@ -126,7 +143,8 @@ fn rigid_superposition_equals_general_solve() {
 fn symmetric_wing_has_no_lateral_load() {
     let s = solver();
     let mut sol = Default::default();
-    s.solve_rigid([30.0, 0.0, 2.5], [0.0, 0.3, 0.0], 1.225, &mut sol).unwrap();
+    s.solve_rigid([30.0, 0.0, 2.5], [0.0, 0.3, 0.0], 1.225, &mut sol)
+        .unwrap();
     let (f, m) = total_force_moment(s.lattice(), &sol.force, [0.0; 3]).unwrap();
     let scale = f[2].abs();
     assert!(f[1].abs() < 1e-12 * scale && m[0].abs() < 1e-12 * scale && m[2].abs() < 1e-12 * scale);
@@ -153,7 +171,13 @@ fn trefftz_and_near_field_drag_agree() {
     let s = SteadySolver::new(Lattice::new(&corners, &strips, [-1.0, 0.0, 0.0]).unwrap()).unwrap();
     let mut sol = Default::default();
     let alpha: f64 = 0.05;
-    s.solve_rigid([30.0 * alpha.cos(), 0.0, 30.0 * alpha.sin()], [0.0; 3], 1.0, &mut sol).unwrap();
+    s.solve_rigid(
+        [30.0 * alpha.cos(), 0.0, 30.0 * alpha.sin()],
+        [0.0; 3],
+        1.0,
+        &mut sol,
+    )
+    .unwrap();
     let (f, _) = total_force_moment(s.lattice(), &sol.force, [0.0; 3]).unwrap();
     let near = -(f[0] * alpha.cos() + f[2] * alpha.sin());
     let far = trefftz_drag(s.lattice(), &sol.gamma, 1.0).unwrap();
@@ -175,13 +199,25 @@ fn degenerate_panels_are_refused() {
     }
     let (mut c, s) = wing(1, 2);
     c[7] = f64::NAN;
-    assert!(matches!(Lattice::new(&c, &s, [-1.0, 0.0, 0.0]), Err(CoreError::NotFinite { index: 7, .. })));
+    assert!(matches!(
+        Lattice::new(&c, &s, [-1.0, 0.0, 0.0]),
+        Err(CoreError::NotFinite { index: 7, .. })
+    ));
     let (c, s) = wing(1, 2);
-    assert!(matches!(Lattice::new(&c[..20], &s, [-1.0, 0.0, 0.0]), Err(CoreError::Shape { .. })));
-    assert!(matches!(Lattice::new(&c, &s, [0.0; 3]), Err(CoreError::InvalidArgument { .. })));
+    assert!(matches!(
+        Lattice::new(&c[..20], &s, [-1.0, 0.0, 0.0]),
+        Err(CoreError::Shape { .. })
+    ));
+    assert!(matches!(
+        Lattice::new(&c, &s, [0.0; 3]),
+        Err(CoreError::InvalidArgument { .. })
+    ));
     // Zero area: all corners on one line.
     let line = [0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.5, 0.0, 0.0, 1.5, 0.0];
-    assert!(matches!(Lattice::new(&line, &[0], [-1.0, 0.0, 0.0]), Err(CoreError::DegeneratePanel { .. })));
+    assert!(matches!(
+        Lattice::new(&line, &[0], [-1.0, 0.0, 0.0]),
+        Err(CoreError::DegeneratePanel { .. })
+    ));
 }
 
 /// Two identical panels on top of each other make the system singular: the
@@ -192,5 +228,8 @@ fn coincident_panels_make_a_singular_system() {
     let mut c = p.to_vec();
     c.extend_from_slice(&p);
     let lat = Lattice::new(&c, &[0, 1], [-1.0, 0.0, 0.0]).unwrap();
-    assert!(matches!(SteadySolver::new(lat), Err(CoreError::SingularSystem { .. })));
+    assert!(matches!(
+        SteadySolver::new(lat),
+        Err(CoreError::SingularSystem { .. })
+    ));
 }
