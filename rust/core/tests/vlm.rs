@@ -1,4 +1,5 @@
 //! Properties of the assembled and solved vortex lattice.
+#![allow(clippy::unwrap_used)] // fixtures are known-good
 
 use morphwing_core::vlm::{induced_velocity, total_force_moment, trefftz_drag, Lattice, SteadySolver};
 use morphwing_core::CoreError;
@@ -15,7 +16,6 @@ fn wing(nc: usize, ns: usize) -> (Vec<f64>, Vec<usize>) {
         let z = -0.2 * eta.abs();
         [x_le - xi * chord, y, z]
     };
-    let mut s = 0;
     for j in 0..2 * ns {
         let ea = -1.0 + j as f64 / ns as f64;
         let eb = -1.0 + (j + 1) as f64 / ns as f64;
@@ -24,9 +24,8 @@ fn wing(nc: usize, ns: usize) -> (Vec<f64>, Vec<usize>) {
             for p in [point(ea, xa), point(eb, xa), point(ea, xb), point(eb, xb)] {
                 corners.extend_from_slice(&p);
             }
-            strips.push(s);
+            strips.push(j);
         }
-        s += 1;
     }
     (corners, strips)
 }
