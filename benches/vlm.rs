@@ -60,7 +60,33 @@ fn bench_vlm(c: &mut Criterion) {
         });
         assemble_normalwash(&lat, &mut a);
         g.bench_with_input(BenchmarkId::new("factor", n), &n, |b, _| {
-            b.iter(|| black_box(morphwing_core::vlm::solver::factor_in_place(&mut a.clone(), n)))
+            b.iter(|| black_box(morphwing_core::vlm::linear::MixedLu::new(a.clone(), n)))
+        });
+        let a32: Vec<f32> = a.iter().map(|&x| x as f32).collect();
+        g.bench_with_input(BenchmarkId::new("factor_f32", n), &n, |b, _| {
+            b.iter(|| {
+                let mut m = a32.clone();
+                let mut fwd = vec![0usize; n];
+                let mut bwd = vec![0usize; n];
+                let par = faer::Par::Seq;
+                let mut buf = faer::dyn_stack::MemBuffer::new(
+                    faer::linalg::lu::partial_pivoting::factor::lu_in_place_scratch::<usize, f32>(
+                        n,
+                        n,
+                        par,
+                        Default::default(),
+                    ),
+                );
+                faer::linalg::lu::partial_pivoting::factor::lu_in_place(
+                    faer::MatMut::from_column_major_slice_mut(&mut m, n, n),
+                    &mut fwd,
+                    &mut bwd,
+                    par,
+                    faer::dyn_stack::MemStack::new(&mut buf),
+                    Default::default(),
+                );
+                black_box(m)
+            })
         });
         if n <= 1600 {
             g.bench_with_input(BenchmarkId::new("cold_solve", n), &n, |b, _| {

@@ -80,3 +80,15 @@ def test_operating_point_validation():
         mw.OperatingPoint(speed=10.0, alpha_deg=float("nan"))
     with pytest.raises(mw.InputError, match="rates"):
         mw.OperatingPoint(speed=10.0, rates=(1.0, 2.0))  # type: ignore[arg-type]
+
+
+def test_normalwash_matrix_solves_to_the_circulations():
+    """The circulations satisfy A gamma = -(u . n) with the lattice's own
+    influence matrix (SPEC.md section 5), checked in numpy."""
+    shift = np.array([0.0, 1.0, 0.0])
+    corners = np.concatenate([square_panel(0.0) + y * shift for y in (0.0, 1.0, 2.0)])
+    lat = _core.VortexLattice(np.ascontiguousarray(corners), np.arange(3, dtype=np.int64))
+    u = np.tile([-20.0, 0.0, -1.5], (3, 1))
+    gamma, _, _ = lat.solve(u, u, 1.0)
+    rhs = -(u * lat.normals).sum(axis=1)
+    assert np.allclose(lat.normalwash_matrix() @ gamma, rhs, rtol=1e-13, atol=1e-13)

@@ -232,3 +232,26 @@ fn coincident_panels_make_a_singular_system() {
         Err(CoreError::SingularSystem { .. })
     ));
 }
+
+/// The chunked multi-column kernel sum equals the single-column summed
+/// kernel (two independent evaluations of the same Biot-Savart sums).
+#[test]
+fn multi_column_kernel_sum_matches_single() {
+    let s = solver();
+    let lat = s.lattice();
+    let n = lat.len();
+    let gamma: Vec<f64> = (0..2 * n).map(|i| ((i * 37) % 11) as f64 - 5.0).collect();
+    let fp = lat.force_points();
+    let f: [Vec<f64>; 3] = [0, 1, 2].map(|k| fp.chunks(3).map(|p| p[k]).collect());
+    let mut out = vec![0.0; 6 * n];
+    morphwing_core::vlm::solver::induced_velocity_multi(lat, [&f[0], &f[1], &f[2]], &gamma, 2, &mut out);
+    for c in 0..2 {
+        let one = induced_velocity(lat, &fp, &gamma[c * n..(c + 1) * n]).unwrap();
+        for i in 0..n {
+            for k in 0..3 {
+                let a = out[c * 3 * n + k * n + i];
+                assert!((a - one[3 * i + k]).abs() < 1e-12 * (1.0 + a.abs()));
+            }
+        }
+    }
+}

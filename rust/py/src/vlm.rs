@@ -226,14 +226,12 @@ impl VortexLattice {
         induced_velocity_impl(py, self.inner.lattice(), points, gamma)
     }
 
-    /// The (n, n) normal-wash influence matrix (a fresh assembly).
+    /// The (n, n) normal-wash influence matrix, 1/m: entry (i, j) is the
+    /// normal velocity at collocation point i per unit circulation of panel j.
     fn normalwash_matrix<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let lat = self.inner.lattice();
-        let n = lat.len();
-        let mut a = vec![0.0; n * n];
-        py.detach(|| vlm::assemble_normalwash(lat, &mut a));
+        let n = self.inner.lattice().len();
         // Column-major n x n is the transpose of a row-major array.
-        let arr = PyArray1::from_vec(py, a).reshape([n, n])?;
+        let arr = PyArray1::from_slice(py, self.inner.normalwash()).reshape([n, n])?;
         Ok(arr.transpose()?.cast_into::<PyArray2<f64>>()?)
     }
 

@@ -9,6 +9,7 @@
 
 pub mod kernels;
 pub mod lattice;
+pub mod linear;
 pub mod solver;
 
 pub use lattice::Lattice;

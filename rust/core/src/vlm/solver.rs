@@ -2,17 +2,12 @@
 
 use super::kernels::horseshoe;
 use super::lattice::Lattice;
+use super::linear::MixedLu;
 use crate::error::{check_finite, check_len, CoreError, CoreResult};
-use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::linalg::lu::partial_pivoting::{factor, solve};
-use faer::perm::PermRef;
-use faer::{Accum, Conj, MatMut, MatRef, Par};
+use faer::{Accum, MatMut, MatRef, Par};
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::OnceLock;
-
-/// Factorizations with a ratio of smallest to largest pivot below this are
-/// refused as singular or too badly conditioned to trust.
-pub const PIVOT_RATIO_THRESHOLD: f64 = 1e-12;
 
 /// Below this many panels dense kernels run on one thread (measured on the
 /// 2-core development machine: a threaded LU is slower than a sequential one
@@ -133,6 +128,62 @@ pub fn induced_velocity(lat: &Lattice, points: &[f64], gamma: &[f64]) -> CoreRes
     Ok(out)
 }
 
+/// Velocity induced at `points` (structure of arrays, m points) by the
+/// lattice carrying `k` circulation distributions `gamma` (`n x k`,
+/// column-major), written to `out` (`3m x k`, column-major; each column holds
+/// the x, then y, then z components). Summed without forming a matrix: one
+/// kernel evaluation per (point, horseshoe) pair serves all `k` columns.
+pub fn induced_velocity_multi(lat: &Lattice, points: [&[f64]; 3], gamma: &[f64], k: usize, out: &mut [f64]) {
+    const CHUNK: usize = 128;
+    let n = lat.len();
+    let m = points[0].len();
+    // Each task owns a chunk of points and runs over every horseshoe: the
+    // kernel is evaluated for the chunk in one vectorized sweep, then added
+    // to the k accumulators with vectorized axpys.
+    let blocks: Vec<Vec<f64>> = (0..m.div_ceil(CHUNK))
+        .into_par_iter()
+        .map(|b| {
+            let lo = b * CHUNK;
+            let len = CHUNK.min(m - lo);
+            let p = [
+                &points[0][lo..lo + len],
+                &points[1][lo..lo + len],
+                &points[2][lo..lo + len],
+            ];
+            let mut acc = vec![0.0f64; 3 * k * len];
+            let mut v = vec![0.0f64; 3 * len];
+            crate::simd::dispatch(
+                #[inline(always)]
+                || {
+                    for j in 0..n {
+                        let (vx, rest) = v.split_at_mut(len);
+                        let (vy, vz) = rest.split_at_mut(len);
+                        horseshoe_column(lat, j, p, vx, vy, vz);
+                        for c in 0..k {
+                            let g = gamma[c * n + j];
+                            let a = &mut acc[3 * c * len..3 * (c + 1) * len];
+                            for (ai, vi) in a.iter_mut().zip(v.iter()) {
+                                *ai += g * vi;
+                            }
+                        }
+                    }
+                },
+            );
+            acc
+        })
+        .collect();
+    for (b, acc) in blocks.iter().enumerate() {
+        let lo = b * CHUNK;
+        let len = CHUNK.min(m - lo);
+        for c in 0..k {
+            for comp in 0..3 {
+                let src = &acc[(3 * c + comp) * len..(3 * c + comp + 1) * len];
+                out[c * 3 * m + comp * m + lo..c * 3 * m + comp * m + lo + len].copy_from_slice(src);
+            }
+        }
+    }
+}
+
 /// Circulations and forces of one solve.
 #[derive(Debug, Clone, Default)]
 pub struct Solution {
@@ -147,18 +198,17 @@ pub struct Solution {
 
 /// A lattice with its influence matrix factored once: each new onset costs
 /// two triangular solves and one matrix-vector product.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct SteadySolver {
     lattice: Lattice,
-    /// LU factors of the normal-wash matrix, column-major `n x n`.
-    lu: Vec<f64>,
-    perm_fwd: Vec<usize>,
-    perm_bwd: Vec<usize>,
+    /// The normal-wash matrix and its mixed-precision factorization.
+    system: MixedLu,
     /// Velocity influence at the force points, column-major `3n x n`.
     wash_force: Vec<f64>,
-    pivot_ratio: f64,
-    /// Solutions for the six unit rigid-body motions, made on first use.
+    /// Solutions for the six unit rigid-body motions, made on the second
+    /// rigid solve (a single analysis is cheaper solved directly).
     rigid: OnceLock<RigidBasis>,
+    rigid_calls: AtomicUsize,
 }
 
 /// Circulations and induced velocities at the force points for the six unit
@@ -176,15 +226,15 @@ struct RigidBasis {
 impl SteadySolver {
     /// Assemble and factor. Fails if the system is singular.
     ///
-    /// The factorization (sequential: it runs at the core's floating-point
-    /// rate) overlaps the assembly of the velocity influence at the force
-    /// points on the other thread.
+    /// The normal-wash matrix is assembled on all threads; then its
+    /// mixed-precision factorization (sequential) overlaps the assembly of
+    /// the velocity influence at the force points on the other thread.
     pub fn new(lattice: Lattice) -> CoreResult<Self> {
         let n = lattice.len();
-        let mut lu = vec![0.0; n * n];
-        assemble_normalwash(&lattice, &mut lu);
-        let (factored, wash_force) = rayon::join(
-            || factor_in_place(&mut lu, n),
+        let mut a = vec![0.0; n * n];
+        assemble_normalwash(&lattice, &mut a);
+        let (system, wash_force) = rayon::join(
+            || MixedLu::new(a, n),
             || {
                 let mut w = vec![0.0; 3 * n * n];
                 let fp = [
@@ -196,16 +246,30 @@ impl SteadySolver {
                 w
             },
         );
-        let (perm_fwd, perm_bwd, pivot_ratio) = factored?;
         Ok(Self {
             lattice,
-            lu,
-            perm_fwd,
-            perm_bwd,
+            system: system?,
             wash_force,
-            pivot_ratio,
             rigid: OnceLock::new(),
+            rigid_calls: AtomicUsize::new(0),
         })
+    }
+
+    /// Velocity induced at the force points by `k` circulation columns
+    /// (`n x k`), as `3n x k` (x, y, z blocks per column): one product with
+    /// the velocity influence matrix.
+    fn induced_at_force_points(&self, gamma: &[f64], k: usize) -> Vec<f64> {
+        let n = self.lattice.len();
+        let mut induced = vec![0.0; 3 * n * k];
+        faer::linalg::matmul::matmul(
+            MatMut::from_column_major_slice_mut(&mut induced, 3 * n, k),
+            Accum::Replace,
+            MatRef::from_column_major_slice(&self.wash_force, 3 * n, n),
+            MatRef::from_column_major_slice(gamma, n, k),
+            1.0,
+            par_for(n),
+        );
+        induced
     }
 
     /// The lattice solved.
@@ -216,7 +280,12 @@ impl SteadySolver {
     /// Ratio of the smallest to the largest pivot magnitude of the LU
     /// factorization (a cheap conditioning indicator, 1 for the identity).
     pub fn pivot_ratio(&self) -> f64 {
-        self.pivot_ratio
+        self.system.pivot_ratio()
+    }
+
+    /// The normal-wash influence matrix, column-major `n x n`.
+    pub fn normalwash(&self) -> &[f64] {
+        self.system.matrix()
     }
 
     /// Solve for an onset flow and evaluate the panel forces.
@@ -257,17 +326,7 @@ impl SteadySolver {
             out.gamma[i] = -(u[0] * lat.normal[0][i] + u[1] * lat.normal[1][i] + u[2] * lat.normal[2][i]);
         }
         self.solve_gamma_in_place(&mut out.gamma);
-        // Induced velocity at the force points: one product with the 3n x n
-        // velocity influence matrix.
-        let mut induced = vec![0.0; 3 * n];
-        faer::linalg::matmul::matmul(
-            MatMut::from_column_major_slice_mut(&mut induced, 3 * n, 1),
-            Accum::Replace,
-            MatRef::from_column_major_slice(&self.wash_force, 3 * n, n),
-            MatRef::from_column_major_slice(&out.gamma, n, 1),
-            1.0,
-            par_for(n),
-        );
+        let induced = self.induced_at_force_points(&out.gamma, 1);
         self.panel_forces(onset_force, &induced, density, out);
         Ok(())
     }
@@ -322,35 +381,16 @@ impl SteadySolver {
                     gamma[(3 + k) * n + i] = xn[k];
                 }
             }
-            let lu = MatRef::from_column_major_slice(&self.lu, n, n);
-            let perm = PermRef::new_checked(&self.perm_fwd, &self.perm_bwd, n);
-            let par = par_for(n);
-            let mut buf = MemBuffer::new(solve::solve_in_place_scratch::<usize, f64>(n, 6, par));
-            solve::solve_in_place_with_conj(
-                lu,
-                lu,
-                perm,
-                Conj::No,
-                MatMut::from_column_major_slice_mut(&mut gamma, n, 6),
-                par,
-                MemStack::new(&mut buf),
-            );
-            let mut induced = vec![0.0; 3 * n * 6];
-            faer::linalg::matmul::matmul(
-                MatMut::from_column_major_slice_mut(&mut induced, 3 * n, 6),
-                Accum::Replace,
-                MatRef::from_column_major_slice(&self.wash_force, 3 * n, n),
-                MatRef::from_column_major_slice(&gamma, n, 6),
-                1.0,
-                par,
-            );
+            self.system.solve_in_place(&mut gamma, 6);
+            let induced = self.induced_at_force_points(&gamma, 6);
             RigidBasis { gamma, induced }
         })
     }
 
     /// Solve for the rigid-body onset `-(V_f + omega x x)` (no wind, no
-    /// morphing) by superposing the six unit solutions: after the first call
-    /// on a lattice this costs O(n), without touching the n x n system.
+    /// morphing). The first call solves directly; later calls superpose the
+    /// six unit solutions (made once, on the second call) and cost O(n),
+    /// without touching the n x n system.
     ///
     /// `velocity_body`: V_f, m/s; `omega_body`: rad/s; body axes.
     pub fn solve_rigid(
@@ -365,6 +405,21 @@ impl SteadySolver {
         check_density(density)?;
         let lat = &self.lattice;
         let n = lat.len();
+        let (v, w) = (velocity_body, omega_body);
+        let rigid_onset = |pts: &[Vec<f64>; 3]| -> Vec<f64> {
+            let mut u = vec![0.0; 3 * n];
+            for i in 0..n {
+                let x = [pts[0][i], pts[1][i], pts[2][i]];
+                u[3 * i] = -(v[0] + w[1] * x[2] - w[2] * x[1]);
+                u[3 * i + 1] = -(v[1] + w[2] * x[0] - w[0] * x[2]);
+                u[3 * i + 2] = -(v[2] + w[0] * x[1] - w[1] * x[0]);
+            }
+            u
+        };
+        let onset = rigid_onset(&lat.force_point);
+        if self.rigid.get().is_none() && self.rigid_calls.fetch_add(1, Ordering::Relaxed) == 0 {
+            return self.solve_into(&rigid_onset(&lat.collocation), &onset, density, out);
+        }
         let basis = self.rigid_basis();
         let c = [
             velocity_body[0],
@@ -403,20 +458,7 @@ impl SteadySolver {
 
     /// Overwrite `rhs` (length n) with the solution of `A x = rhs`.
     pub fn solve_gamma_in_place(&self, rhs: &mut [f64]) {
-        let n = self.lattice.len();
-        let lu = MatRef::from_column_major_slice(&self.lu, n, n);
-        let perm = PermRef::new_checked(&self.perm_fwd, &self.perm_bwd, n);
-        let par = Par::Seq;
-        let mut buf = MemBuffer::new(solve::solve_in_place_scratch::<usize, f64>(n, 1, par));
-        solve::solve_in_place_with_conj(
-            lu,
-            lu,
-            perm,
-            Conj::No,
-            MatMut::from_column_major_slice_mut(rhs, n, 1),
-            par,
-            MemStack::new(&mut buf),
-        );
+        self.system.solve_in_place(rhs, 1);
     }
 }
 
@@ -430,42 +472,6 @@ fn check_density(density: f64) -> CoreResult<()> {
             rule: "air density must be finite and >= 0 kg/m^3",
         })
     }
-}
-
-/// LU-factor the column-major `n x n` matrix in place; return the row
-/// permutation and the pivot ratio, or an error if the matrix is singular.
-pub fn factor_in_place(a: &mut [f64], n: usize) -> CoreResult<(Vec<usize>, Vec<usize>, f64)> {
-    let par = par_for(n);
-    let mut fwd = vec![0usize; n];
-    let mut bwd = vec![0usize; n];
-    let mut buf = MemBuffer::new(factor::lu_in_place_scratch::<usize, f64>(
-        n,
-        n,
-        par,
-        Default::default(),
-    ));
-    factor::lu_in_place(
-        MatMut::from_column_major_slice_mut(a, n, n),
-        &mut fwd,
-        &mut bwd,
-        par,
-        MemStack::new(&mut buf),
-        Default::default(),
-    );
-    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
-    for i in 0..n {
-        let d = a[i + n * i].abs();
-        lo = lo.min(d);
-        hi = hi.max(d);
-    }
-    let ratio = if hi > 0.0 && lo.is_finite() { lo / hi } else { 0.0 };
-    if ratio.is_nan() || ratio < PIVOT_RATIO_THRESHOLD {
-        return Err(CoreError::SingularSystem {
-            pivot_ratio: ratio,
-            threshold: PIVOT_RATIO_THRESHOLD,
-        });
-    }
-    Ok((fwd, bwd, ratio))
 }
 
 /// Total force and its moment about `point` from per-panel forces applied at

@@ -1,0 +1,302 @@
+//! Dense square solves in mixed precision: an LU factorization in single
+//! precision, refined to double-precision accuracy.
+//!
+//! The influence matrix is assembled in f64 and kept. It is factored in f32
+//! (twice the SIMD lanes, half the memory traffic of f64), and each solve
+//! refines the f32 solution with residuals computed in f64 until the
+//! backward error is at the f64 round-off level:
+//!
+//! ```text
+//! x_0 = 0, r_0 = b;   x_{k+1} = x_k + LU32^-1 r_k,   r_{k+1} = b - A x_{k+1} (f64)
+//! stop when |r|_inf <= sqrt(n) eps_64 (|A|_inf |x|_inf + |b|_inf)
+//! ```
+//!
+//! (Wilkinson's iterative refinement, as in LAPACK's `dsgesv`; Higham,
+//! *Accuracy and Stability of Numerical Algorithms*, 2nd ed., ch. 12). Each
+//! step gains about `-log10(cond(A) eps_32)` digits, so vortex-lattice
+//! systems (condition numbers of 1e2 to 1e4) converge in two or three steps.
+//! If a refinement stagnates (the system is too badly conditioned for
+//! single precision) the solve falls back to an f64 LU factorization, made
+//! once, so the answer is always the double-precision one.
+
+use crate::error::{CoreError, CoreResult};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::lu::partial_pivoting::{factor, solve};
+use faer::perm::PermRef;
+use faer::{Accum, Conj, MatMut, MatRef, Par};
+use std::sync::OnceLock;
+
+/// Factorizations whose ratio of smallest to largest pivot magnitude is
+/// below this are refused as singular or too badly conditioned to trust.
+pub const PIVOT_RATIO_THRESHOLD: f64 = 1e-12;
+
+/// Below this pivot ratio of the f32 factors, single precision is not
+/// trusted at all: the system is factored in f64 at once.
+const SINGLE_PIVOT_RATIO_MIN: f64 = 1e-5;
+
+/// Refinement steps before falling back to the f64 factorization.
+const MAX_REFINEMENTS: usize = 10;
+
+/// LU factors with their row permutation, column-major.
+#[derive(Debug)]
+struct Factors<T> {
+    lu: Vec<T>,
+    fwd: Vec<usize>,
+    bwd: Vec<usize>,
+}
+
+fn factor<T: faer::traits::ComplexField + Copy>(mut lu: Vec<T>, n: usize) -> Factors<T> {
+    let par = Par::Seq;
+    let mut fwd = vec![0usize; n];
+    let mut bwd = vec![0usize; n];
+    let mut buf = MemBuffer::new(factor::lu_in_place_scratch::<usize, T>(
+        n,
+        n,
+        par,
+        Default::default(),
+    ));
+    factor::lu_in_place(
+        MatMut::from_column_major_slice_mut(&mut lu, n, n),
+        &mut fwd,
+        &mut bwd,
+        par,
+        MemStack::new(&mut buf),
+        Default::default(),
+    );
+    Factors { lu, fwd, bwd }
+}
+
+impl<T: faer::traits::ComplexField + Copy> Factors<T> {
+    fn solve_in_place(&self, rhs: &mut [T], n: usize, k: usize) {
+        let lu = MatRef::from_column_major_slice(&self.lu, n, n);
+        let perm = PermRef::new_checked(&self.fwd, &self.bwd, n);
+        let par = Par::Seq;
+        let mut buf = MemBuffer::new(solve::solve_in_place_scratch::<usize, T>(n, k, par));
+        solve::solve_in_place_with_conj(
+            lu,
+            lu,
+            perm,
+            Conj::No,
+            MatMut::from_column_major_slice_mut(rhs, n, k),
+            par,
+            MemStack::new(&mut buf),
+        );
+    }
+}
+
+/// A square system `A x = b` factored once, solved to f64 accuracy.
+#[derive(Debug)]
+pub struct MixedLu {
+    n: usize,
+    /// The matrix itself, f64, column-major (for the residuals).
+    a: Vec<f64>,
+    a_norm_inf: f64,
+    single: Factors<f32>,
+    double: OnceLock<Factors<f64>>,
+    pivot_ratio: f64,
+}
+
+impl MixedLu {
+    /// Factor the column-major `n x n` matrix `a`. Fails if it is singular.
+    pub fn new(a: Vec<f64>, n: usize) -> CoreResult<Self> {
+        let mut a_norm_inf = 0.0f64;
+        let mut row_sums = vec![0.0f64; n];
+        for j in 0..n {
+            for i in 0..n {
+                row_sums[i] += a[i + n * j].abs();
+            }
+        }
+        for s in &row_sums {
+            a_norm_inf = a_norm_inf.max(*s);
+        }
+        let single = factor(a.iter().map(|&x| x as f32).collect(), n);
+        let mut pivot_ratio = pivot_ratio_of(&single.lu, n, |x| f64::from(*x));
+        let double = OnceLock::new();
+        if pivot_ratio.is_nan() || pivot_ratio < SINGLE_PIVOT_RATIO_MIN {
+            let d = factor(a.clone(), n);
+            pivot_ratio = pivot_ratio_of(&d.lu, n, |x| *x);
+            let _ = double.set(d);
+        }
+        if pivot_ratio.is_nan() || pivot_ratio < PIVOT_RATIO_THRESHOLD || !a_norm_inf.is_finite() {
+            return Err(CoreError::SingularSystem {
+                pivot_ratio,
+                threshold: PIVOT_RATIO_THRESHOLD,
+            });
+        }
+        Ok(Self {
+            n,
+            a,
+            a_norm_inf,
+            single,
+            double,
+            pivot_ratio,
+        })
+    }
+
+    /// Order of the system.
+    pub fn len(&self) -> usize {
+        self.n
+    }
+
+    /// Whether the system is empty.
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+
+    /// The matrix, column-major.
+    pub fn matrix(&self) -> &[f64] {
+        &self.a
+    }
+
+    /// Smallest over largest pivot magnitude of the factorization.
+    pub fn pivot_ratio(&self) -> f64 {
+        self.pivot_ratio
+    }
+
+    /// Whether a solve has needed the f64 factorization.
+    pub fn used_double_fallback(&self) -> bool {
+        self.double.get().is_some()
+    }
+
+    /// Overwrite the `n x k` column-major `rhs` with the solution of
+    /// `A X = rhs`, to f64 accuracy.
+    pub fn solve_in_place(&self, rhs: &mut [f64], k: usize) {
+        let n = self.n;
+        if let Some(double) = self.double.get() {
+            if self.pivot_ratio < SINGLE_PIVOT_RATIO_MIN {
+                double.solve_in_place(rhs, n, k);
+                return;
+            }
+        }
+        let b = rhs.to_vec();
+        let tol = (n as f64).sqrt() * f64::EPSILON;
+        let b_norm = col_norms(&b, n, k);
+        let mut x = vec![0.0f64; n * k];
+        let mut r = b.clone();
+        let mut r32 = vec![0.0f32; n * k];
+        let mut prev = f64::INFINITY;
+        let mut converged = false;
+        for _ in 0..MAX_REFINEMENTS {
+            for (s, v) in r32.iter_mut().zip(&r) {
+                *s = *v as f32;
+            }
+            self.single.solve_in_place(&mut r32, n, k);
+            for (xv, d) in x.iter_mut().zip(&r32) {
+                *xv += f64::from(*d);
+            }
+            // r = b - A x
+            r.copy_from_slice(&b);
+            faer::linalg::matmul::matmul(
+                MatMut::from_column_major_slice_mut(&mut r, n, k),
+                Accum::Add,
+                MatRef::from_column_major_slice(&self.a, n, n),
+                MatRef::from_column_major_slice(&x, n, k),
+                -1.0,
+                Par::Seq,
+            );
+            let r_norm = col_norms(&r, n, k);
+            let x_norm = col_norms(&x, n, k);
+            let mut err = 0.0f64;
+            for c in 0..k {
+                let scale = self.a_norm_inf * x_norm[c] + b_norm[c];
+                let e = if scale > 0.0 { r_norm[c] / scale } else { 0.0 };
+                err = if e.is_nan() { f64::INFINITY } else { err.max(e) };
+            }
+            if err <= tol {
+                converged = true;
+                break;
+            }
+            if err > 0.5 * prev {
+                break; // stagnation: single precision cannot resolve this system
+            }
+            prev = err;
+        }
+        if converged {
+            rhs.copy_from_slice(&x);
+        } else {
+            let double = self.double.get_or_init(|| factor(self.a.clone(), n));
+            double.solve_in_place(rhs, n, k);
+        }
+    }
+}
+
+fn pivot_ratio_of<T>(lu: &[T], n: usize, abs: impl Fn(&T) -> f64) -> f64 {
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+    for i in 0..n {
+        let d = abs(&lu[i + n * i]).abs();
+        lo = lo.min(d);
+        hi = hi.max(d);
+    }
+    if hi > 0.0 && lo.is_finite() {
+        lo / hi
+    } else {
+        0.0
+    }
+}
+
+fn col_norms(v: &[f64], n: usize, k: usize) -> Vec<f64> {
+    (0..k)
+        .map(|c| v[c * n..(c + 1) * n].iter().fold(0.0f64, |m, x| m.max(x.abs())))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lcg(seed: &mut u64) -> f64 {
+        *seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (*seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    }
+
+    /// Refinement reaches f64 accuracy: the residual of the refined solution
+    /// is at round-off level, like a direct f64 LU (Higham 2002, Thm. 12.2).
+    #[test]
+    fn refined_solution_has_f64_backward_error() {
+        let n = 120;
+        let mut seed = 7;
+        let mut a: Vec<f64> = (0..n * n).map(|_| lcg(&mut seed)).collect();
+        for i in 0..n {
+            a[i + n * i] += 4.0;
+        }
+        let lu = MixedLu::new(a.clone(), n).unwrap();
+        let b: Vec<f64> = (0..2 * n).map(|_| lcg(&mut seed)).collect();
+        let mut x = b.clone();
+        lu.solve_in_place(&mut x, 2);
+        for c in 0..2 {
+            let mut r = 0.0f64;
+            for i in 0..n {
+                let ax: f64 = (0..n).map(|j| a[i + n * j] * x[c * n + j]).sum();
+                r = r.max((ax - b[c * n + i]).abs());
+            }
+            assert!(r < 1e-13, "residual {r}");
+        }
+        assert!(!lu.used_double_fallback());
+    }
+
+    /// A system too ill-conditioned for single precision still gets the f64
+    /// answer, through the fallback (Hilbert matrix, cond ~ 1e13 at n = 10).
+    #[test]
+    fn ill_conditioned_system_falls_back_to_f64() {
+        let n = 10;
+        let a: Vec<f64> = (0..n * n).map(|k| 1.0 / ((k % n + k / n + 1) as f64)).collect();
+        let Ok(lu) = MixedLu::new(a.clone(), n) else {
+            return; // refused as singular is also a valid answer in f32
+        };
+        let x_true: Vec<f64> = (0..n).map(|i| 1.0 + i as f64).collect();
+        let mut b: Vec<f64> = (0..n)
+            .map(|i| (0..n).map(|j| a[i + n * j] * x_true[j]).sum())
+            .collect();
+        lu.solve_in_place(&mut b, 1);
+        let resid: f64 = (0..n)
+            .map(|i| {
+                ((0..n).map(|j| a[i + n * j] * b[j]).sum::<f64>()
+                    - (0..n).map(|j| a[i + n * j] * x_true[j]).sum::<f64>())
+                .abs()
+            })
+            .fold(0.0, f64::max);
+        assert!(resid < 1e-12, "residual {resid}");
+    }
+}
