@@ -10,6 +10,7 @@
 #![deny(unsafe_code)]
 
 pub mod error;
+pub mod model;
 mod simd;
 pub mod vlm;
 

@@ -15,9 +15,10 @@
 //! *Accuracy and Stability of Numerical Algorithms*, 2nd ed., ch. 12). Each
 //! step gains about `-log10(cond(A) eps_32)` digits, so vortex-lattice
 //! systems (condition numbers of 1e2 to 1e4) converge in two or three steps.
-//! If a refinement stagnates (the system is too badly conditioned for
-//! single precision) the solve falls back to an f64 LU factorization, made
-//! once, so the answer is always the double-precision one.
+//! If a refinement stagnates above the round-off floor of the residual (the
+//! system is too badly conditioned for single precision) the solve falls
+//! back to an f64 LU factorization, made once and used from then on, so the
+//! answer is always the double-precision one.
 
 use crate::error::{CoreError, CoreResult};
 use faer::dyn_stack::{MemBuffer, MemStack};
@@ -33,6 +34,10 @@ pub const PIVOT_RATIO_THRESHOLD: f64 = 1e-12;
 /// Below this pivot ratio of the f32 factors, single precision is not
 /// trusted at all: the system is factored in f64 at once.
 const SINGLE_PIVOT_RATIO_MIN: f64 = 1e-5;
+
+/// A stagnating refinement is accepted if its backward error is below this
+/// many times `n eps_64` (the round-off floor of the f64 residual itself).
+const STAGNATION_ACCEPT: f64 = 16.0;
 
 /// Refinement steps before falling back to the f64 factorization.
 const MAX_REFINEMENTS: usize = 10;
@@ -163,10 +168,10 @@ impl MixedLu {
     pub fn solve_in_place(&self, rhs: &mut [f64], k: usize) {
         let n = self.n;
         if let Some(double) = self.double.get() {
-            if self.pivot_ratio < SINGLE_PIVOT_RATIO_MIN {
-                double.solve_in_place(rhs, n, k);
-                return;
-            }
+            // Single precision was refused at factorization or has failed
+            // to converge once: solve in f64 from now on.
+            double.solve_in_place(rhs, n, k);
+            return;
         }
         let b = rhs.to_vec();
         let tol = (n as f64).sqrt() * f64::EPSILON;
@@ -207,7 +212,10 @@ impl MixedLu {
                 break;
             }
             if err > 0.5 * prev {
-                break; // stagnation: single precision cannot resolve this system
+                // Stagnation: accept at the residual's own round-off floor,
+                // otherwise single precision cannot resolve this system.
+                converged = err <= STAGNATION_ACCEPT * n as f64 * f64::EPSILON;
+                break;
             }
             prev = err;
         }
