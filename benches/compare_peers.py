@@ -96,14 +96,10 @@ def pterasoftware_cl(nc: int, ns: int) -> float:
         num_chordwise_panels=nc,
         chordwise_spacing="uniform",
     )
-    airplane = ps.geometry.airplane.Airplane(
-        wings=[wing], s_ref=SPAN * CHORD, c_ref=CHORD, b_ref=SPAN
-    )
+    airplane = ps.geometry.airplane.Airplane(wings=[wing], s_ref=SPAN * CHORD, c_ref=CHORD, b_ref=SPAN)
     op = ps.operating_point.OperatingPoint(rho=1.225, vCg__E=SPEED, alpha=ALPHA_DEG)
     problem = ps.problems.SteadyProblem(airplanes=[airplane], operating_point=op)
-    solver = ps.steady_horseshoe_vortex_lattice_method.SteadyHorseshoeVortexLatticeMethodSolver(
-        problem
-    )
+    solver = ps.steady_horseshoe_vortex_lattice_method.SteadyHorseshoeVortexLatticeMethodSolver(problem)
     solver.run(calculate_streamlines=False)
     return float(-airplane.forceCoefficients_W[2])
 
@@ -139,10 +135,7 @@ def main() -> None:
                 print(f"{'':>6} {name:<14} not installed (pip install '.[bench]')")
                 continue
             ref = cl_mw_free if name == "pterasoftware" else cl_mw
-            print(
-                f"{'':>6} {name:<14} {1e3 * t:>10.3f} {t / t_mw:>12.1f} {cl:>9.5f} "
-                f"{cl - ref:>+10.2e}"
-            )
+            print(f"{'':>6} {name:<14} {1e3 * t:>10.3f} {t / t_mw:>12.1f} {cl:>9.5f} {cl - ref:>+10.2e}")
 
 
 if __name__ == "__main__":

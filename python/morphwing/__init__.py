@@ -6,17 +6,21 @@ docs/ARCHITECTURE.md. Everything is SI, body frame x forward, y right, z down.
 
 from ._core import __version__
 from .aero import AeroModel, OperatingPoint, SpanwiseLoading, SteadyResult, analyze
-from .aircraft import Aircraft, Reference
+from .aircraft import Actuator, Aircraft, Body, Joint, MassProperties, Reference
 from .config import load_aircraft, parse_aircraft
 from .errors import ConfigError, GeometryError, InputError, MorphwingError, SolverError
 from .geometry import Section, Surface, SurfaceMesh
 
 __all__ = [
+    "Actuator",
     "AeroModel",
     "Aircraft",
+    "Body",
     "ConfigError",
     "GeometryError",
     "InputError",
+    "Joint",
+    "MassProperties",
     "MorphwingError",
     "OperatingPoint",
     "Reference",

@@ -1,6 +1,6 @@
 """Type stubs of the Rust extension ``morphwing._core``."""
 
-from typing import final
+from typing import Any, final
 
 import numpy as np
 from numpy.typing import NDArray
@@ -10,9 +10,11 @@ __all__ = [
     "GeometryError",
     "InputError",
     "MorphwingError",
+    "MultibodyModel",
     "SolverError",
     "VortexLattice",
     "__version__",
+    "point_masses_from_inertia",
 ]
 
 __version__: str
@@ -72,3 +74,43 @@ class VortexLattice:
         self, points: NDArray[np.float64], gamma: NDArray[np.float64]
     ) -> NDArray[np.float64]: ...
     def normalwash_matrix(self) -> NDArray[np.float64]: ...
+
+@final
+class MultibodyModel:
+    def __new__(
+        cls,
+        parents: NDArray[np.int64],
+        revolute: NDArray[np.int64],
+        axes: NDArray[np.float64],
+        origins: NDArray[np.float64],
+        element_body: NDArray[np.int64],
+        element_mass: NDArray[np.float64],
+        element_position: NDArray[np.float64],
+    ) -> MultibodyModel: ...
+    @property
+    def n_joints(self) -> int: ...
+    @property
+    def n_bodies(self) -> int: ...
+    @property
+    def n_elements(self) -> int: ...
+    @property
+    def mass(self) -> float: ...
+    def mass_sums(
+        self, q: NDArray[np.float64], qdot: NDArray[np.float64], qddot: NDArray[np.float64]
+    ) -> dict[str, Any]: ...
+    def mass_sums_batch(
+        self, q: NDArray[np.float64], qdot: NDArray[np.float64], qddot: NDArray[np.float64]
+    ) -> dict[str, Any]: ...
+    def element_kinematics(
+        self, q: NDArray[np.float64], qdot: NDArray[np.float64], qddot: NDArray[np.float64]
+    ) -> tuple[
+        NDArray[np.float64],
+        NDArray[np.float64],
+        NDArray[np.float64],
+        NDArray[np.float64],
+        NDArray[np.float64],
+    ]: ...
+
+def point_masses_from_inertia(
+    mass: float, cm: list[float] | tuple[float, float, float], inertia: list[list[float]]
+) -> NDArray[np.float64]: ...

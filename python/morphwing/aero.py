@@ -57,15 +57,11 @@ class OperatingPoint:
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.speed) and self.speed > 0.0):
-            raise InputError(
-                f"speed = {self.speed!r} is invalid: it must be a finite number > 0 (m/s)"
-            )
+            raise InputError(f"speed = {self.speed!r} is invalid: it must be a finite number > 0 (m/s)")
         for key in ("alpha_deg", "beta_deg"):
             v = getattr(self, key)
             if not (math.isfinite(v) and -90.0 < v < 90.0):
-                raise InputError(
-                    f"{key} = {v!r} is invalid: it must be finite and within (-90, 90) deg"
-                )
+                raise InputError(f"{key} = {v!r} is invalid: it must be finite and within (-90, 90) deg")
         if not (math.isfinite(self.density) and self.density > 0.0):
             raise InputError(f"density = {self.density!r} is invalid: it must be > 0 (kg/m^3)")
         object.__setattr__(self, "rates", tuple(float(x) for x in _vec3("rates", self.rates)))
@@ -74,9 +70,7 @@ class OperatingPoint:
     def velocity_body(self) -> NDArray[np.float64]:
         """Velocity of the body-frame origin relative to the air, m/s, body axes."""
         a, b = math.radians(self.alpha_deg), math.radians(self.beta_deg)
-        return self.speed * np.array(
-            [math.cos(a) * math.cos(b), math.sin(b), math.sin(a) * math.cos(b)]
-        )
+        return self.speed * np.array([math.cos(a) * math.cos(b), math.sin(b), math.sin(a) * math.cos(b)])
 
     @property
     def dynamic_pressure(self) -> float:
@@ -169,9 +163,7 @@ class AeroModel:
         self.strip_of_panel = np.ascontiguousarray(np.concatenate(strips), dtype=np.int64)
         self.mesh_of_strip = np.asarray(strip_mesh, dtype=np.int64)
         try:
-            self.lattice = _core.VortexLattice(
-                self.corners, self.strip_of_panel, _vec3("trailing", trailing)
-            )
+            self.lattice = _core.VortexLattice(self.corners, self.strip_of_panel, _vec3("trailing", trailing))
         except GeometryError as e:
             raise GeometryError(self._locate(str(e))) from None
         self.collocation_points = self.lattice.collocation_points
@@ -204,9 +196,7 @@ class AeroModel:
     ) -> NDArray[np.float64]:
         """Air velocity relative to ``points`` of the rigid aircraft:
         ``-(V_f + omega x x)``, m/s, body axes (SPEC.md section 5)."""
-        return np.ascontiguousarray(
-            -(velocity_body[None, :] + np.cross(omega_body[None, :], points))
-        )
+        return np.ascontiguousarray(-(velocity_body[None, :] + np.cross(omega_body[None, :], points)))
 
     def analyze(self, op: OperatingPoint) -> SteadyResult:
         """Solve the lattice at ``op`` and reduce the panel forces."""
@@ -251,10 +241,7 @@ class AeroModel:
         def strip_sum(x: NDArray[np.float64]) -> NDArray[np.float64]:
             return np.bincount(s, weights=x, minlength=n_strips)
 
-        point = (
-            np.stack([strip_sum(self.force_points[:, k]) for k in range(3)], axis=1)
-            / count[:, None]
-        )
+        point = np.stack([strip_sum(self.force_points[:, k]) for k in range(3)], axis=1) / count[:, None]
         lead = self.lattice.chord_indices == 0
         width = np.zeros(n_strips)
         width[s[lead]] = np.linalg.norm(self.bound_vectors[lead], axis=1)

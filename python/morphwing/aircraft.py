@@ -1,4 +1,17 @@
-"""The validated description of an aircraft: reference values and lifting surfaces."""
+"""The validated description of an aircraft: reference values, lifting surfaces,
+and the tree of rigid bodies, joints and actuators that makes it morph.
+
+Geometry convention (SPEC.md sections 1-2): every coordinate is in the body
+frame F (x forward, y right, z down) with all joints at zero. Each body's frame
+coincides with F at q = 0, so a joint's axis and origin, a body's CM, inertia
+axes and point masses, and a surface's sections are all given in F at q = 0.
+The reference configuration ``q0`` (for example the gull-wing's raised wings)
+is a joint value, not a different geometry.
+
+Inertia tensors are about the body's CM, in body axes, with off-diagonal
+entries minus the products of inertia:
+``[[Ixx, -Ixy, -Ixz], [-Ixy, Iyy, -Iyz], [-Ixz, -Iyz, Izz]]``, ``Ixz = sum m x z``.
+"""
 
 from __future__ import annotations
 
@@ -8,8 +21,112 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from .errors import ConfigError
+from . import _core
+from .errors import ConfigError, InputError, MorphwingError
 from .geometry import Surface, SurfaceMesh
+
+Vec3 = tuple[float, float, float]
+JOINT_TYPES = ("revolute", "prismatic")
+
+
+def _finite3(v: object) -> bool:
+    try:
+        t = tuple(float(x) for x in v)  # type: ignore[union-attr]
+    except (TypeError, ValueError):
+        return False
+    return len(t) == 3 and all(math.isfinite(x) for x in t)
+
+
+@dataclass(frozen=True)
+class Joint:
+    """The actuated joint that attaches a body to its parent.
+
+    Attributes:
+        type: ``"revolute"`` (rotation by q, rad, right-hand rule about the
+            axis) or ``"prismatic"`` (translation by q, m, along the axis).
+        axis: direction of the axis, F at q = 0 (normalized when compiled).
+        origin: a point on the axis, m, F at q = 0.
+        q0: joint coordinate of the reference configuration, rad or m.
+    """
+
+    type: str
+    axis: Vec3
+    origin: Vec3 = (0.0, 0.0, 0.0)
+    q0: float = 0.0
+
+
+@dataclass(frozen=True)
+class Body:
+    """A rigid body of the aircraft tree.
+
+    Mass is given either as ``mass`` (kg), ``cm`` (m, F at q = 0) and
+    ``inertia`` (3x3 kg m^2 about the CM, see the module docstring), or as
+    ``point_masses`` rows ``(m, x, y, z)``; a body with neither is massless.
+
+    Attributes:
+        name: unique name; also the name of its joint.
+        parent: name of the parent body (None for the one root body).
+        joint: the joint to the parent (None for the root).
+    """
+
+    name: str
+    parent: str | None = None
+    joint: Joint | None = None
+    mass: float | None = None
+    cm: Vec3 | None = None
+    inertia: tuple[Vec3, Vec3, Vec3] | None = None
+    point_masses: tuple[tuple[float, float, float, float], ...] | None = None
+
+    def mass_elements(self) -> NDArray[np.float64]:
+        """(k, 4) rows ``(m, x, y, z)`` that reproduce the body's mass
+        properties exactly (six per (mass, cm, inertia) body)."""
+        if self.point_masses is not None:
+            return np.asarray(self.point_masses, dtype=float).reshape(-1, 4)
+        if self.mass is None:
+            return np.zeros((0, 4))
+        cm = self.cm if self.cm is not None else (0.0, 0.0, 0.0)
+        inertia = self.inertia if self.inertia is not None else ((0.0,) * 3,) * 3
+        return _core.point_masses_from_inertia(
+            float(self.mass), [float(x) for x in cm], [[float(x) for x in r] for r in inertia]
+        )
+
+
+@dataclass(frozen=True)
+class Actuator:
+    """The second-order actuator of a joint (SPEC.md section 4).
+
+    Attributes:
+        joint: name of the joint (its body's name).
+        omega: natural frequency, rad/s (> 0).
+        zeta: damping ratio (> 0).
+        limits_deg: (min, max) joint angle, deg (prismatic joints: m), or None.
+        rate_limit_deg: maximum joint rate, deg/s (prismatic: m/s), or None.
+    """
+
+    joint: str
+    omega: float
+    zeta: float
+    limits_deg: tuple[float, float] | None = None
+    rate_limit_deg: float | None = None
+
+
+@dataclass(frozen=True)
+class MassProperties:
+    """Mass properties of the aircraft at a configuration, F axes.
+
+    Attributes:
+        mass: total mass m, kg.
+        cm_body: dr_cm, the CM relative to O, m.
+        inertia_body: inertia tensor about O, kg m^2.
+        inertia_cm: inertia tensor about the CM, kg m^2.
+        cm_jacobian: (3, n_joints) d(dr_cm)/dq, m/rad (m/m for prismatic joints).
+    """
+
+    mass: float
+    cm_body: NDArray[np.float64]
+    inertia_body: NDArray[np.float64]
+    inertia_cm: NDArray[np.float64]
+    cm_jacobian: NDArray[np.float64]
 
 
 @dataclass(frozen=True)
@@ -32,32 +149,35 @@ class Reference:
         for key in ("area", "span", "chord"):
             v = getattr(self, key)
             if not (isinstance(v, int | float) and math.isfinite(v) and v > 0.0):
-                raise ConfigError(
-                    f"reference.{key} = {v!r} is invalid: it must be a finite number > 0"
-                )
+                raise ConfigError(f"reference.{key} = {v!r} is invalid: it must be a finite number > 0")
         pt = tuple(float(v) for v in self.point)
         if len(pt) != 3 or not all(math.isfinite(v) for v in pt):
-            raise ConfigError(
-                f"reference.point = {self.point!r} is invalid: it must be 3 finite numbers"
-            )
+            raise ConfigError(f"reference.point = {self.point!r} is invalid: it must be 3 finite numbers")
         object.__setattr__(self, "point", pt)
 
 
 @dataclass(frozen=True)
 class Aircraft:
-    """An aircraft: a name, reference values and its lifting surfaces.
-
-    Build one in code or read it with :func:`morphwing.load_aircraft`.
+    """An aircraft: reference values, lifting surfaces, and (optionally) the
+    tree of bodies, joints and actuators. Build one in code or read it with
+    :func:`morphwing.load_aircraft`; every rule is checked on construction.
     """
 
     name: str
     reference: Reference
     surfaces: tuple[Surface, ...]
+    bodies: tuple[Body, ...] = ()
+    actuators: tuple[Actuator, ...] = ()
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "surfaces", tuple(self.surfaces))
+        object.__setattr__(self, "bodies", tuple(self.bodies))
+        object.__setattr__(self, "actuators", tuple(self.actuators))
         if not self.surfaces:
-            raise ConfigError("an aircraft needs at least one [[surface]]")
+            raise ConfigError("surface: an aircraft needs at least one [[surface]]")
+        order = _validate_tree(self.bodies)
+        object.__setattr__(self, "_order", order)
+        _validate_attachments(self)
 
     @property
     def n_panels(self) -> int:
@@ -71,3 +191,250 @@ class Aircraft:
     def panel_corners(self) -> NDArray[np.float64]:
         """(n_panels, 4, 3) panel corners ``[le_a, le_b, te_a, te_b]``, m, body frame."""
         return np.concatenate([m.panel_corners() for m in self.meshes()], axis=0)
+
+    # -- the tree ---------------------------------------------------------
+
+    @property
+    def body_order(self) -> tuple[str, ...]:
+        """Body names in topological order (root first, parents before children)."""
+        return tuple(self.bodies[i].name for i in self._order)  # type: ignore[attr-defined]
+
+    @property
+    def joint_names(self) -> tuple[str, ...]:
+        """Names of the joints (their bodies' names), in the order of every
+        per-joint array morphwing returns."""
+        return self.body_order[1:]
+
+    @property
+    def q0(self) -> NDArray[np.float64]:
+        """Joint coordinates of the reference configuration, rad (m for prismatic)."""
+        by_name = {b.name: b for b in self.bodies}
+        return np.array([by_name[n].joint.q0 for n in self.joint_names], dtype=float)  # type: ignore[union-attr]
+
+    def compile(self) -> _core.MultibodyModel:
+        """The frozen Rust model of the tree (cached)."""
+        cached = self.__dict__.get("_model")
+        if cached is not None:
+            return cached
+        if not self.bodies:
+            raise ConfigError("body: this aircraft declares no [[body]], so it has no mass model")
+        order = self._order  # type: ignore[attr-defined]
+        index = {self.bodies[i].name: k for k, i in enumerate(order)}
+        parents = np.zeros(len(order), dtype=np.int64)
+        revolute = np.zeros(len(order) - 1, dtype=np.int64)
+        axes = np.zeros((len(order) - 1, 3))
+        origins = np.zeros((len(order) - 1, 3))
+        elements = []
+        element_body = []
+        for k, i in enumerate(order):
+            b = self.bodies[i]
+            if k > 0:
+                assert b.parent is not None and b.joint is not None
+                parents[k] = index[b.parent]
+                revolute[k - 1] = b.joint.type == "revolute"
+                axes[k - 1] = b.joint.axis
+                origins[k - 1] = b.joint.origin
+            try:
+                e = b.mass_elements()
+            except MorphwingError as err:
+                raise ConfigError(f"body[{i}] ({b.name!r}): {err}") from None
+            elements.append(e)
+            element_body.extend([k] * len(e))
+        el = np.concatenate(elements) if elements else np.zeros((0, 4))
+        model = _core.MultibodyModel(
+            parents,
+            revolute,
+            axes,
+            origins,
+            np.asarray(element_body, dtype=np.int64),
+            np.ascontiguousarray(el[:, 0]),
+            np.ascontiguousarray(el[:, 1:]),
+        )
+        object.__setattr__(self, "_model", model)
+        return model
+
+    def mass_properties(self, q: NDArray[np.float64] | None = None) -> MassProperties:
+        """Mass, CM, inertia about O and about the CM, and the CM Jacobian at
+        joint coordinates ``q`` (default: the reference configuration ``q0``)."""
+        model = self.compile()
+        q = self.q0 if q is None else np.ascontiguousarray(q, dtype=float)
+        if q.shape != (model.n_joints,):
+            raise InputError(
+                f"q: expected {model.n_joints} joint coordinates (one per joint of "
+                f"{list(self.joint_names)}), got shape {q.shape}"
+            )
+        zero = np.zeros(model.n_joints)
+        s = model.mass_sums(q, zero, zero)
+        m = float(s["mass"])
+        if m <= 0.0:
+            raise ConfigError("body: the aircraft has no mass (declare mass or point_masses)")
+        c = s["first_moment"] / m
+        inertia_o = s["inertia"]
+        inertia_cm = inertia_o - m * (float(c @ c) * np.eye(3) - np.outer(c, c))
+        return MassProperties(m, c, inertia_o, inertia_cm, s["cm_jacobian"])
+
+
+def _validate_tree(bodies: tuple[Body, ...]) -> list[int]:
+    """Check the body tree; return the indices of the bodies in topological
+    order (root first, then file order among the bodies whose parents are placed)."""
+    if not bodies:
+        return []
+    names: dict[str, int] = {}
+    for i, b in enumerate(bodies):
+        if not isinstance(b.name, str) or not b.name:
+            raise ConfigError(f"body[{i}].name = {b.name!r} is invalid: it must be a non-empty string")
+        if b.name in names:
+            raise ConfigError(
+                f"body[{i}].name = {b.name!r} is invalid: body[{names[b.name]}] has the same name"
+            )
+        names[b.name] = i
+    roots = [i for i, b in enumerate(bodies) if b.parent is None]
+    if not roots:
+        raise ConfigError("body: no root body: exactly one [[body]] must have no parent (the fuselage)")
+    if len(roots) > 1:
+        raise ConfigError(
+            f"body[{roots[1]}] ({bodies[roots[1]].name!r}) has no parent, like body[{roots[0]}] "
+            f"({bodies[roots[0]].name!r}): exactly one body may be the root"
+        )
+    for i, b in enumerate(bodies):
+        if b.parent is not None and b.parent not in names:
+            raise ConfigError(
+                f"body[{i}].parent = {b.parent!r} is invalid: no body has this name "
+                f"(bodies: {', '.join(names)})"
+            )
+        if b.parent is None and b.joint is not None:
+            raise ConfigError(
+                f"body[{i}].joint is invalid: the root body ({b.name!r}) has no parent to be jointed to"
+            )
+        if b.parent is not None and b.joint is None:
+            raise ConfigError(
+                f"body[{i}].joint is missing: body {b.name!r} has a parent, so it needs a joint"
+            )
+        if b.joint is not None:
+            j = b.joint
+            if j.type not in JOINT_TYPES:
+                raise ConfigError(
+                    f"body[{i}].joint.type = {j.type!r} is invalid: it must be 'revolute' or 'prismatic'"
+                )
+            if not _finite3(j.axis):
+                raise ConfigError(f"body[{i}].joint.axis = {j.axis!r} is invalid: it must be 3 numbers")
+            if math.hypot(*j.axis) < 1e-12:
+                raise ConfigError(
+                    f"body[{i}].joint.axis = {list(j.axis)} is invalid: a joint axis must be non-zero"
+                )
+            if not _finite3(j.origin):
+                raise ConfigError(f"body[{i}].joint.origin = {j.origin!r} is invalid: it must be 3 numbers")
+            if not math.isfinite(j.q0):
+                raise ConfigError(f"body[{i}].joint.q0 = {j.q0!r} is invalid: it must be finite")
+        _validate_mass(i, b)
+    # Cycles: every parent chain must reach the root.
+    for i, b in enumerate(bodies):
+        seen = {i}
+        p = b.parent
+        while p is not None:
+            k = names[p]
+            if k in seen:
+                chain = " -> ".join(bodies[s].name for s in [*seen, k])
+                raise ConfigError(
+                    f"body[{i}].parent: the bodies form a cycle ({chain}); the tree must have no loops"
+                )
+            seen.add(k)
+            p = bodies[k].parent
+    order = [roots[0]]
+    placed = {bodies[roots[0]].name}
+    while len(order) < len(bodies):
+        for i, b in enumerate(bodies):
+            if i not in order and b.parent in placed:
+                order.append(i)
+                placed.add(b.name)
+    return order
+
+
+def _validate_mass(i: int, b: Body) -> None:
+    if b.point_masses is not None:
+        if b.mass is not None or b.cm is not None or b.inertia is not None:
+            raise ConfigError(
+                f"body[{i}].point_masses is invalid: give either point_masses or mass/cm/inertia, not both"
+            )
+        pm = np.asarray(b.point_masses, dtype=float) if len(b.point_masses) else np.zeros((0, 4))
+        if pm.ndim != 2 or pm.shape[1] != 4 or not np.all(np.isfinite(pm)):
+            raise ConfigError(
+                f"body[{i}].point_masses is invalid: it must be rows of 4 finite numbers [m, x, y, z]"
+            )
+        neg = np.nonzero(pm[:, 0] < 0)[0]
+        if neg.size:
+            raise ConfigError(
+                f"body[{i}].point_masses[{neg[0]}][0] = {pm[neg[0], 0]} is invalid: a mass must be >= 0 kg"
+            )
+        return
+    if b.mass is None:
+        if b.cm is not None or b.inertia is not None:
+            raise ConfigError(f"body[{i}].mass is missing: cm and inertia need a mass")
+        return
+    if not (isinstance(b.mass, int | float) and math.isfinite(b.mass)) or b.mass < 0:
+        raise ConfigError(f"body[{i}].mass = {b.mass!r} is invalid: a mass must be a finite number >= 0 kg")
+    if b.mass == 0:
+        raise ConfigError(f"body[{i}].mass = 0 is invalid: omit mass for a massless body")
+    if b.cm is not None and not _finite3(b.cm):
+        raise ConfigError(f"body[{i}].cm = {b.cm!r} is invalid: it must be 3 finite numbers (m)")
+    if b.inertia is not None:
+        arr = np.asarray(b.inertia, dtype=float)
+        if arr.shape != (3, 3) or not np.all(np.isfinite(arr)):
+            raise ConfigError(f"body[{i}].inertia is invalid: it must be a 3x3 array of finite numbers")
+        if not np.allclose(arr, arr.T, rtol=0, atol=1e-12 * max(np.abs(arr).max(), 1e-300)):
+            raise ConfigError(f"body[{i}].inertia = {arr.tolist()} is invalid: it must be symmetric")
+        ev = np.linalg.eigvalsh(arr)
+        tr = ev.sum()
+        s = 0.5 * tr - ev
+        if np.any(ev < -1e-12 * abs(tr)) or np.any(s < -1e-12 * abs(tr)):
+            raise ConfigError(
+                f"body[{i}].inertia = {arr.tolist()} is invalid: it is not physically realizable "
+                f"(principal moments {np.round(ev, 6).tolist()} must be >= 0 and satisfy "
+                "I_i + I_j >= I_k)"
+            )
+
+
+def _validate_attachments(ac: Aircraft) -> None:
+    names = {b.name for b in ac.bodies}
+    for i, s in enumerate(ac.surfaces):
+        if s.body is not None and s.body not in names:
+            known = ", ".join(sorted(names)) if names else "none declared"
+            raise ConfigError(
+                f"surface[{i}].body = {s.body!r} is invalid: no [[body]] has this name (bodies: {known})"
+            )
+    joints = {b.name: b for b in ac.bodies if b.joint is not None}
+    seen: dict[str, int] = {}
+    for i, a in enumerate(ac.actuators):
+        if a.joint not in joints:
+            raise ConfigError(
+                f"actuator[{i}].joint = {a.joint!r} is invalid: no joint has this name "
+                f"(joints: {', '.join(joints) or 'none'})"
+            )
+        if a.joint in seen:
+            raise ConfigError(
+                f"actuator[{i}].joint = {a.joint!r} is invalid: actuator[{seen[a.joint]}] drives it too"
+            )
+        seen[a.joint] = i
+        for key in ("omega", "zeta"):
+            v = getattr(a, key)
+            if not (isinstance(v, int | float) and math.isfinite(v) and v > 0):
+                raise ConfigError(f"actuator[{i}].{key} = {v!r} is invalid: it must be a finite number > 0")
+        if a.limits_deg is not None:
+            lo, hi = a.limits_deg
+            if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+                raise ConfigError(
+                    f"actuator[{i}].limits_deg = {list(a.limits_deg)} is invalid: "
+                    "it must be [min, max] with min < max"
+                )
+            jt = joints[a.joint].joint
+            assert jt is not None
+            q0_deg = math.degrees(jt.q0) if jt.type == "revolute" else jt.q0
+            if not lo <= q0_deg <= hi:
+                raise ConfigError(
+                    f"actuator[{i}].limits_deg = {list(a.limits_deg)} is invalid: the reference "
+                    f"configuration of joint {a.joint!r} ({q0_deg:g}) lies outside them"
+                )
+        if a.rate_limit_deg is not None and not (math.isfinite(a.rate_limit_deg) and a.rate_limit_deg > 0):
+            raise ConfigError(
+                f"actuator[{i}].rate_limit_deg = {a.rate_limit_deg!r} is invalid: it must be > 0"
+            )

@@ -95,9 +95,7 @@ def _aero(args: argparse.Namespace) -> int:
         args.out.mkdir(parents=True, exist_ok=True)
         data = result.to_dict() | {"CD_i_trefftz": result.CD_i_trefftz, "n_panels": model.n_panels}
         (args.out / "aero.json").write_text(json.dumps(data, indent=2) + "\n")
-        plot_spanwise_loading(result, aircraft.name).savefig(
-            args.out / "spanwise_loading.png", dpi=150
-        )
+        plot_spanwise_loading(result, aircraft.name).savefig(args.out / "spanwise_loading.png", dpi=150)
         if not args.json:
             print(f"wrote {args.out / 'aero.json'} and {args.out / 'spanwise_loading.png'}")
     return 0

@@ -16,7 +16,7 @@ from typing import Any
 
 import tomllib
 
-from .aircraft import Aircraft, Reference
+from .aircraft import JOINT_TYPES, Actuator, Aircraft, Body, Joint, Reference
 from .errors import ConfigError
 from .geometry import SPACINGS, Section, Surface, naca4_camber
 
@@ -78,18 +78,13 @@ class Node:
         ok = (
             isinstance(v, list)
             and len(v) == n
-            and all(
-                isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x)
-                for x in v
-            )
+            and all(isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x) for x in v)
         )
         if not ok:
             raise self.fail(name, v, f"it must be a list of {n} finite numbers")
         return tuple(float(x) for x in v)
 
-    def string(
-        self, name: str, default: Any = ..., *, choices: tuple[str, ...] | None = None
-    ) -> str:
+    def string(self, name: str, default: Any = ..., *, choices: tuple[str, ...] | None = None) -> str:
         v = self.get(name, default, what="a string")
         if not isinstance(v, str):
             raise self.fail(name, v, "it must be a string")
@@ -178,9 +173,7 @@ def _per_interval(
     v = node.get(name, default)
     if isinstance(v, list):
         if len(v) != n_int:
-            raise node.fail(
-                name, v, f"a list needs one entry per interval between sections ({n_int})"
-            )
+            raise node.fail(name, v, f"a list needs one entry per interval between sections ({n_int})")
         items = v
     else:
         items = [v] * n_int
@@ -218,9 +211,7 @@ def _surface(node: Node, bodies: set[str] | None) -> Surface:
         if not isinstance(body, str):
             raise node.fail("body", body, "it must be the name of a [[body]]")
         if bodies is not None and body not in bodies:
-            raise node.fail(
-                "body", body, f"no [[body]] has this name (bodies: {', '.join(sorted(bodies))})"
-            )
+            raise node.fail("body", body, f"no [[body]] has this name (bodies: {', '.join(sorted(bodies))})")
     with _located(node):
         surf = Surface(
             name=name,
@@ -236,12 +227,102 @@ def _surface(node: Node, bodies: set[str] | None) -> Surface:
     return surf
 
 
+def _matrix3(node: Node, name: str) -> tuple[tuple[float, float, float], ...]:
+    v = node.get(name)
+    ok = (
+        isinstance(v, list)
+        and len(v) == 3
+        and all(isinstance(r, list) and len(r) == 3 for r in v)
+        and all(
+            isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x) for r in v for x in r
+        )
+    )
+    if not ok:
+        raise node.fail(
+            name,
+            v,
+            "it must be a 3x3 array of finite numbers, e.g. [[Ixx, 0, 0], [0, Iyy, 0], [0, 0, Izz]]",
+        )
+    return tuple(tuple(float(x) for x in r) for r in v)  # type: ignore[return-value]
+
+
+def _joint(node: Node) -> Joint:
+    kind = node.string("type", choices=JOINT_TYPES)
+    axis = node.vector("axis")
+    origin = node.vector("origin", [0.0, 0.0, 0.0])
+    if node.has("q0_deg") and node.has("q0"):
+        raise node.fail("q0_deg", node.data["q0_deg"], "give q0_deg or q0, not both")
+    if node.has("q0_deg"):
+        if kind != "revolute":
+            raise node.fail("q0_deg", node.data["q0_deg"], "a prismatic joint's q0 is a length: use q0 (m)")
+        q0 = math.radians(node.number("q0_deg"))
+    else:
+        q0 = node.number("q0", 0.0)
+    node.done()
+    return Joint(type=kind, axis=axis, origin=origin, q0=q0)  # type: ignore[arg-type]
+
+
+def _body(node: Node) -> Body:
+    name = node.string("name")
+    parent = node.string("parent") if node.has("parent") else None
+    joint = _joint(node.table("joint")) if node.has("joint") else None
+    mass = cm = inertia = point_masses = None
+    if node.has("point_masses"):
+        v = node.get("point_masses")
+        ok = isinstance(v, list) and all(
+            isinstance(r, list)
+            and len(r) == 4
+            and all(isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x) for x in r)
+            for r in v
+        )
+        if not ok:
+            raise node.fail("point_masses", v, "it must be a list of [m, x, y, z] rows of finite numbers")
+        for k, r in enumerate(v):
+            if r[0] < 0:
+                raise node.fail(f"point_masses[{k}][0]", r[0], "a mass must be >= 0 kg")
+        point_masses = tuple(tuple(float(x) for x in r) for r in v)
+    if node.has("mass"):
+        mass = node.number("mass", rule=lambda m: m > 0.0, rule_text="a mass must be > 0 kg")
+    if node.has("cm"):
+        cm = node.vector("cm")
+    if node.has("inertia"):
+        inertia = _matrix3(node, "inertia")
+    node.done()
+    return Body(
+        name=name,
+        parent=parent,
+        joint=joint,
+        mass=mass,
+        cm=cm,
+        inertia=inertia,  # type: ignore[arg-type]
+        point_masses=point_masses,
+    )  # type: ignore[arg-type]
+
+
+def _actuator(node: Node) -> Actuator:
+    positive = {"rule": lambda v: v > 0.0, "rule_text": "it must be > 0"}
+    joint = node.string("joint")
+    omega = node.number("omega", **positive)
+    zeta = node.number("zeta", **positive)
+    limits = None
+    if node.has("limits_deg"):
+        lim = node.vector("limits_deg", n=2)
+        if not lim[0] < lim[1]:
+            raise node.fail("limits_deg", list(lim), "it must be [min, max] with min < max")
+        limits = (lim[0], lim[1])
+    rate = node.number("rate_limit_deg", **positive) if node.has("rate_limit_deg") else None
+    node.done()
+    return Actuator(joint=joint, omega=omega, zeta=zeta, limits_deg=limits, rate_limit_deg=rate)
+
+
 def parse_aircraft(data: dict[str, Any], source: str = "<aircraft>") -> Aircraft:
     """Validate a parsed aircraft table (as from ``tomllib``)."""
     root = Node(data, "", source)
     name = root.string("name", "aircraft")
     reference = _reference(root.table("reference"))
+    bodies = [_body(b) for b in root.tables("body")]
     surfaces = [_surface(s, None) for s in root.tables("surface", required=True)]
+    actuators = [_actuator(a) for a in root.tables("actuator")]
     seen: dict[str, int] = {}
     for i, s in enumerate(surfaces):
         if s.name in seen:
@@ -251,7 +332,16 @@ def parse_aircraft(data: dict[str, Any], source: str = "<aircraft>") -> Aircraft
             )
         seen[s.name] = i
     root.done()
-    return Aircraft(name=name, reference=reference, surfaces=tuple(surfaces))
+    try:
+        return Aircraft(
+            name=name,
+            reference=reference,
+            surfaces=tuple(surfaces),
+            bodies=tuple(bodies),
+            actuators=tuple(actuators),
+        )
+    except ConfigError as e:
+        raise ConfigError(f"{source}: {e}") from None
 
 
 def load_aircraft(path: str | Path) -> Aircraft:

@@ -124,9 +124,7 @@ class Section:
             raise ConfigError(f"le = {self.le!r} is invalid: it must be three finite numbers (m)")
         object.__setattr__(self, "le", le)
         if not (math.isfinite(self.chord) and self.chord > 0.0):
-            raise ConfigError(
-                f"chord = {self.chord!r} is invalid: it must be a finite number > 0 (m)"
-            )
+            raise ConfigError(f"chord = {self.chord!r} is invalid: it must be a finite number > 0 (m)")
         if not math.isfinite(self.twist_deg):
             raise ConfigError(f"twist_deg = {self.twist_deg!r} is invalid: it must be finite")
         if self.camber is not None:
@@ -202,8 +200,7 @@ class Surface:
         object.__setattr__(self, "sections", secs)
         if len(secs) < 2:
             raise ConfigError(
-                f"surface {self.name!r}: sections has {len(secs)} entries; "
-                "a surface needs at least 2"
+                f"surface {self.name!r}: sections has {len(secs)} entries; a surface needs at least 2"
             )
         n_int = len(secs) - 1
         span = self.spanwise
@@ -221,8 +218,7 @@ class Surface:
         for k, n in enumerate(span_t):
             if not isinstance(n, int) or isinstance(n, bool) or n < 1:
                 raise ConfigError(
-                    f"surface {self.name!r}: spanwise[{k}] = {n!r} is invalid: "
-                    "it must be an integer >= 1"
+                    f"surface {self.name!r}: spanwise[{k}] = {n!r} is invalid: it must be an integer >= 1"
                 )
         for k, s in enumerate(spac_t):
             if s not in SPACINGS:

@@ -19,8 +19,7 @@ def test_lift_slope_tends_to_two_pi_as_aspect_ratio_grows():
     from below and monotonically, as lifting-line theory's 2 pi AR / (AR + 2)
     is (Anderson Eq. 5.69)."""
     slopes = [
-        lift_slope(mw.AeroModel(rectangular_wing(ar, spanwise=max(8, ar))))
-        for ar in (10, 50, 200, 1000)
+        lift_slope(mw.AeroModel(rectangular_wing(ar, spanwise=max(8, ar)))) for ar in (10, 50, 200, 1000)
     ]
     assert all(a < b for a, b in pairwise(slopes))
     assert slopes[-1] < 2 * math.pi
@@ -118,9 +117,7 @@ def test_mesh_refinement_converges(simple_wing):
     cls, cms = [], []
     for nc, ns in ((1, 6), (2, 12), (4, 24), (8, 48)):
         base = simple_wing.surfaces[0]
-        surf = mw.Surface(
-            base.name, base.sections, chordwise=nc, spanwise=ns, spacing="cosine", mirror=True
-        )
+        surf = mw.Surface(base.name, base.sections, chordwise=nc, spanwise=ns, spacing="cosine", mirror=True)
         ac = mw.Aircraft("refined", simple_wing.reference, (surf,))
         r = mw.analyze(ac, mw.OperatingPoint(30.0, 1.0))
         cls.append(r.CL)
@@ -141,17 +138,14 @@ def test_camber_zero_lift_angle_tends_to_thin_airfoil_theory():
     theta = np.linspace(0.0, math.pi, 200_001)
     x, h = 0.5 * (1.0 - np.cos(theta)), 1e-7
     slope = (
-        naca4_mean_line("NACA2412", np.clip(x + h, 0, 1))
-        - naca4_mean_line("NACA2412", np.clip(x - h, 0, 1))
+        naca4_mean_line("NACA2412", np.clip(x + h, 0, 1)) - naca4_mean_line("NACA2412", np.clip(x - h, 0, 1))
     ) / (2 * h)
     reference = math.degrees(-np.trapezoid(slope * (np.cos(theta) - 1.0), theta) / math.pi)
     assert reference == pytest.approx(-2.077, abs=2e-3)
     errors = []
     for nc in (4, 8, 16, 32):
         model = mw.AeroModel(
-            rectangular_wing(
-                8.0, chordwise=nc, spanwise=6, chordwise_spacing="cosine", camber="NACA2412"
-            )
+            rectangular_wing(8.0, chordwise=nc, spanwise=6, chordwise_spacing="cosine", camber="NACA2412")
         )
         cl0 = model.analyze(mw.OperatingPoint(30.0, 0.0)).CL
         alpha_l0 = -cl0 / lift_slope(model) * 180.0 / math.pi

@@ -20,9 +20,7 @@ def test_exception_tree():
 
 
 def test_wrong_dtype_and_shape_name_the_argument():
-    with pytest.raises(
-        mw.InputError, match=r"corners: expected a float64 .* got int64 array of shape"
-    ):
+    with pytest.raises(mw.InputError, match=r"corners: expected a float64 .* got int64 array of shape"):
         _core.VortexLattice(square_panel().astype(np.int64), np.zeros(1, dtype=np.int64))
     with pytest.raises(mw.InputError, match=r"corners: expected shape \(n, 4, 3\)"):
         _core.VortexLattice(np.zeros((2, 3, 3)), np.zeros(2, dtype=np.int64))

@@ -41,9 +41,7 @@ def _single(**kw):
         mw.Section((0.0, 0.0, 0.0), 1.0, kw.pop("twist", 0.0), kw.pop("camber", None)),
         mw.Section((0.0, 2.0, 0.0), 1.0, 0.0),
     )
-    return mw.Surface(
-        "s", secs, chordwise=kw.pop("chordwise", 2), spanwise=kw.pop("spanwise", 3), **kw
-    )
+    return mw.Surface("s", secs, chordwise=kw.pop("chordwise", 2), spanwise=kw.pop("spanwise", 3), **kw)
 
 
 def test_mesh_shapes_and_chord_direction():
@@ -109,6 +107,4 @@ def test_surface_rejects_bad_descriptions():
     with pytest.raises(mw.ConfigError, match="NACA"):
         _single(camber="NACA23012")
     with pytest.raises(mw.ConfigError, match="same y and z"):
-        mw.Surface(
-            "s", (mw.Section((0, 0, 0), 1.0), mw.Section((1, 0, 0), 1.0)), chordwise=1, spanwise=1
-        )
+        mw.Surface("s", (mw.Section((0, 0, 0), 1.0), mw.Section((1, 0, 0), 1.0)), chordwise=1, spanwise=1)

@@ -1,0 +1,327 @@
+//! Bindings of the multibody model (bodies, joints, mass elements).
+
+use std::sync::Arc;
+
+use morphwing_core::model::{
+    point_masses_from_inertia as core_point_masses, Configuration, Joint, JointKind, Model,
+};
+use morphwing_core::CoreError;
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::arrays::{slice, view_f64, view_i64};
+use crate::errors::{InputError, PyCoreError};
+
+fn vec3s(v: &[f64]) -> Vec<[f64; 3]> {
+    v.chunks(3).map(|c| [c[0], c[1], c[2]]).collect()
+}
+
+fn mat<'py>(py: Python<'py>, flat: Vec<f64>, shape: &[usize]) -> PyResult<Bound<'py, PyAny>> {
+    Ok(PyArray1::from_vec(py, flat).reshape(shape.to_vec())?.into_any())
+}
+
+/// A frozen tree of rigid bodies carrying point masses (SPEC.md section 2).
+///
+/// Bodies are in topological order (body 0 is the root; every parent before
+/// its children); joint j attaches body j + 1. Every coordinate is in the
+/// body frame F at q = 0.
+#[derive(Debug)]
+#[pyclass(frozen, module = "morphwing._core")]
+pub struct MultibodyModel {
+    inner: Arc<Model>,
+}
+
+#[pymethods]
+impl MultibodyModel {
+    /// `parents`: (nb,) int64 (entry 0 ignored). `revolute`: (nb - 1,) int64,
+    /// 1 for a revolute joint, 0 for prismatic. `axes`, `origins`: (nb - 1, 3)
+    /// float64, in F at q = 0. `element_body`: (ne,) int64; `element_mass`:
+    /// (ne,) kg; `element_position`: (ne, 3) m, in F at q = 0.
+    #[new]
+    #[allow(clippy::too_many_arguments)] // one argument per array of the model
+    fn new(
+        py: Python<'_>,
+        parents: &Bound<'_, PyAny>,
+        revolute: &Bound<'_, PyAny>,
+        axes: &Bound<'_, PyAny>,
+        origins: &Bound<'_, PyAny>,
+        element_body: &Bound<'_, PyAny>,
+        element_mass: &Bound<'_, PyAny>,
+        element_position: &Bound<'_, PyAny>,
+    ) -> PyResult<Self> {
+        let p = view_i64(parents, "parents", None)?;
+        let nb = p.shape()[0];
+        let nj = nb.saturating_sub(1);
+        let r = view_i64(revolute, "revolute", Some(nj))?;
+        let ax = view_f64(axes, "axes", &[Some(nj), Some(3)])?;
+        let or = view_f64(origins, "origins", &[Some(nj), Some(3)])?;
+        let eb = view_i64(element_body, "element_body", None)?;
+        let ne = eb.shape()[0];
+        let em = view_f64(element_mass, "element_mass", &[Some(ne)])?;
+        let ep = view_f64(element_position, "element_position", &[Some(ne), Some(3)])?;
+        let to_usize = |v: &[i64], name: &str| -> PyResult<Vec<usize>> {
+            v.iter()
+                .enumerate()
+                .map(|(i, &x)| {
+                    usize::try_from(x)
+                        .map_err(|_| InputError::new_err(format!("{name}[{i}] = {x} must be >= 0")))
+                })
+                .collect()
+        };
+        let parents = to_usize(slice(&p, "parents")?, "parents")?;
+        let bodies = to_usize(slice(&eb, "element_body")?, "element_body")?;
+        let kinds = slice(&r, "revolute")?;
+        let (ax, or) = (vec3s(slice(&ax, "axes")?), vec3s(slice(&or, "origins")?));
+        let joints: Vec<Joint> = (0..nj)
+            .map(|j| Joint {
+                kind: if kinds[j] != 0 {
+                    JointKind::Revolute
+                } else {
+                    JointKind::Prismatic
+                },
+                axis: ax[j],
+                origin: or[j],
+            })
+            .collect();
+        let masses = slice(&em, "element_mass")?;
+        let pos = vec3s(slice(&ep, "element_position")?);
+        let model = py
+            .detach(|| Model::new(&parents, &joints, &bodies, masses, &pos))
+            .map_err(PyCoreError::from)?;
+        Ok(Self {
+            inner: Arc::new(model),
+        })
+    }
+
+    /// Number of joints.
+    #[getter]
+    fn n_joints(&self) -> usize {
+        self.inner.n_joints()
+    }
+
+    /// Number of bodies.
+    #[getter]
+    fn n_bodies(&self) -> usize {
+        self.inner.n_bodies()
+    }
+
+    /// Number of mass elements.
+    #[getter]
+    fn n_elements(&self) -> usize {
+        self.inner.n_elements()
+    }
+
+    /// Total mass, kg.
+    #[getter]
+    fn mass(&self) -> f64 {
+        self.inner.mass()
+    }
+
+    /// The mass sums at one configuration, as a dict of arrays (SPEC.md
+    /// section 2): `mass` kg, `first_moment` (3,) kg m (= m dr_cm),
+    /// `first_moment_rate` (3,), `first_moment_accel` (3,), `inertia` (3, 3)
+    /// kg m^2 about O, `inertia_rate` (3, 3), `relative_angular_momentum`
+    /// (3,) (sum m r x v'), `relative_angular_momentum_rate` (3,)
+    /// (sum m r x v'dot), `cm_jacobian` (3, n_joints) m/rad.
+    fn mass_sums<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qdot: &Bound<'py, PyAny>,
+        qddot: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let nj = Some(self.inner.n_joints());
+        let (q, qd, qdd) = (
+            view_f64(q, "q", &[nj])?,
+            view_f64(qdot, "qdot", &[nj])?,
+            view_f64(qddot, "qddot", &[nj])?,
+        );
+        let c = Configuration {
+            q: slice(&q, "q")?,
+            qdot: slice(&qd, "qdot")?,
+            qddot: slice(&qdd, "qddot")?,
+        };
+        let s = py
+            .detach(|| self.inner.mass_sums(&c))
+            .map_err(PyCoreError::from)?;
+        let d = PyDict::new(py);
+        let n = self.inner.n_joints();
+        d.set_item("mass", s.mass)?;
+        d.set_item("first_moment", PyArray1::from_slice(py, &s.first_moment))?;
+        d.set_item(
+            "first_moment_rate",
+            PyArray1::from_slice(py, &s.first_moment_rate),
+        )?;
+        d.set_item(
+            "first_moment_accel",
+            PyArray1::from_slice(py, &s.first_moment_accel),
+        )?;
+        d.set_item(
+            "inertia",
+            mat(py, s.inertia.iter().flatten().copied().collect(), &[3, 3])?,
+        )?;
+        d.set_item(
+            "inertia_rate",
+            mat(py, s.inertia_rate.iter().flatten().copied().collect(), &[3, 3])?,
+        )?;
+        d.set_item(
+            "relative_angular_momentum",
+            PyArray1::from_slice(py, &s.relative_angular_momentum),
+        )?;
+        d.set_item(
+            "relative_angular_momentum_rate",
+            PyArray1::from_slice(py, &s.relative_angular_momentum_rate),
+        )?;
+        let cj: Vec<f64> = (0..3)
+            .flat_map(|i| s.cm_jacobian.iter().map(move |j| j[i]))
+            .collect();
+        d.set_item("cm_jacobian", mat(py, cj, &[3, n])?)?;
+        Ok(d)
+    }
+
+    /// Element kinematics at one configuration: `(position (ne, 3),
+    /// jacobian (ne, n_joints, 3), hessian (ne, n_joints, n_joints, 3),
+    /// velocity (ne, 3), acceleration (ne, 3))`, in F.
+    #[allow(clippy::type_complexity)]
+    fn element_kinematics<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qdot: &Bound<'py, PyAny>,
+        qddot: &Bound<'py, PyAny>,
+    ) -> PyResult<(
+        Bound<'py, PyAny>,
+        Bound<'py, PyAny>,
+        Bound<'py, PyAny>,
+        Bound<'py, PyAny>,
+        Bound<'py, PyAny>,
+    )> {
+        let nj = self.inner.n_joints();
+        let (q, qd, qdd) = (
+            view_f64(q, "q", &[Some(nj)])?,
+            view_f64(qdot, "qdot", &[Some(nj)])?,
+            view_f64(qddot, "qddot", &[Some(nj)])?,
+        );
+        let c = Configuration {
+            q: slice(&q, "q")?,
+            qdot: slice(&qd, "qdot")?,
+            qddot: slice(&qdd, "qddot")?,
+        };
+        let k = py
+            .detach(|| self.inner.element_kinematics(&c))
+            .map_err(PyCoreError::from)?;
+        let ne = self.inner.n_elements();
+        let flat = |v: &[[f64; 3]]| -> Vec<f64> { v.iter().flatten().copied().collect() };
+        let jac: Vec<f64> = k
+            .jacobian
+            .iter()
+            .flat_map(|e| e.iter().flatten().copied())
+            .collect();
+        let hes: Vec<f64> = k
+            .hessian
+            .iter()
+            .flat_map(|e| e.iter().flat_map(|r| r.iter().flatten().copied()))
+            .collect();
+        Ok((
+            mat(py, flat(&k.position), &[ne, 3])?,
+            mat(py, jac, &[ne, nj, 3])?,
+            mat(py, hes, &[ne, nj, nj, 3])?,
+            mat(py, flat(&k.velocity), &[ne, 3])?,
+            mat(py, flat(&k.acceleration), &[ne, 3])?,
+        ))
+    }
+
+    /// Mass sums at many configurations: `q`, `qdot`, `qddot` are
+    /// (n_cases, n_joints); returns the dict of `mass_sums` with a leading
+    /// (n_cases,) axis on every array.
+    fn mass_sums_batch<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qdot: &Bound<'py, PyAny>,
+        qddot: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let nj = self.inner.n_joints();
+        let qv = view_f64(q, "q", &[None, Some(nj)])?;
+        let nc = qv.shape()[0];
+        let qdv = view_f64(qdot, "qdot", &[Some(nc), Some(nj)])?;
+        let qddv = view_f64(qddot, "qddot", &[Some(nc), Some(nj)])?;
+        let (qs, qds, qdds) = (slice(&qv, "q")?, slice(&qdv, "qdot")?, slice(&qddv, "qddot")?);
+        let model = &self.inner;
+        let sums: Result<Vec<_>, CoreError> = py.detach(|| {
+            (0..nc)
+                .map(|c| {
+                    let r = c * nj..(c + 1) * nj;
+                    model.mass_sums(&Configuration {
+                        q: &qs[r.clone()],
+                        qdot: &qds[r.clone()],
+                        qddot: &qdds[r],
+                    })
+                })
+                .collect()
+        });
+        let sums = sums.map_err(PyCoreError::from)?;
+        let d = PyDict::new(py);
+        d.set_item(
+            "mass",
+            PyArray1::from_vec(py, sums.iter().map(|s| s.mass).collect()),
+        )?;
+        let v3 = |f: &dyn Fn(&morphwing_core::model::MassSums) -> [f64; 3]| -> Vec<f64> {
+            sums.iter().flat_map(f).collect()
+        };
+        d.set_item("first_moment", mat(py, v3(&|s| s.first_moment), &[nc, 3])?)?;
+        d.set_item(
+            "first_moment_rate",
+            mat(py, v3(&|s| s.first_moment_rate), &[nc, 3])?,
+        )?;
+        d.set_item(
+            "first_moment_accel",
+            mat(py, v3(&|s| s.first_moment_accel), &[nc, 3])?,
+        )?;
+        d.set_item(
+            "relative_angular_momentum",
+            mat(py, v3(&|s| s.relative_angular_momentum), &[nc, 3])?,
+        )?;
+        d.set_item(
+            "relative_angular_momentum_rate",
+            mat(py, v3(&|s| s.relative_angular_momentum_rate), &[nc, 3])?,
+        )?;
+        let m33 = |f: &dyn Fn(&morphwing_core::model::MassSums) -> [[f64; 3]; 3]| -> Vec<f64> {
+            sums.iter().flat_map(|s| f(s).into_iter().flatten()).collect()
+        };
+        d.set_item("inertia", mat(py, m33(&|s| s.inertia), &[nc, 3, 3])?)?;
+        d.set_item("inertia_rate", mat(py, m33(&|s| s.inertia_rate), &[nc, 3, 3])?)?;
+        let cj: Vec<f64> = sums
+            .iter()
+            .flat_map(|s| (0..3).flat_map(move |i| s.cm_jacobian.iter().map(move |j| j[i])))
+            .collect();
+        d.set_item("cm_jacobian", mat(py, cj, &[nc, 3, nj])?)?;
+        Ok(d)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "MultibodyModel(n_bodies={}, n_joints={}, n_elements={}, mass={})",
+            self.inner.n_bodies(),
+            self.inner.n_joints(),
+            self.inner.n_elements(),
+            self.inner.mass()
+        )
+    }
+}
+
+/// Six point masses (6, 4) rows `[m, x, y, z]` that reproduce `mass` (kg),
+/// `cm` (3,) m and `inertia` (3, 3) kg m^2 about the CM (off-diagonals minus
+/// the products of inertia) exactly (SPEC.md section 2).
+#[pyfunction]
+pub fn point_masses_from_inertia<'py>(
+    py: Python<'py>,
+    mass: f64,
+    cm: [f64; 3],
+    inertia: [[f64; 3]; 3],
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let pts = core_point_masses(mass, cm, inertia).map_err(PyCoreError::from)?;
+    let flat: Vec<f64> = pts.iter().flat_map(|(m, r)| [*m, r[0], r[1], r[2]]).collect();
+    PyArray1::from_vec(py, flat).reshape([6, 4])
+}
