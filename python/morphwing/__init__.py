@@ -7,7 +7,7 @@ docs/ARCHITECTURE.md. Everything is SI, body frame x forward, y right, z down.
 from ._core import __version__
 from .aero import AeroModel, OperatingPoint, SpanwiseLoading, SteadyResult, analyze
 from .aircraft import Actuator, Aircraft, Body, Joint, MassProperties, Reference
-from .config import load_aircraft, parse_aircraft
+from .config import gull_wing, load_aircraft, parse_aircraft
 from .errors import ConfigError, GeometryError, InputError, MorphwingError, SolverError
 from .geometry import Section, Surface, SurfaceMesh
 
@@ -32,6 +32,7 @@ __all__ = [
     "SurfaceMesh",
     "__version__",
     "analyze",
+    "gull_wing",
     "load_aircraft",
     "parse_aircraft",
 ]

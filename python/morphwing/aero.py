@@ -143,23 +143,28 @@ class AeroModel:
     """The lifting surfaces of an aircraft as a factored vortex lattice.
 
     Args:
-        aircraft: the aircraft (its surfaces at their described position).
+        aircraft: the aircraft.
+        q: joint coordinates at which its surfaces are posed (rad or m;
+            default: the reference configuration ``aircraft.q0``).
         trailing: direction of the trailing legs, body axes (default -x).
     """
 
-    def __init__(self, aircraft: Aircraft, trailing: tuple[float, float, float] = (-1.0, 0.0, 0.0)):
+    def __init__(
+        self,
+        aircraft: Aircraft,
+        q: NDArray[np.float64] | None = None,
+        trailing: tuple[float, float, float] = (-1.0, 0.0, 0.0),
+    ):
         self.aircraft = aircraft
         meshes = aircraft.meshes()
         self.mesh_names = tuple(m.name for m in meshes)
-        corners, strips, strip_mesh = [], [], []
+        strips, strip_mesh = [], []
         offset = 0
         for k, m in enumerate(meshes):
-            c = m.panel_corners()
-            corners.append(c)
             strips.append(offset + np.repeat(np.arange(m.n_spanwise), m.n_chordwise))
             strip_mesh.extend([k] * m.n_spanwise)
             offset += m.n_spanwise
-        self.corners = np.ascontiguousarray(np.concatenate(corners), dtype=float)
+        self.corners = np.ascontiguousarray(aircraft.panel_corners(q), dtype=float)
         self.strip_of_panel = np.ascontiguousarray(np.concatenate(strips), dtype=np.int64)
         self.mesh_of_strip = np.asarray(strip_mesh, dtype=np.int64)
         try:

@@ -188,9 +188,47 @@ class Aircraft:
         """Panel grids of every surface (mirror images after their surface)."""
         return [m for s in self.surfaces for m in s.mesh()]
 
-    def panel_corners(self) -> NDArray[np.float64]:
-        """(n_panels, 4, 3) panel corners ``[le_a, le_b, te_a, te_b]``, m, body frame."""
-        return np.concatenate([m.panel_corners() for m in self.meshes()], axis=0)
+    def panel_corners(self, q: NDArray[np.float64] | None = None) -> NDArray[np.float64]:
+        """(n_panels, 4, 3) panel corners ``[le_a, le_b, te_a, te_b]``, m, body
+        frame, with each surface moved with its body to the joint coordinates
+        ``q`` (default: the reference configuration ``q0``; an aircraft
+        without bodies is rigid)."""
+        meshes = [(s, m) for s in self.surfaces for m in s.mesh()]
+        if not self.bodies:
+            return np.concatenate([m.panel_corners() for _, m in meshes], axis=0)
+        q = self.q0 if q is None else np.ascontiguousarray(q, dtype=float)
+        model = self.compile()
+        if q.shape != (model.n_joints,):
+            raise InputError(f"q: expected {model.n_joints} joint coordinates, got shape {q.shape}")
+        rot, trans = model.body_poses(q)
+        index = {name: k for k, name in enumerate(self.body_order)}
+        out = []
+        for s, m in meshes:
+            k = index[s.body] if s.body is not None else 0
+            c = m.panel_corners()
+            out.append(c @ rot[k].T + trans[k])
+        return np.ascontiguousarray(np.concatenate(out, axis=0))
+
+    def to_dict(self) -> dict:
+        """The aircraft as the table the file format describes (round-trips
+        through :func:`morphwing.parse_aircraft`)."""
+        ref = self.reference
+        out: dict = {
+            "name": self.name,
+            "reference": {"area": ref.area, "span": ref.span, "chord": ref.chord, "point": list(ref.point)},
+        }
+        if self.bodies:
+            out["body"] = [_body_dict(b) for b in self.bodies]
+        out["surface"] = [_surface_dict(s) for s in self.surfaces]
+        if self.actuators:
+            out["actuator"] = [_actuator_dict(a) for a in self.actuators]
+        return out
+
+    def to_toml(self) -> str:
+        """The aircraft file (TOML) that reads back to an equal aircraft."""
+        from .config import dump_aircraft_toml
+
+        return dump_aircraft_toml(self.to_dict())
 
     # -- the tree ---------------------------------------------------------
 
@@ -272,6 +310,56 @@ class Aircraft:
         inertia_o = s["inertia"]
         inertia_cm = inertia_o - m * (float(c @ c) * np.eye(3) - np.outer(c, c))
         return MassProperties(m, c, inertia_o, inertia_cm, s["cm_jacobian"])
+
+
+def _body_dict(b: Body) -> dict:
+    d: dict = {"name": b.name}
+    if b.parent is not None:
+        d["parent"] = b.parent
+    if b.joint is not None:
+        d["joint"] = {
+            "type": b.joint.type,
+            "axis": [float(x) for x in b.joint.axis],
+            "origin": [float(x) for x in b.joint.origin],
+            "q0": float(b.joint.q0),
+        }
+    if b.point_masses is not None:
+        d["point_masses"] = [[float(x) for x in r] for r in b.point_masses]
+    if b.mass is not None:
+        d["mass"] = float(b.mass)
+    if b.cm is not None:
+        d["cm"] = [float(x) for x in b.cm]
+    if b.inertia is not None:
+        d["inertia"] = [[float(x) for x in r] for r in b.inertia]
+    return d
+
+
+def _surface_dict(s: Surface) -> dict:
+    d: dict = {"name": s.name}
+    if s.body is not None:
+        d["body"] = s.body
+    secs = []
+    for sec in s.sections:
+        e: dict = {"le": list(sec.le), "chord": float(sec.chord), "twist_deg": float(sec.twist_deg)}
+        if sec.camber is not None:
+            e["camber"] = sec.camber
+        secs.append(e)
+    d["sections"] = secs
+    d["chordwise"] = s.chordwise
+    d["spanwise"] = list(s.spanwise)  # type: ignore[arg-type]
+    d["spacing"] = list(s.spacing)
+    d["chordwise_spacing"] = s.chordwise_spacing
+    d["mirror"] = s.mirror
+    return d
+
+
+def _actuator_dict(a: Actuator) -> dict:
+    d: dict = {"joint": a.joint, "omega": float(a.omega), "zeta": float(a.zeta)}
+    if a.limits_deg is not None:
+        d["limits_deg"] = [float(x) for x in a.limits_deg]
+    if a.rate_limit_deg is not None:
+        d["rate_limit_deg"] = float(a.rate_limit_deg)
+    return d
 
 
 def _validate_tree(bodies: tuple[Body, ...]) -> list[int]:

@@ -15,7 +15,7 @@ from pathlib import Path
 
 from .aero import RHO_SEA_LEVEL, AeroModel, OperatingPoint, SteadyResult
 from .config import load_aircraft
-from .errors import MorphwingError
+from .errors import InputError, MorphwingError
 
 
 def _aero_parser(sub: argparse._SubParsersAction) -> None:
@@ -46,6 +46,14 @@ def _aero_parser(sub: argparse._SubParsersAction) -> None:
         type=float,
         default=RHO_SEA_LEVEL,
         help=f"air density, kg/m^3 (default {RHO_SEA_LEVEL}, ISA sea level)",
+    )
+    p.add_argument(
+        "--q-deg",
+        type=float,
+        nargs="+",
+        metavar="Q",
+        help="joint angles, deg (m for prismatic joints), one per joint in the file's joint order; "
+        "default: the reference configuration",
     )
     p.add_argument("--json", action="store_true", help="print a JSON object instead of a table")
     p.add_argument("--out", type=Path, help="also write aero.json and spanwise_loading.png here")
@@ -83,7 +91,23 @@ def _aero(args: argparse.Namespace) -> int:
         rates=tuple(args.rates),
         density=args.density,
     )
-    model = AeroModel(aircraft)
+    q = None
+    if args.q_deg is not None:
+        import math
+
+        import numpy as np
+
+        names = aircraft.joint_names
+        if len(args.q_deg) != len(names):
+            raise InputError(
+                f"--q-deg: {len(args.q_deg)} values given; the aircraft has {len(names)} "
+                f"joints ({', '.join(names) or 'none'})"
+            )
+        kinds = {b.name: b.joint.type for b in aircraft.bodies if b.joint is not None}
+        q = np.array(
+            [math.radians(v) if kinds[n] == "revolute" else v for n, v in zip(names, args.q_deg, strict=True)]
+        )
+    model = AeroModel(aircraft, q=q)
     result = model.analyze(op)
     if args.json:
         print(json.dumps(result.to_dict()))

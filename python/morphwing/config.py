@@ -356,3 +356,60 @@ def load_aircraft(path: str | Path) -> Aircraft:
     except tomllib.TOMLDecodeError as e:
         raise ConfigError(f"{path}: not valid TOML: {e}") from None
     return parse_aircraft(data, str(path))
+
+
+def gull_wing() -> Aircraft:
+    """The gull-wing aircraft of the paper (Sec. IV), as designed in
+    docs/gull-wing.md: fuselage, left and right wing and winglet, left and
+    right ruddervon, six actuators; reference configuration ``q0``."""
+    from importlib.resources import files
+
+    return load_aircraft(str(files("morphwing") / "data" / "gull_wing.toml"))
+
+
+def _toml_value(v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        if not math.isfinite(v):
+            raise ConfigError(f"cannot write the non-finite number {v!r} to TOML")
+        return repr(float(v))
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(v, list | tuple):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return "{ " + ", ".join(f"{k} = {_toml_value(x)}" for k, x in v.items()) + " }"
+    raise ConfigError(f"cannot write {type(v).__name__} value {v!r} to TOML")
+
+
+def dump_aircraft_toml(data: dict[str, Any]) -> str:
+    """Write an aircraft table (the structure :func:`parse_aircraft` reads) as
+    TOML: scalars first, then tables, then arrays of tables. Lists of tables
+    inside an entry (``sections``) are written one inline table per line."""
+    lines: list[str] = []
+    scalars = {
+        k: v
+        for k, v in data.items()
+        if not isinstance(v, dict | list) or (isinstance(v, list) and not (v and isinstance(v[0], dict)))
+    }
+    for k, v in scalars.items():
+        lines.append(f"{k} = {_toml_value(v)}")
+    for k, v in data.items():
+        if isinstance(v, dict):
+            lines.append(f"\n[{k}]")
+            lines.extend(f"{kk} = {_toml_value(vv)}" for kk, vv in v.items())
+    for k, v in data.items():
+        if isinstance(v, list) and v and isinstance(v[0], dict):
+            for entry in v:
+                lines.append(f"\n[[{k}]]")
+                for kk, vv in entry.items():
+                    if isinstance(vv, list) and vv and isinstance(vv[0], dict):
+                        lines.append(f"{kk} = [")
+                        lines.extend(f"  {_toml_value(x)}," for x in vv)
+                        lines.append("]")
+                    else:
+                        lines.append(f"{kk} = {_toml_value(vv)}")
+    return "\n".join(lines) + "\n"

@@ -232,6 +232,28 @@ impl MultibodyModel {
         ))
     }
 
+    /// Pose of every body at `q`: `(rotation (nb, 3, 3), translation (nb, 3))`
+    /// such that a point `x0` of body b (F at q = 0) is at
+    /// `rotation[b] @ x0 + translation[b]`, bodies in topological order.
+    fn body_poses<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        let nj = self.inner.n_joints();
+        let q = view_f64(q, "q", &[Some(nj)])?;
+        let q = slice(&q, "q")?;
+        let poses = self.inner.poses(q).map_err(PyCoreError::from)?;
+        let nb = self.inner.n_bodies();
+        let rot: Vec<f64> = poses
+            .rot
+            .iter()
+            .flat_map(|m| m.iter().flatten().copied())
+            .collect();
+        let tr: Vec<f64> = poses.trans.iter().flatten().copied().collect();
+        Ok((mat(py, rot, &[nb, 3, 3])?, mat(py, tr, &[nb, 3])?))
+    }
+
     /// Mass sums at many configurations: `q`, `qdot`, `qddot` are
     /// (n_cases, n_joints); returns the dict of `mass_sums` with a leading
     /// (n_cases,) axis on every array.
