@@ -98,6 +98,13 @@ class MultibodyModel:
     def mass_sums(
         self, q: NDArray[np.float64], qdot: NDArray[np.float64], qddot: NDArray[np.float64]
     ) -> dict[str, Any]: ...
+    def point_kinematics(
+        self,
+        body: NDArray[np.int64],
+        points: NDArray[np.float64],
+        q: NDArray[np.float64],
+        qdot: NDArray[np.float64],
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]: ...
     def body_poses(self, q: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
     def mass_sums_batch(
         self, q: NDArray[np.float64], qdot: NDArray[np.float64], qddot: NDArray[np.float64]

@@ -230,6 +230,13 @@ class Aircraft:
 
         return dump_aircraft_toml(self.to_dict())
 
+    def plot(self, q: NDArray[np.float64] | None = None, title: str | None = None):
+        """Draw the aircraft in 3D at joint coordinates ``q`` (default ``q0``):
+        panels coloured by body, joint axes, body CMs. Returns the figure."""
+        from .plotting import plot_aircraft
+
+        return plot_aircraft(self, q, title)
+
     # -- the tree ---------------------------------------------------------
 
     @property

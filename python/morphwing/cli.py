@@ -91,22 +91,7 @@ def _aero(args: argparse.Namespace) -> int:
         rates=tuple(args.rates),
         density=args.density,
     )
-    q = None
-    if args.q_deg is not None:
-        import math
-
-        import numpy as np
-
-        names = aircraft.joint_names
-        if len(args.q_deg) != len(names):
-            raise InputError(
-                f"--q-deg: {len(args.q_deg)} values given; the aircraft has {len(names)} "
-                f"joints ({', '.join(names) or 'none'})"
-            )
-        kinds = {b.name: b.joint.type for b in aircraft.bodies if b.joint is not None}
-        q = np.array(
-            [math.radians(v) if kinds[n] == "revolute" else v for n, v in zip(names, args.q_deg, strict=True)]
-        )
+    q = _q_from_degrees(aircraft, args.q_deg)
     model = AeroModel(aircraft, q=q)
     result = model.analyze(op)
     if args.json:
@@ -125,6 +110,53 @@ def _aero(args: argparse.Namespace) -> int:
     return 0
 
 
+def _q_from_degrees(aircraft, q_deg):
+    """Joint coordinates (rad, m for prismatic joints) from --q-deg values."""
+    import math
+
+    import numpy as np
+
+    if q_deg is None:
+        return None
+    names = aircraft.joint_names
+    if len(q_deg) != len(names):
+        raise InputError(
+            f"--q-deg: {len(q_deg)} values given; the aircraft has {len(names)} joints "
+            f"({', '.join(names) or 'none'})"
+        )
+    kinds = {b.name: b.joint.type for b in aircraft.bodies if b.joint is not None}
+    return np.array(
+        [math.radians(v) if kinds[n] == "revolute" else v for n, v in zip(names, q_deg, strict=True)]
+    )
+
+
+def _plot_aircraft_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "plot-aircraft",
+        help="draw an aircraft file in 3D at a configuration",
+        description="Draw the aircraft's panels (coloured by body), joint axes and body CMs at a "
+        "configuration and save the picture.",
+    )
+    p.add_argument("aircraft", type=Path, help="aircraft TOML file")
+    p.add_argument(
+        "--q-deg",
+        type=float,
+        nargs="+",
+        metavar="Q",
+        help="joint angles, deg (m for prismatic), in the file's joint order; default q0",
+    )
+    p.add_argument("-o", "--output", type=Path, required=True, help="output image (PNG, PDF, SVG)")
+
+
+def _plot_aircraft(args: argparse.Namespace) -> int:
+    aircraft = load_aircraft(args.aircraft)
+    fig = aircraft.plot(_q_from_degrees(aircraft, args.q_deg))
+    args.output.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(args.output, dpi=150)
+    print(f"wrote {args.output}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="morphwing",
@@ -132,13 +164,14 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     _aero_parser(sub)
+    _plot_aircraft_parser(sub)
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
-        return {"aero": _aero}[args.command](args)
+        return {"aero": _aero, "plot-aircraft": _plot_aircraft}[args.command](args)
     except MorphwingError as e:
         print(f"morphwing {args.command}: error: {e}", file=sys.stderr)
         return 2

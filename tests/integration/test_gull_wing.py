@@ -132,3 +132,35 @@ def test_cli_analyses_a_configuration(capsys):
     flat = json.loads(capsys.readouterr().out)
     assert flat["CL"] > gull["CL"] > 0
     assert main(["aero", path, "--speed", "70", "--q-deg", "0", "0"]) == 2
+
+
+def test_panel_point_kinematics_match_finite_differences(aircraft):
+    """Panel points move with their bodies: the velocity x_dot = sum_j
+    x_{i,j} qdot_j (SPEC.md section 5) and the Jacobian x_{i,j} agree with
+    central differences of the posed panel corners."""
+    model = aircraft.compile()
+    order = aircraft.body_order
+    corners = np.concatenate([m.panel_corners() for m in aircraft.meshes()])
+    body = np.concatenate([[order.index(s.body or order[0])] * s.n_panels for s in aircraft.surfaces])
+    pts0 = np.ascontiguousarray(corners[:, 0, :])
+    q = aircraft.q0 + 0.1
+    qdot = np.array([0.5, -1.0, 0.2, 0.4, 0.8, -0.3])
+    pos, vel, jac = model.point_kinematics(body.astype(np.int64), pts0, q, qdot)
+    assert np.allclose(pos, aircraft.panel_corners(q)[:, 0, :], rtol=0, atol=1e-14)
+    h = 1e-6
+    fd = (aircraft.panel_corners(q + h * qdot)[:, 0, :] - aircraft.panel_corners(q - h * qdot)[:, 0, :]) / (
+        2 * h
+    )
+    assert np.allclose(vel, fd, rtol=0, atol=1e-7 * np.abs(vel).max())
+    assert np.allclose(np.einsum("pjk,j->pk", jac, qdot), vel, rtol=0, atol=1e-14)
+
+
+def test_plot_aircraft(tmp_path):
+    """`morphwing plot-aircraft` draws the gull-wing and writes the picture."""
+    from morphwing.cli import main
+
+    path = str(mw.config.__file__).replace("config.py", "data/gull_wing.toml")
+    out = tmp_path / "gull.png"
+    assert main(["plot-aircraft", path, "-o", str(out)]) == 0
+    assert out.stat().st_size > 20_000
+    assert main(["plot-aircraft", path, "--q-deg", "0", "-o", str(out)]) == 2

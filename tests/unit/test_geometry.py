@@ -108,3 +108,58 @@ def test_surface_rejects_bad_descriptions():
         _single(camber="NACA23012")
     with pytest.raises(mw.ConfigError, match="same y and z"):
         mw.Surface("s", (mw.Section((0, 0, 0), 1.0), mw.Section((1, 0, 0), 1.0)), chordwise=1, spanwise=1)
+
+
+def test_import_avl_keywords():
+    """Every keyword of tests/data/keywords.avl lands where the AVL manual
+    puts it, converted to morphwing's axes ((x, y, z) = (-X, Y, -Z))."""
+    from conftest import REPO
+
+    ac = mw.import_avl(REPO / "tests" / "data" / "keywords.avl")
+    assert ac.name == "Keyword test aircraft"
+    assert (ac.reference.area, ac.reference.chord, ac.reference.span) == (30.0, 2.0, 15.0)
+    assert ac.reference.point == (-0.5, 0.0, -0.0)
+    wing, tail = ac.surfaces
+    assert wing.mirror and tail.mirror
+    assert wing.chordwise == 1 and wing.spanwise == (12,) and wing.spacing == ("uniform",)
+    assert [s.twist_deg for s in wing.sections] == [2.0, 2.0]  # ANGLE adds to Ainc
+    assert wing.sections[1].le == (-0.4, 7.5, -0.0) and wing.sections[1].chord == 1.8
+    # Tail: SCALE 0.5 then TRANSLATE (10, 0, 1) in AVL axes, then (-X, Y, -Z).
+    assert tail.sections[1].le == (-(0.5 + 10.0), 1.5, -(0.5 + 1.0))
+    assert tail.sections[1].chord == 0.7
+    assert tail.sections[1].twist_deg == pytest.approx(-1.0)
+    assert tail.sections[0].camber == "NACA0012" and tail.sections[1].camber == "NACA2412"
+    assert tail.chordwise == 4 and tail.chordwise_spacing == "cosine"
+    assert sum(tail.spanwise) == 6 and tail.spacing == ("sine", "sine")  # AVL -2: bunched at the end
+
+
+def test_imported_avl_wing_equals_the_toml_wing(simple_wing):
+    """The AVL file's wing and examples/simple_wing.toml describe the same
+    wing: identical panels, identical coefficients."""
+    from conftest import REPO
+
+    avl = mw.import_avl(REPO / "tests" / "data" / "keywords.avl")
+    wing_only = mw.Aircraft("w", avl.reference, avl.surfaces[:1])
+    assert np.array_equal(wing_only.panel_corners(), simple_wing.panel_corners())
+    a = mw.analyze(wing_only, mw.OperatingPoint(30.0, 1.0))
+    b = mw.analyze(simple_wing, mw.OperatingPoint(30.0, 1.0))
+    assert a.CL == b.CL and a.Cm == b.Cm
+
+
+def test_import_avl_errors(tmp_path):
+    bad = tmp_path / "bad.avl"
+    text = (REPO_AVL := __import__("conftest").REPO / "tests" / "data" / "keywords.avl").read_text()
+    bad.write_text(text.replace("YDUPLICATE\n0.0\nSCALE\n1.0", "YDUPLICATE\n1.0\nSCALE\n1.0", 1))
+    with pytest.raises(mw.ConfigError, match=r"YDUPLICATE 1.0 is invalid"):
+        mw.import_avl(bad)
+    bad.write_text(
+        text.replace(
+            "0.0     0.0    0.0     2.2     0.0   12     3.0", "0.0     0.0    0.0     2.2     0.0", 1
+        )
+    )
+    with pytest.raises(mw.ConfigError, match=r"no Nspan Sspace"):
+        mw.import_avl(bad)
+    bad.write_text(text.replace("NOWAKE", "FROBNICATE", 1))
+    with pytest.raises(mw.ConfigError, match=r"bad.avl:\d+: 'FROBNICATE': not an AVL keyword"):
+        mw.import_avl(bad)
+    assert REPO_AVL.exists()

@@ -254,6 +254,44 @@ impl MultibodyModel {
         Ok((mat(py, rot, &[nb, 3, 3])?, mat(py, tr, &[nb, 3])?))
     }
 
+    /// Kinematics of points fixed to bodies (panel points): `body` (np,)
+    /// int64 body index (topological order), `points` (np, 3) m in F at
+    /// q = 0; returns `(position (np, 3) m, velocity (np, 3) m/s,
+    /// jacobian (np, n_joints, 3) m/rad)` at `q`, `qdot`, in F.
+    #[allow(clippy::type_complexity)]
+    fn point_kinematics<'py>(
+        &self,
+        py: Python<'py>,
+        body: &Bound<'py, PyAny>,
+        points: &Bound<'py, PyAny>,
+        q: &Bound<'py, PyAny>,
+        qdot: &Bound<'py, PyAny>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        let nj = self.inner.n_joints();
+        let b = view_i64(body, "body", None)?;
+        let np_ = b.shape()[0];
+        let p = view_f64(points, "points", &[Some(np_), Some(3)])?;
+        let q = view_f64(q, "q", &[Some(nj)])?;
+        let qd = view_f64(qdot, "qdot", &[Some(nj)])?;
+        let bodies: Vec<usize> = slice(&b, "body")?
+            .iter()
+            .map(|&x| usize::try_from(x).unwrap_or(usize::MAX))
+            .collect();
+        let pts = vec3s(slice(&p, "points")?);
+        let (q, qd) = (slice(&q, "q")?, slice(&qd, "qdot")?);
+        let k = py
+            .detach(|| self.inner.point_kinematics_many(&bodies, &pts, q, qd))
+            .map_err(PyCoreError::from)?;
+        let (pos, vel, jac) = (k.position, k.velocity, k.jacobian);
+        let flat = |v: &[[f64; 3]]| -> Vec<f64> { v.iter().flatten().copied().collect() };
+        let jf: Vec<f64> = jac.iter().flat_map(|e| e.iter().flatten().copied()).collect();
+        Ok((
+            mat(py, flat(&pos), &[np_, 3])?,
+            mat(py, flat(&vel), &[np_, 3])?,
+            mat(py, jf, &[np_, nj, 3])?,
+        ))
+    }
+
     /// Mass sums at many configurations: `q`, `qdot`, `qddot` are
     /// (n_cases, n_joints); returns the dict of `mass_sums` with a leading
     /// (n_cases,) axis on every array.

@@ -81,6 +81,17 @@ pub struct ElementKinematics {
     pub acceleration: Vec<V3>,
 }
 
+/// Kinematics of body-fixed points (panel points) at a configuration, in F.
+#[derive(Debug, Clone, Default)]
+pub struct PointKinematics {
+    /// Positions x_i, m.
+    pub position: Vec<V3>,
+    /// Body-frame velocities xdot_i, m/s.
+    pub velocity: Vec<V3>,
+    /// Jacobians dx_i/dq_j, `[i][j]`.
+    pub jacobian: Vec<Vec<V3>>,
+}
+
 /// The mass sums of SPEC.md section 2 at a configuration (about O, in F).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct MassSums {
@@ -198,6 +209,59 @@ impl Model {
             }
         }
         (r, jac, hess)
+    }
+
+    /// Positions, body-frame velocities and Jacobians of points fixed to
+    /// bodies (panel points), at joint coordinates `q` and rates `qdot`:
+    /// `x_i`, `xdot_i = sum_j x_{i,j} qdot_j`, `x_{i,j}` (SPEC.md sections 2, 5).
+    pub fn point_kinematics_many(
+        &self,
+        body: &[usize],
+        x0: &[V3],
+        q: &[f64],
+        qdot: &[f64],
+    ) -> CoreResult<PointKinematics> {
+        let nj = self.n_joints();
+        check_len("qdot", qdot, nj, 1)?;
+        check_finite("qdot", qdot)?;
+        if body.len() != x0.len() {
+            return Err(crate::error::CoreError::Shape {
+                name: "points",
+                expected: format!("{} points (one per body index)", body.len()),
+                got: format!("{}", x0.len()),
+            });
+        }
+        if let Some(&b) = body.iter().find(|&&b| b >= self.n_bodies()) {
+            return Err(crate::error::CoreError::InvalidArgument {
+                name: "point body",
+                value: b as f64,
+                rule: "every point must belong to a body of the model",
+            });
+        }
+        for p in x0 {
+            check_finite("points", p)?;
+        }
+        let poses = self.poses(q)?;
+        let mut pos = Vec::with_capacity(x0.len());
+        let mut vel = Vec::with_capacity(x0.len());
+        let mut jacs = Vec::with_capacity(x0.len());
+        for (&b, &p) in body.iter().zip(x0) {
+            let (r, jac, _) = self.point_kinematics(&poses, b, p, false);
+            let mut v = [0.0; 3];
+            for j in 0..nj {
+                for k in 0..3 {
+                    v[k] += jac[j][k] * qdot[j];
+                }
+            }
+            pos.push(r);
+            vel.push(v);
+            jacs.push(jac);
+        }
+        Ok(PointKinematics {
+            position: pos,
+            velocity: vel,
+            jacobian: jacs,
+        })
     }
 
     /// Kinematics of every mass element at a configuration.

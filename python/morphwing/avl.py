@@ -1,0 +1,264 @@
+"""Import the lifting surfaces of an AVL input file.
+
+:func:`import_avl` reads the surface part of an AVL ``.avl`` file (the header
+with the reference values, and ``SURFACE`` / ``SECTION`` blocks with
+``NACA`` camber, ``YDUPLICATE``, ``SCALE``, ``TRANSLATE``, ``ANGLE``) into an
+:class:`~morphwing.aircraft.Aircraft` whose surfaces all lie on one rigid
+body, so that an existing AVL model can be analysed and then given joints.
+
+Conversions:
+
+- Axes: AVL's geometry axes are X aft, Y right, Z up; morphwing's body frame
+  is x forward, y right, z down, so ``(x, y, z) = (-X, Y, -Z)`` for every
+  point (sections and the moment reference point).
+- ``Ainc`` and ``ANGLE`` (deg, nose-up about the spanwise axis) become
+  ``twist_deg`` (the same convention); ``SCALE`` multiplies the section
+  leading edges and chords (chords by the X factor), ``TRANSLATE`` shifts
+  the leading edges, both in AVL axes before the conversion.
+- ``YDUPLICATE 0.0`` becomes ``mirror = true``; another duplication plane is
+  refused (morphwing mirrors about y = 0 only).
+- Spacing parameters (AVL: 3 or 0 equal, 1 cosine, 2 sine bunched at the
+  start, -2 sine bunched at the end, values in between blended) map to the
+  nearest law: equal -> ``uniform``, +-1 -> ``cosine``, +2 -> ``neg-sine``,
+  -2 -> ``sine``.
+- Per-section ``Nspan Sspace`` give each interval's panels (the interval
+  starting at that section). A surface-level ``Nspan`` is split over the
+  intervals in proportion to their y-z length, at least one panel each.
+- Ignored (documented, with a warning): ``AFILE``/``AIRFOIL`` camber lines
+  (the section is flat), ``CONTROL``, ``CLAF``, ``CDCL``, ``BODY`` blocks,
+  ``COMPONENT``/``INDEX``, ``NOWAKE``, ``NOALBE``, ``NOLOAD``, ``DESIGN``,
+  and the Mach number and symmetry flags of the header.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .aircraft import Aircraft, Reference
+from .errors import ConfigError
+from .geometry import Section, Surface
+
+# Keywords are recognized by their first four characters, as AVL does.
+_DATA_LINES = {"COMP": 1, "INDE": 1, "CONT": 1, "CLAF": 1, "CDCL": 1, "DESI": 1, "AFIL": 1}
+_FLAGS = {"NOWA", "NOAL", "NOLO"}
+
+
+@dataclass
+class _Line:
+    number: int
+    text: str
+
+    @property
+    def key(self) -> str:
+        return self.text.split()[0][:4].upper()
+
+
+@dataclass
+class _SurfaceBlock:
+    name: str
+    line: int
+    nchord: int = 0
+    cspace: float = 1.0
+    nspan: int | None = None
+    sspace: float = 1.0
+    ydup: float | None = None
+    scale: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    translate: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    angle: float = 0.0
+    sections: list[dict] = field(default_factory=list)
+
+
+def _spacing(value: float) -> str:
+    """Nearest morphwing spacing law of an AVL spacing parameter."""
+    a = abs(value)
+    if a >= 2.5 or a < 0.5:
+        return "uniform"
+    if a < 1.5:
+        return "cosine"
+    return "neg-sine" if value > 0 else "sine"
+
+
+def import_avl(path: str | Path) -> Aircraft:
+    """Read the lifting surfaces of an AVL input file (see the module docstring)."""
+    path = Path(path)
+    try:
+        raw = path.read_text(encoding="utf-8", errors="replace").splitlines()
+    except OSError as e:
+        raise ConfigError(f"{path}: cannot read the AVL file: {e.strerror}") from None
+    lines = []
+    for i, text in enumerate(raw, start=1):
+        for mark in ("#", "!"):
+            if mark in text:
+                text = text[: text.index(mark)]
+        if text.strip():
+            lines.append(_Line(i, text.strip()))
+
+    def fail(line: _Line, rule: str) -> ConfigError:
+        return ConfigError(f"{path}:{line.number}: {line.text!r}: {rule}")
+
+    def numbers(line: _Line, n_min: int, what: str) -> list[float]:
+        try:
+            vals = [float(t) for t in line.text.replace(",", " ").split()]
+        except ValueError:
+            raise fail(line, f"expected {what}") from None
+        if len(vals) < n_min or not all(math.isfinite(v) for v in vals):
+            raise fail(line, f"expected {what}")
+        return vals
+
+    if len(lines) < 5:
+        raise ConfigError(f"{path}: too short for an AVL file (title, Mach, symmetry, Sref Cref Bref, Xref)")
+    title = lines[0].text
+    numbers(lines[1], 1, "the Mach number")
+    numbers(lines[2], 3, "iYsym iZsym Zsym")
+    sref, cref, bref = numbers(lines[3], 3, "Sref Cref Bref")[:3]
+    xref, yref, zref = numbers(lines[4], 3, "Xref Yref Zref")[:3]
+    k = 5
+    if k < len(lines) and lines[k].key not in ("SURF", "BODY"):
+        try:
+            float(lines[k].text.split()[0])
+            k += 1  # optional CDp line
+        except ValueError:
+            pass
+    blocks: list[_SurfaceBlock] = []
+    cur: _SurfaceBlock | None = None
+    in_body = False
+    while k < len(lines):
+        line = lines[k]
+        key = line.key
+        k += 1
+        if key == "SURF":
+            if k >= len(lines):
+                raise fail(line, "SURFACE needs a name line and a Nchordwise Cspace line")
+            cur = _SurfaceBlock(name=lines[k].text, line=line.number)
+            dims = numbers(lines[k + 1], 2, "Nchordwise Cspace [Nspan Sspace]")
+            if dims[0] < 1 or dims[0] != int(dims[0]):
+                raise fail(lines[k + 1], "Nchordwise must be an integer >= 1")
+            cur.nchord, cur.cspace = int(dims[0]), dims[1]
+            if len(dims) >= 4:
+                if dims[2] < 1 or dims[2] != int(dims[2]):
+                    raise fail(lines[k + 1], "Nspan must be an integer >= 1")
+                cur.nspan, cur.sspace = int(dims[2]), dims[3]
+            blocks.append(cur)
+            in_body = False
+            k += 2
+        elif key == "BODY":
+            warnings.warn(
+                f"{path}:{line.number}: BODY blocks are ignored (no slender-body model)", stacklevel=2
+            )
+            in_body = True
+            cur = None
+        elif in_body:
+            continue
+        elif cur is None:
+            raise fail(line, "expected SURFACE before this line")
+        elif key == "YDUP":
+            cur.ydup = numbers(lines[k], 1, "Ydupl")[0]
+            k += 1
+        elif key == "SCAL":
+            cur.scale = tuple(numbers(lines[k], 3, "Xscale Yscale Zscale")[:3])  # type: ignore[assignment]
+            k += 1
+        elif key == "TRAN":
+            cur.translate = tuple(numbers(lines[k], 3, "dX dY dZ")[:3])  # type: ignore[assignment]
+            k += 1
+        elif key == "ANGL":
+            cur.angle = numbers(lines[k], 1, "dAinc (deg)")[0]
+            k += 1
+        elif key == "SECT":
+            vals = numbers(lines[k], 5, "Xle Yle Zle Chord Ainc [Nspan Sspace]")
+            sec = {"le": vals[:3], "chord": vals[3], "ainc": vals[4], "line": lines[k].number, "camber": None}
+            if len(vals) >= 7:
+                if vals[5] < 1 or vals[5] != int(vals[5]):
+                    raise fail(lines[k], "Nspan must be an integer >= 1")
+                sec["nspan"], sec["sspace"] = int(vals[5]), vals[6]
+            cur.sections.append(sec)
+            k += 1
+        elif key == "NACA":
+            if not cur.sections:
+                raise fail(line, "NACA must follow a SECTION")
+            digits = lines[k].text.split()[0]
+            if len(digits) != 4 or not digits.isdigit():
+                raise fail(lines[k], "morphwing reads 4-digit NACA designations only")
+            cur.sections[-1]["camber"] = f"NACA{digits}"
+            k += 1
+        elif key in ("AIRF",):
+            warnings.warn(f"{path}:{line.number}: AIRFOIL camber is ignored (section is flat)", stacklevel=2)
+            while k < len(lines) and _is_number_line(lines[k].text):
+                k += 1
+        elif key in _DATA_LINES:
+            if key == "AFIL":
+                warnings.warn(
+                    f"{path}:{line.number}: AFILE camber is ignored (section is flat)", stacklevel=2
+                )
+            k += _DATA_LINES[key]
+        elif key in _FLAGS:
+            continue
+        else:
+            raise fail(line, "not an AVL keyword morphwing knows")
+    if not blocks:
+        raise ConfigError(f"{path}: no SURFACE in the file")
+    surfaces = [_surface(path, b) for b in blocks]
+    ref = Reference(area=sref, span=bref, chord=cref, point=(-xref, yref, -zref))
+    return Aircraft(name=title, reference=ref, surfaces=tuple(surfaces))
+
+
+def _is_number_line(text: str) -> bool:
+    try:
+        [float(t) for t in text.split()]
+    except ValueError:
+        return False
+    return True
+
+
+def _surface(path: Path, b: _SurfaceBlock) -> Surface:
+    where = f"{path}:{b.line}: SURFACE {b.name!r}"
+    if len(b.sections) < 2:
+        raise ConfigError(f"{where}: needs at least 2 SECTIONs, has {len(b.sections)}")
+    if b.ydup is not None and b.ydup != 0.0:
+        raise ConfigError(f"{where}: YDUPLICATE {b.ydup} is invalid: morphwing mirrors about y = 0 only")
+    sx, sy, sz = b.scale
+    tx, ty, tz = b.translate
+    sections = []
+    for s in b.sections:
+        x, y, z = s["le"]
+        le_avl = (x * sx + tx, y * sy + ty, z * sz + tz)
+        sections.append(
+            Section(
+                le=(-le_avl[0], le_avl[1], -le_avl[2]),
+                chord=s["chord"] * sx,
+                twist_deg=s["ainc"] + b.angle,
+                camber=s["camber"],
+            )
+        )
+    n_int = len(sections) - 1
+    if b.nspan is not None:
+        lengths = [
+            math.hypot(sections[i + 1].le[1] - sections[i].le[1], sections[i + 1].le[2] - sections[i].le[2])
+            for i in range(n_int)
+        ]
+        total = sum(lengths) or 1.0
+        spanwise = tuple(max(1, round(b.nspan * ln / total)) for ln in lengths)
+        spacing = (_spacing(b.sspace),) * n_int
+    else:
+        missing = [s["line"] for s in b.sections[:-1] if "nspan" not in s]
+        if missing:
+            raise ConfigError(
+                f"{where}: the SECTION on line {missing[0]} gives no Nspan Sspace and the surface has no "
+                "Nspan: AVL needs one or the other"
+            )
+        spanwise = tuple(s["nspan"] for s in b.sections[:-1])
+        spacing = tuple(_spacing(s["sspace"]) for s in b.sections[:-1])
+    try:
+        return Surface(
+            name=b.name,
+            sections=tuple(sections),
+            chordwise=b.nchord,
+            spanwise=spanwise,
+            spacing=spacing,
+            chordwise_spacing=_spacing(b.cspace),
+            mirror=b.ydup == 0.0,
+        )
+    except ConfigError as e:
+        raise ConfigError(f"{where}: {e}") from None
