@@ -327,3 +327,53 @@ fn bad_models_are_refused() {
         })
         .is_err());
 }
+
+/// The allocation-free evaluation (Hessian terms by suffix sums along each
+/// path) equals the explicit Hessian contraction sum_jk r_jk qd_j qd_k of
+/// SPEC.md section 2, element by element; a reused workspace gives the same
+/// sums as a fresh one.
+#[test]
+fn workspace_evaluation_matches_explicit_hessians() {
+    let model = random_tree(31, 9);
+    let nj = model.n_joints();
+    let mut rng = Rng(77);
+    let mut ws = model.workspace();
+    for _ in 0..3 {
+        let q: Vec<f64> = (0..nj).map(|_| rng.next()).collect();
+        let qd: Vec<f64> = (0..nj).map(|_| 2.0 * rng.next()).collect();
+        let qdd: Vec<f64> = (0..nj).map(|_| rng.next()).collect();
+        let c = Configuration {
+            q: &q,
+            qdot: &qd,
+            qddot: &qdd,
+        };
+        let explicit = model.element_kinematics(&c).unwrap();
+        let sums = model.evaluate(&c, &mut ws).unwrap().clone();
+        for e in 0..model.n_elements() {
+            for i in 0..3 {
+                let a = explicit.acceleration[e][i];
+                assert!((ws.acceleration[e][i] - a).abs() < 1e-12 * (1.0 + a.abs()));
+                assert!((ws.velocity[e][i] - explicit.velocity[e][i]).abs() < 1e-13);
+            }
+        }
+        let mut m_a = [0.0; 3];
+        let mut h_a = [0.0; 3];
+        for (e, &m) in model.element_masses().iter().enumerate() {
+            let (r, a) = (explicit.position[e], explicit.acceleration[e]);
+            let rxa = [
+                r[1] * a[2] - r[2] * a[1],
+                r[2] * a[0] - r[0] * a[2],
+                r[0] * a[1] - r[1] * a[0],
+            ];
+            for i in 0..3 {
+                m_a[i] += m * a[i];
+                h_a[i] += m * rxa[i];
+            }
+        }
+        for i in 0..3 {
+            assert!((sums.first_moment_accel[i] - m_a[i]).abs() < 1e-11 * (1.0 + m_a[i].abs()));
+            assert!((sums.relative_angular_momentum_rate[i] - h_a[i]).abs() < 1e-11 * (1.0 + h_a[i].abs()));
+        }
+        assert_eq!(sums, model.mass_sums(&c).unwrap());
+    }
+}

@@ -310,14 +310,16 @@ impl MultibodyModel {
         let (qs, qds, qdds) = (slice(&qv, "q")?, slice(&qdv, "qdot")?, slice(&qddv, "qddot")?);
         let model = &self.inner;
         let sums: Result<Vec<_>, CoreError> = py.detach(|| {
+            let mut ws = model.workspace();
             (0..nc)
                 .map(|c| {
                     let r = c * nj..(c + 1) * nj;
-                    model.mass_sums(&Configuration {
+                    let conf = Configuration {
                         q: &qs[r.clone()],
                         qdot: &qds[r.clone()],
                         qddot: &qdds[r],
-                    })
+                    };
+                    model.evaluate(&conf, &mut ws).cloned()
                 })
                 .collect()
         });

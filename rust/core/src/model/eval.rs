@@ -81,6 +81,31 @@ pub struct ElementKinematics {
     pub acceleration: Vec<V3>,
 }
 
+/// Per-evaluation state of a [`Model`]: body poses, element kinematics and
+/// the mass sums, preallocated so that [`Model::evaluate`] never allocates.
+/// One model, any number of workspaces (one per thread or sweep case).
+#[derive(Debug, Clone)]
+pub struct Workspace {
+    pub poses: Poses,
+    /// Element positions r_e, m.
+    pub position: Vec<V3>,
+    /// Element Jacobians, `[e * n_joints + j]` (zero off the element's path).
+    pub jacobian: Vec<V3>,
+    /// Element body-frame velocities v'_e, m/s.
+    pub velocity: Vec<V3>,
+    /// Element body-frame accelerations v'dot_e, m/s^2.
+    pub acceleration: Vec<V3>,
+    suffix: Vec<V3>,
+    sums: MassSums,
+}
+
+impl Workspace {
+    /// The mass sums of the last evaluation.
+    pub fn sums(&self) -> &MassSums {
+        &self.sums
+    }
+}
+
 /// Kinematics of body-fixed points (panel points) at a configuration, in F.
 #[derive(Debug, Clone, Default)]
 pub struct PointKinematics {
@@ -128,15 +153,29 @@ impl Model {
 
     /// Body poses and current joint axes at `q`.
     pub fn poses(&self, q: &[f64]) -> CoreResult<Poses> {
+        let mut p = Poses {
+            rot: vec![[[0.0; 3]; 3]; self.n_bodies()],
+            trans: vec![[0.0; 3]; self.n_bodies()],
+            axis: vec![[0.0; 3]; self.n_joints()],
+            origin: vec![[0.0; 3]; self.n_joints()],
+        };
+        self.poses_into(q, &mut p)?;
+        Ok(p)
+    }
+
+    /// [`Self::poses`] into preallocated storage (no allocation).
+    pub fn poses_into(&self, q: &[f64], out: &mut Poses) -> CoreResult<()> {
         let nj = self.n_joints();
         check_len("q", q, nj, 1)?;
         check_finite("q", q)?;
         let nb = self.n_bodies();
         let eye = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
-        let mut rot = vec![eye; nb];
-        let mut trans = vec![[0.0; 3]; nb];
-        let mut axis = vec![[0.0; 3]; nj];
-        let mut origin = vec![[0.0; 3]; nj];
+        out.rot.resize(nb, eye);
+        out.trans.resize(nb, [0.0; 3]);
+        out.axis.resize(nj, [0.0; 3]);
+        out.origin.resize(nj, [0.0; 3]);
+        out.rot[0] = eye;
+        out.trans[0] = [0.0; 3];
         for b in 1..nb {
             let j = b - 1;
             let p = self.parent[b];
@@ -152,21 +191,152 @@ impl Model {
                 }
                 JointKind::Prismatic => (eye, jt.axis.map(|s| s * q[j])),
             };
-            let rp = rot[p];
-            let tp = trans[p];
-            rot[b] = mat_mul(&rp, &rj);
+            let rp = out.rot[p];
+            let tp = out.trans[p];
+            out.rot[b] = mat_mul(&rp, &rj);
             let rt = mat_vec(&rp, tj);
-            trans[b] = [rt[0] + tp[0], rt[1] + tp[1], rt[2] + tp[2]];
-            axis[j] = mat_vec(&rp, jt.axis);
+            out.trans[b] = [rt[0] + tp[0], rt[1] + tp[1], rt[2] + tp[2]];
+            out.axis[j] = mat_vec(&rp, jt.axis);
             let ro = mat_vec(&rp, jt.origin);
-            origin[j] = [ro[0] + tp[0], ro[1] + tp[1], ro[2] + tp[2]];
+            out.origin[j] = [ro[0] + tp[0], ro[1] + tp[1], ro[2] + tp[2]];
         }
-        Ok(Poses {
-            rot,
-            trans,
-            axis,
-            origin,
-        })
+        Ok(())
+    }
+
+    /// A workspace sized for this model, for [`Self::evaluate`].
+    pub fn workspace(&self) -> Workspace {
+        let (nb, nj, ne) = (self.n_bodies(), self.n_joints(), self.n_elements());
+        Workspace {
+            poses: Poses {
+                rot: vec![[[0.0; 3]; 3]; nb],
+                trans: vec![[0.0; 3]; nb],
+                axis: vec![[0.0; 3]; nj],
+                origin: vec![[0.0; 3]; nj],
+            },
+            position: vec![[0.0; 3]; ne],
+            jacobian: vec![[0.0; 3]; ne * nj],
+            velocity: vec![[0.0; 3]; ne],
+            acceleration: vec![[0.0; 3]; ne],
+            suffix: vec![[0.0; 3]; nj],
+            sums: MassSums {
+                cm_jacobian: vec![[0.0; 3]; nj],
+                ..Default::default()
+            },
+        }
+    }
+
+    /// Evaluate the element kinematics and the mass sums at a configuration
+    /// into `ws`, without allocating (the per-step path of the dynamics).
+    ///
+    /// The Hessian terms of the accelerations are summed along each
+    /// element's path without forming the Hessian:
+    /// `sum_ab r_ab qd_a qd_b = sum_a qd_a s_a x (2 W_a - qd_a r_a)` over
+    /// revolute `a`, with `W_a = sum_{b >= a} qd_b r_b` the suffix sum of
+    /// the path (SPEC.md section 2's Hessian, a ancestor-or-equal of b).
+    pub fn evaluate<'w>(&self, c: &Configuration<'_>, ws: &'w mut Workspace) -> CoreResult<&'w MassSums> {
+        self.check_configuration(c)?;
+        let nj = self.n_joints();
+        if ws.jacobian.len() != self.n_elements() * nj || ws.suffix.len() != nj {
+            *ws = self.workspace();
+        }
+        self.poses_into(c.q, &mut ws.poses)?;
+        let s = &mut ws.sums;
+        s.mass = self.total_mass;
+        s.first_moment = [0.0; 3];
+        s.first_moment_rate = [0.0; 3];
+        s.first_moment_accel = [0.0; 3];
+        s.inertia = [[0.0; 3]; 3];
+        s.inertia_rate = [[0.0; 3]; 3];
+        s.relative_angular_momentum = [0.0; 3];
+        s.relative_angular_momentum_rate = [0.0; 3];
+        s.cm_jacobian.clear();
+        s.cm_jacobian.resize(nj, [0.0; 3]);
+        let poses = &ws.poses;
+        for e in 0..self.n_elements() {
+            let b = self.element_body[e];
+            let x0 = self.element_pos0[e];
+            let rb = mat_vec(&poses.rot[b], x0);
+            let t = poses.trans[b];
+            let r = [rb[0] + t[0], rb[1] + t[1], rb[2] + t[2]];
+            let jac = &mut ws.jacobian[e * nj..(e + 1) * nj];
+            let path = &self.path[b];
+            let mut v = [0.0; 3];
+            let mut a = [0.0; 3];
+            for &j in path {
+                let jv = match self.joints[j].kind {
+                    JointKind::Revolute => {
+                        let o = poses.origin[j];
+                        cross(poses.axis[j], [r[0] - o[0], r[1] - o[1], r[2] - o[2]])
+                    }
+                    JointKind::Prismatic => poses.axis[j],
+                };
+                jac[j] = jv;
+                for k in 0..3 {
+                    v[k] += jv[k] * c.qdot[j];
+                    a[k] += jv[k] * c.qddot[j];
+                }
+            }
+            // Suffix sums W along the path (root-most first), then the Hessian terms.
+            let mut w = [0.0; 3];
+            for &j in path.iter().rev() {
+                for k in 0..3 {
+                    w[k] += c.qdot[j] * jac[j][k];
+                }
+                ws.suffix[j] = w;
+            }
+            for &j in path {
+                if self.joints[j].kind == JointKind::Revolute {
+                    let qd = c.qdot[j];
+                    let wj = ws.suffix[j];
+                    let h = cross(
+                        poses.axis[j],
+                        [
+                            2.0 * wj[0] - qd * jac[j][0],
+                            2.0 * wj[1] - qd * jac[j][1],
+                            2.0 * wj[2] - qd * jac[j][2],
+                        ],
+                    );
+                    for k in 0..3 {
+                        a[k] += qd * h[k];
+                    }
+                }
+            }
+            ws.position[e] = r;
+            ws.velocity[e] = v;
+            ws.acceleration[e] = a;
+            let m = self.element_mass[e];
+            let r2 = dot(r, r);
+            let rv = dot(r, v);
+            for i in 0..3 {
+                s.first_moment[i] += m * r[i];
+                s.first_moment_rate[i] += m * v[i];
+                s.first_moment_accel[i] += m * a[i];
+                for k in 0..3 {
+                    let delta = if i == k { 1.0 } else { 0.0 };
+                    s.inertia[i][k] += m * (r2 * delta - r[i] * r[k]);
+                    s.inertia_rate[i][k] += m * (2.0 * rv * delta - v[i] * r[k] - r[i] * v[k]);
+                }
+            }
+            let h = cross(r, v);
+            let hd = cross(r, a);
+            for i in 0..3 {
+                s.relative_angular_momentum[i] += m * h[i];
+                s.relative_angular_momentum_rate[i] += m * hd[i];
+            }
+            for &j in path {
+                for i in 0..3 {
+                    s.cm_jacobian[j][i] += m * jac[j][i];
+                }
+            }
+        }
+        if s.mass > 0.0 {
+            for j in 0..nj {
+                for i in 0..3 {
+                    s.cm_jacobian[j][i] /= s.mass;
+                }
+            }
+        }
+        Ok(&ws.sums)
     }
 
     /// Position, Jacobian and Hessian (`with_hessian`) of points `x0`
@@ -297,49 +467,10 @@ impl Model {
         Ok(out)
     }
 
-    /// The mass sums of SPEC.md section 2 at a configuration.
+    /// The mass sums of SPEC.md section 2 at a configuration (allocates a
+    /// workspace; use [`Self::evaluate`] in loops).
     pub fn mass_sums(&self, c: &Configuration<'_>) -> CoreResult<MassSums> {
-        let k = self.element_kinematics(c)?;
-        let nj = self.n_joints();
-        let mut s = MassSums {
-            mass: self.total_mass,
-            cm_jacobian: vec![[0.0; 3]; nj],
-            ..Default::default()
-        };
-        for e in 0..self.n_elements() {
-            let m = self.element_mass[e];
-            let (r, v, a) = (k.position[e], k.velocity[e], k.acceleration[e]);
-            let r2 = dot(r, r);
-            let rv = dot(r, v);
-            for i in 0..3 {
-                s.first_moment[i] += m * r[i];
-                s.first_moment_rate[i] += m * v[i];
-                s.first_moment_accel[i] += m * a[i];
-                for j in 0..3 {
-                    let delta = if i == j { 1.0 } else { 0.0 };
-                    s.inertia[i][j] += m * (r2 * delta - r[i] * r[j]);
-                    s.inertia_rate[i][j] += m * (2.0 * rv * delta - v[i] * r[j] - r[i] * v[j]);
-                }
-            }
-            let h = cross(r, v);
-            let hd = cross(r, a);
-            for i in 0..3 {
-                s.relative_angular_momentum[i] += m * h[i];
-                s.relative_angular_momentum_rate[i] += m * hd[i];
-            }
-            for j in 0..nj {
-                for i in 0..3 {
-                    s.cm_jacobian[j][i] += m * k.jacobian[e][j][i];
-                }
-            }
-        }
-        if s.mass > 0.0 {
-            for j in 0..nj {
-                for i in 0..3 {
-                    s.cm_jacobian[j][i] /= s.mass;
-                }
-            }
-        }
-        Ok(s)
+        let mut ws = self.workspace();
+        Ok(self.evaluate(c, &mut ws)?.clone())
     }
 }

@@ -13,7 +13,7 @@
 mod eval;
 mod masses;
 
-pub use eval::{Configuration, ElementKinematics, MassSums, PointKinematics, Poses};
+pub use eval::{Configuration, ElementKinematics, MassSums, PointKinematics, Poses, Workspace};
 pub use masses::{point_masses_from_inertia, MIN_PRINCIPAL_MOMENT_FRACTION};
 
 use crate::error::{CoreError, CoreResult};
