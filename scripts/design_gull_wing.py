@@ -48,7 +48,6 @@ JOINTS = ("left_wing", "left_winglet", "right_wing", "right_winglet", "left_rudd
 
 # Fixed layout (m): hinge lines, chords, tail. Free parameters are fitted.
 Y_HINGE = 0.08  # wing-fuselage hinges, close to the centreline (Table 3 needs it)
-X_HINGE = 0.05
 TAIL_X, TAIL_Y, TAIL_DIHEDRAL_DEG, TAIL_SPAN = -0.85, 0.06, 40.0, 0.36
 NAMES = (
     "theta_wing_deg",
@@ -110,9 +109,16 @@ def build(p) -> dict:
     ]
     surfaces = []
     for side, s in (("left", -1.0), ("right", 1.0)):
+
+        def le(y, s=s):
+            return [0.04 - 0.08 * abs(y), s * abs(y), 0.0]
+
         # Positive angles raise the outboard tip: the left hinge axes point
         # forward (+x), the right ones aft, each tilted in the x-z plane; the
         # right axis is the mirror image of the left one (a pseudo-vector).
+        # Each hinge runs along the chord line of the junction section (its
+        # leading edge is the origin, its incidence the tilt), so that the
+        # panels on both sides of a hinge keep a common edge at any angle.
         ax_w = [cb, 0.0, sb] if s < 0 else [-cb, 0.0, -sb]
         ax_l = [cl, 0.0, sl] if s < 0 else [-cl, 0.0, -sl]
         bodies.append(
@@ -122,7 +128,7 @@ def build(p) -> dict:
                 "joint": {
                     "type": "revolute",
                     "axis": _r(ax_w),
-                    "origin": [X_HINGE, s * Y_HINGE, 0.0],
+                    "origin": le(Y_HINGE),
                     "q0_deg": float(tw),
                 },
                 "mass": mw_,
@@ -137,7 +143,7 @@ def build(p) -> dict:
                 "joint": {
                     "type": "revolute",
                     "axis": _r(ax_l),
-                    "origin": [-0.02, s * yk, 0.0],
+                    "origin": le(yk),
                     "q0_deg": float(tl),
                 },
                 "mass": ml,
@@ -163,15 +169,14 @@ def build(p) -> dict:
                 "inertia": plate(M_RUDDERVON, TAIL_SPAN, 0.25),
             }
         )
-
-        def le(y, s=s):
-            return [0.28 - 0.08 * abs(y), s * abs(y), 0.0]
-
         surfaces.append(
             {
                 "name": f"{side}_wing",
                 "body": f"{side}_wing",
-                "sections": [{"le": _r(le(Y_HINGE)), "chord": 0.62}, {"le": _r(le(yk)), "chord": 0.52}],
+                "sections": [
+                    {"le": _r(le(Y_HINGE)), "chord": 0.56, "twist_deg": -bw},
+                    {"le": _r(le(yk)), "chord": 0.47, "twist_deg": -bl},
+                ],
                 "chordwise": 6,
                 "spanwise": 10,
                 "spacing": "cosine",
@@ -181,7 +186,10 @@ def build(p) -> dict:
             {
                 "name": f"{side}_winglet",
                 "body": f"{side}_winglet",
-                "sections": [{"le": _r(le(yk)), "chord": 0.52}, {"le": _r(le(1.0)), "chord": 0.33}],
+                "sections": [
+                    {"le": _r(le(yk)), "chord": 0.47, "twist_deg": -bl},
+                    {"le": _r(le(1.0)), "chord": 0.30, "twist_deg": -bl},
+                ],
                 "chordwise": 6,
                 "spanwise": 8,
                 "spacing": "cosine",
@@ -201,6 +209,14 @@ def build(p) -> dict:
                 "spacing": "uniform",
             }
         )
+    # The centre section between the wing hinges, on the fuselage: it carries
+    # the lift across the centreline, so no free vortex is shed at the roots.
+    surfaces.insert(0, {
+        "name": "centre_section", "body": "fuselage",
+        "sections": [{"le": [0.04 - 0.08 * Y_HINGE, -Y_HINGE, 0.0], "chord": 0.56, "twist_deg": -bw},
+                     {"le": [0.04 - 0.08 * Y_HINGE, Y_HINGE, 0.0], "chord": 0.56, "twist_deg": -bw}],
+        "chordwise": 6, "spanwise": 4, "spacing": "uniform",
+    })
     # Left-right order of every surface's sections: the left halves run outboard
     # towards -y, so they are listed tip first to keep the spanwise axis along +y.
     for srf in surfaces:
@@ -266,7 +282,7 @@ def main() -> int:
         for s in ac.surfaces
         if "ruddervon" not in s.name
     )
-    print(f"  wing area (flat, both wings and winglets) {area:.3f} m^2; panels {ac.n_panels}")
+    print(f"  wing area (flat: centre section, wings, winglets) {area:.3f} m^2; panels {ac.n_panels}")
     print("\nTable 3 (dr_cm/dq, m/rad)   paper / morphwing")
     for r, axis in enumerate("xyz"):
         print(f"  {axis}: " + "  ".join(f"{TABLE3[r, c]:+.4f}/{t3[r, c]:+.4f}" for c in range(6)))
