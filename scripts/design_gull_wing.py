@@ -211,12 +211,20 @@ def build(p) -> dict:
         )
     # The centre section between the wing hinges, on the fuselage: it carries
     # the lift across the centreline, so no free vortex is shed at the roots.
-    surfaces.insert(0, {
-        "name": "centre_section", "body": "fuselage",
-        "sections": [{"le": [0.04 - 0.08 * Y_HINGE, -Y_HINGE, 0.0], "chord": 0.56, "twist_deg": -bw},
-                     {"le": [0.04 - 0.08 * Y_HINGE, Y_HINGE, 0.0], "chord": 0.56, "twist_deg": -bw}],
-        "chordwise": 6, "spanwise": 4, "spacing": "uniform",
-    })
+    surfaces.insert(
+        0,
+        {
+            "name": "centre_section",
+            "body": "fuselage",
+            "sections": [
+                {"le": [0.04 - 0.08 * Y_HINGE, -Y_HINGE, 0.0], "chord": 0.56, "twist_deg": -bw},
+                {"le": [0.04 - 0.08 * Y_HINGE, Y_HINGE, 0.0], "chord": 0.56, "twist_deg": -bw},
+            ],
+            "chordwise": 6,
+            "spanwise": 4,
+            "spacing": "uniform",
+        },
+    )
     # Left-right order of every surface's sections: the left halves run outboard
     # towards -y, so they are listed tip first to keep the spanwise axis along +y.
     for srf in surfaces:

@@ -193,16 +193,6 @@ class AeroModel:
     def n_panels(self) -> int:
         return int(self.lattice.n_panels)
 
-    def onset(
-        self,
-        velocity_body: NDArray[np.float64],
-        omega_body: NDArray[np.float64],
-        points: NDArray[np.float64],
-    ) -> NDArray[np.float64]:
-        """Air velocity relative to ``points`` of the rigid aircraft:
-        ``-(V_f + omega x x)``, m/s, body axes (SPEC.md section 5)."""
-        return np.ascontiguousarray(-(velocity_body[None, :] + np.cross(omega_body[None, :], points)))
-
     def analyze(self, op: OperatingPoint) -> SteadyResult:
         """Solve the lattice at ``op`` and reduce the panel forces."""
         v = op.velocity_body

@@ -108,24 +108,13 @@ pub fn induced_velocity(lat: &Lattice, points: &[f64], gamma: &[f64]) -> CoreRes
     }
     check_finite("points", points)?;
     check_finite("gamma", gamma)?;
-    let d = lat.trailing;
-    let mut out = vec![0.0; points.len()];
-    out.par_chunks_mut(3)
-        .zip(points.par_chunks(3))
-        .for_each(|(v, p)| {
-            let p = [p[0], p[1], p[2]];
-            let mut s = [0.0; 3];
-            for j in 0..n {
-                let a = [lat.bound_a[0][j], lat.bound_a[1][j], lat.bound_a[2][j]];
-                let b = [lat.bound_b[0][j], lat.bound_b[1][j], lat.bound_b[2][j]];
-                let w = horseshoe(p, a, b, d, lat.core[j]);
-                for k in 0..3 {
-                    s[k] += gamma[j] * w[k];
-                }
-            }
-            v.copy_from_slice(&s);
-        });
-    Ok(out)
+    let m = points.len() / 3;
+    let soa: [Vec<f64>; 3] = [0, 1, 2].map(|k| points.chunks(3).map(|p| p[k]).collect());
+    let mut blocks = vec![0.0; 3 * m];
+    induced_velocity_multi(lat, [&soa[0], &soa[1], &soa[2]], gamma, 1, &mut blocks);
+    Ok((0..m)
+        .flat_map(|i| [blocks[i], blocks[m + i], blocks[2 * m + i]])
+        .collect())
 }
 
 /// Velocity induced at `points` (structure of arrays, m points) by the
