@@ -203,3 +203,76 @@ def test_batch_equals_single_evaluations(tmp_path):
         one = model.mass_sums(q[c], qd[c], qdd[c])
         for key, value in one.items():
             assert np.allclose(batch[key][c], value, rtol=1e-15, atol=0), key
+
+
+def _random_aircraft(seed: int) -> mw.Aircraft:
+    """A random tree of six bodies mixing revolute and prismatic joints."""
+    rng = np.random.default_rng(seed)
+    bodies = [
+        mw.Body(
+            "b0",
+            mass=3.0,
+            cm=tuple(rng.normal(size=3)),
+            inertia=((1.0, 0.1, 0.0), (0.1, 1.5, 0.0), (0.0, 0.0, 2.0)),
+        )
+    ]
+    for k in range(1, 6):
+        parent = f"b{rng.integers(0, k)}"
+        kind = "prismatic" if k % 3 == 0 else "revolute"
+        joint = mw.Joint(kind, tuple(rng.normal(size=3)), tuple(rng.normal(size=3)), q0=float(rng.normal()))
+        pm = tuple((float(rng.uniform(0.5, 2.0)), *map(float, rng.normal(size=3))) for _ in range(3))
+        bodies.append(mw.Body(f"b{k}", parent=parent, joint=joint, point_masses=pm))
+    surf = mw.Surface("s", (mw.Section((0, 0, 0), 1.0), mw.Section((0, 1, 0), 1.0)), chordwise=1, spanwise=1)
+    return mw.Aircraft("random", mw.Reference(1.0, 1.0, 1.0), (surf,), bodies=tuple(bodies))
+
+
+def _homogeneous(kind: str, axis, origin, q: float) -> np.ndarray:
+    """4x4 transform of one joint at q, built independently of the Rust core
+    (Rodrigues' formula in matrix form)."""
+    s = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
+    t = np.eye(4)
+    if kind == "revolute":
+        k = np.array([[0, -s[2], s[1]], [s[2], 0, -s[0]], [-s[1], s[0], 0]])
+        r = np.eye(3) + np.sin(q) * k + (1 - np.cos(q)) * (k @ k)
+        t[:3, :3] = r
+        t[:3, 3] = np.asarray(origin) - r @ np.asarray(origin)
+    else:
+        t[:3, 3] = q * s
+    return t
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_mass_properties_against_independent_homogeneous_transforms(seed):
+    """Forward kinematics by composing 4x4 homogeneous transforms along each
+    body's chain (an independent computation of SPEC.md section 2's tree)
+    gives the same CM, inertia about O and about the CM to 1e-12."""
+    ac = _random_aircraft(seed)
+    q = np.random.default_rng(seed + 10).normal(size=len(ac.joint_names))
+    by = {b.name: b for b in ac.bodies}
+    qmap = dict(zip(ac.joint_names, q, strict=True))
+
+    def world(name):
+        b = by[name]
+        if b.parent is None:
+            return np.eye(4)
+        return world(b.parent) @ _homogeneous(b.joint.type, b.joint.axis, b.joint.origin, qmap[name])
+
+    m_tot, first, inertia = 0.0, np.zeros(3), np.zeros((3, 3))
+    for b in ac.bodies:
+        t = world(b.name)
+        for m, *x0 in b.mass_elements():
+            r = t[:3, :3] @ np.asarray(x0) + t[:3, 3]
+            m_tot += m
+            first += m * r
+            inertia += m * (r @ r * np.eye(3) - np.outer(r, r))
+    mp = ac.mass_properties(q)
+    assert mp.mass == pytest.approx(m_tot, rel=1e-14)
+    assert np.allclose(mp.cm_body, first / m_tot, rtol=0, atol=1e-12 * np.abs(first).max())
+    assert np.allclose(mp.inertia_body, inertia, rtol=0, atol=1e-12 * np.abs(inertia).max())
+    c = first / m_tot
+    assert np.allclose(
+        mp.inertia_cm,
+        inertia - m_tot * (c @ c * np.eye(3) - np.outer(c, c)),
+        rtol=0,
+        atol=1e-12 * np.abs(inertia).max(),
+    )
