@@ -156,14 +156,22 @@ class AeroModel:
         trailing: tuple[float, float, float] = (-1.0, 0.0, 0.0),
     ):
         self.aircraft = aircraft
-        meshes = aircraft.meshes()
-        self.mesh_names = tuple(m.name for m in meshes)
+        # Strip structure from the descriptions (one grid per surface, and one
+        # per mirror image); the meshing itself happens once, in panel_corners.
+        grids: list[tuple[str, int, int]] = []
+        for srf in aircraft.surfaces:
+            size = (srf.chordwise, sum(srf.spanwise))  # type: ignore[arg-type]
+            grids.append((srf.name, *size))
+            if srf.mirror:
+                grids.append((f"{srf.name}:mirror", *size))
+        self.mesh_names = tuple(name for name, _, _ in grids)
+        self._grid_sizes = [(nc, ns) for _, nc, ns in grids]
         strips, strip_mesh = [], []
         offset = 0
-        for k, m in enumerate(meshes):
-            strips.append(offset + np.repeat(np.arange(m.n_spanwise), m.n_chordwise))
-            strip_mesh.extend([k] * m.n_spanwise)
-            offset += m.n_spanwise
+        for k, (_, nc, ns) in enumerate(grids):
+            strips.append(offset + np.repeat(np.arange(ns), nc))
+            strip_mesh.extend([k] * ns)
+            offset += ns
         self.corners = np.ascontiguousarray(aircraft.panel_corners(q), dtype=float)
         self.strip_of_panel = np.ascontiguousarray(np.concatenate(strips), dtype=np.int64)
         self.mesh_of_strip = np.asarray(strip_mesh, dtype=np.int64)
@@ -181,12 +189,10 @@ class AeroModel:
         words = message.split()
         if len(words) > 1 and words[0] == "panel" and words[1].isdigit():
             i = int(words[1])
-            sizes = [m.n_panels for m in self.aircraft.meshes()]
+            sizes = [nc * ns for nc, ns in self._grid_sizes]
             k = int(np.searchsorted(np.cumsum(sizes), i, side="right"))
-            local = i - sum(sizes[:k])
-            mesh = self.aircraft.meshes()[k]
-            j, c = divmod(local, mesh.n_chordwise)
-            return f"surface {mesh.name!r}, panel (chordwise {c}, spanwise {j}) [{message}]"
+            j, c = divmod(i - sum(sizes[:k]), self._grid_sizes[k][0])
+            return f"surface {self.mesh_names[k]!r}, panel (chordwise {c}, spanwise {j}) [{message}]"
         return message
 
     @property

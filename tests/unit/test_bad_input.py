@@ -90,3 +90,19 @@ def test_normalwash_matrix_solves_to_the_circulations():
     gamma, _, _ = lat.solve(u, u, 1.0)
     rhs = -(u * lat.normals).sum(axis=1)
     assert np.allclose(lat.normalwash_matrix() @ gamma, rhs, rtol=1e-13, atol=1e-13)
+
+
+def test_degenerate_panel_error_names_the_surface():
+    """A panel error from an aircraft names the surface and the panel's
+    chordwise and spanwise position, not just a global index."""
+    good = mw.Surface(
+        "wing", (mw.Section((0, 0, 0), 1.0), mw.Section((0, 2, 0), 1.0)), chordwise=2, spanwise=2
+    )
+    sliver = mw.Surface(
+        "sliver", (mw.Section((0, 3, 0), 1e-12), mw.Section((0, 4, 0), 1e-12)), chordwise=1, spanwise=1
+    )
+    ac = mw.Aircraft("a", mw.Reference(1, 1, 1), (good, sliver))
+    with pytest.raises(
+        mw.GeometryError, match=r"surface 'sliver', panel \(chordwise 0, spanwise 0\).*zero area"
+    ):
+        mw.AeroModel(ac)
