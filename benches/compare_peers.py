@@ -104,6 +104,47 @@ def pterasoftware_cl(nc: int, ns: int) -> float:
     return float(-airplane.forceCoefficients_W[2])
 
 
+# A kinked, swept, tapered, twisted wing with dihedral (AeroSandbox geometry
+# axes: x aft, z up), for the agreement check with body rates.
+KINKED = [(0.0, 0.0, 0.0, 1.2, 2.0), (0.3, 2.0, 0.2, 1.0, 1.0), (0.9, 4.0, 0.7, 0.5, -1.0)]
+KINKED_REF = (6.5, 8.0, 0.9, (0.4, 0.0, 0.1))  # S, b, c, xyz_ref (AeroSandbox axes)
+
+
+def agreement_with_aerosandbox() -> None:
+    """CL, Cm, Cl, Cn of the kinked wing at several attitudes and body rates."""
+    import aerosandbox as asb
+
+    af = asb.Airfoil("naca0012")
+    s_ref, b_ref, c_ref, xyz = KINKED_REF
+    wing = asb.Wing(
+        symmetric=True,
+        xsecs=[asb.WingXSec(xyz_le=[x, y, z], chord=c, twist=t, airfoil=af) for x, y, z, c, t in KINKED],
+    )
+    airplane = asb.Airplane(wings=[wing], s_ref=s_ref, c_ref=c_ref, b_ref=b_ref, xyz_ref=list(xyz))
+    secs = tuple(mw.Section((-x, y, -z), c, t) for x, y, z, c, t in KINKED)
+    surf = mw.Surface("wing", secs, chordwise=4, spanwise=(12, 12), mirror=True)
+    ref = mw.Reference(s_ref, b_ref, c_ref, (-xyz[0], xyz[1], -xyz[2]))
+    model = mw.AeroModel(mw.Aircraft("kinked", ref, (surf,)))
+    print("\nkinked, swept, tapered, twisted dihedral wing, 192 panels: morphwing - AeroSandbox")
+    print(f"{'alpha beta p q r':>24} {'dCL':>10} {'dCm':>10} {'dCl':>10} {'dCn':>10}")
+    for alpha, beta, p, q, r in [(4, 0, 0, 0, 0), (5, 3, 0.2, 0, 0), (3, 0, 0, 0.3, 0), (4, -2, 0, 0, 0.25)]:
+        vlm = asb.VortexLatticeMethod(
+            airplane,
+            asb.OperatingPoint(velocity=SPEED, alpha=alpha, beta=beta, p=p, q=q, r=r),
+            spanwise_resolution=12,
+            chordwise_resolution=4,
+            spanwise_spacing_function=np.linspace,
+            chordwise_spacing_function=np.linspace,
+            align_trailing_vortices_with_wind=False,
+        )
+        a = vlm.run()
+        m = model.analyze(mw.OperatingPoint(SPEED, alpha, beta, (p, q, r)))
+        print(
+            f"{alpha:>6} {beta:>4} {p:>4} {q:>4} {r:>4} {m.CL - a['CL']:>+10.1e} {m.Cm - a['Cm']:>+10.1e} "
+            f"{m.Cl - a['Cl']:>+10.1e} {m.Cn - a['Cn']:>+10.1e}"
+        )
+
+
 def timed(fn: Callable[[], float], repeat: int) -> tuple[float, float]:
     value = fn()  # warm-up (JIT compilation, imports, caches)
     times = []
@@ -136,6 +177,10 @@ def main() -> None:
                 continue
             ref = cl_mw_free if name == "pterasoftware" else cl_mw
             print(f"{'':>6} {name:<14} {1e3 * t:>10.3f} {t / t_mw:>12.1f} {cl:>9.5f} {cl - ref:>+10.2e}")
+    try:
+        agreement_with_aerosandbox()
+    except ImportError:
+        print("aerosandbox not installed: agreement check skipped")
 
 
 if __name__ == "__main__":

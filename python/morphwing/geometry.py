@@ -267,20 +267,16 @@ class Surface:
             axes.append(a / np.linalg.norm(a))
         return axes
 
-    def _section_points(self, t_chord: NDArray[np.float64]) -> NDArray[np.float64]:
-        """(n_sections, n_chord + 1, 3) mean-line points of every section."""
-        out = []
-        for sec, axis in zip(self.sections, self._spanwise_axes(), strict=True):
-            chord_dir = _rotate(np.array([-1.0, 0.0, 0.0]), axis, math.radians(sec.twist_deg))
-            up = np.cross(chord_dir, axis)
-            z = naca4_mean_line(sec.camber, t_chord) if sec.camber else np.zeros_like(t_chord)
-            pts = (
-                np.asarray(sec.le)[None, :]
-                + sec.chord * t_chord[:, None] * chord_dir[None, :]
-                + sec.chord * z[:, None] * up[None, :]
-            )
-            out.append(pts)
-        return np.array(out)
+    @staticmethod
+    def _station(le, chord, twist_deg, camber_z, axis, t_chord) -> NDArray[np.float64]:
+        """(n_chord + 1, 3) mean-line points of one spanwise station."""
+        chord_dir = _rotate(np.array([-1.0, 0.0, 0.0]), axis, math.radians(twist_deg))
+        up = np.cross(chord_dir, axis)
+        return (
+            np.asarray(le)[None, :]
+            + chord * t_chord[:, None] * chord_dir[None, :]
+            + chord * camber_z[:, None] * up[None, :]
+        )
 
     @property
     def n_panels(self) -> int:
@@ -291,11 +287,28 @@ class Surface:
     def mesh(self) -> list[SurfaceMesh]:
         """The panel grids: the surface, then its mirror image if ``mirror``."""
         t_chord = spacing(self.chordwise_spacing, self.chordwise)
-        sec_pts = self._section_points(t_chord)
-        columns = [sec_pts[0]]
+        secs = self.sections
+        axes = self._spanwise_axes()
+        cambers = [naca4_mean_line(c.camber, t_chord) if c.camber else np.zeros_like(t_chord) for c in secs]
+        le = [np.asarray(c.le) for c in secs]
+        columns = [self._station(le[0], secs[0].chord, secs[0].twist_deg, cambers[0], axes[0], t_chord)]
         for k, (n, law) in enumerate(zip(self.spanwise, self.spacing, strict=True)):  # type: ignore[arg-type]
-            t = spacing(law, n)[1:]
-            columns.extend((1.0 - tk) * sec_pts[k] + tk * sec_pts[k + 1] for tk in t)
+            a, b = secs[k], secs[k + 1]
+            # Stations inside an interval twist about the interval's own axis.
+            d = le[k + 1] - le[k]
+            d[0] = 0.0
+            interval_axis = d / np.linalg.norm(d)
+            for tk in spacing(law, n)[1:]:
+                columns.append(
+                    self._station(
+                        (1.0 - tk) * le[k] + tk * le[k + 1],
+                        (1.0 - tk) * a.chord + tk * b.chord,
+                        (1.0 - tk) * a.twist_deg + tk * b.twist_deg,
+                        (1.0 - tk) * cambers[k] + tk * cambers[k + 1],
+                        axes[k + 1] if tk == 1.0 else interval_axis,
+                        t_chord,
+                    )
+                )
         grid = np.ascontiguousarray(np.stack(columns, axis=1))  # (nc+1, ns+1, 3)
         meshes = [SurfaceMesh(self.name, grid)]
         if self.mirror:

@@ -163,3 +163,16 @@ def test_import_avl_errors(tmp_path):
     with pytest.raises(mw.ConfigError, match=r"bad.avl:\d+: 'FROBNICATE': not an AVL keyword"):
         mw.import_avl(bad)
     assert REPO_AVL.exists()
+
+
+def test_stations_interpolate_twist_angle_like_avl():
+    """Between sections the twist angle, chord and leading edge are
+    interpolated linearly and each station is built like a section (AVL's
+    and AeroSandbox's convention): mid-interval the chord line is inclined
+    by the mean twist and has the mean chord length."""
+    secs = (mw.Section((0, 0, 0), 1.2, 4.0), mw.Section((-0.2, 2, 0), 0.8, 0.0))
+    (mesh,) = mw.Surface("s", secs, chordwise=1, spanwise=2).mesh()
+    le, te = mesh.points[0, 1], mesh.points[1, 1]
+    chord = te - le
+    assert np.linalg.norm(chord) == pytest.approx(1.0, rel=1e-14)
+    assert math.degrees(math.atan2(chord[2], -chord[0])) == pytest.approx(2.0, rel=1e-12)
