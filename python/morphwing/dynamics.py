@@ -1,0 +1,134 @@
+"""The extended rigid-body equations of a morphing aircraft (SPEC.md section 3).
+
+:func:`body_accelerations` solves the coupled translational and rotational
+equations about the body-frame origin O for (Vdot_f, omegadot) at one instant,
+given the mass sums of the Rust model at (q, qdot, qddot), the body velocity
+and rates, and the external loads, and reports the paper's morphing forces
+F1..F4 and moments M1..M4 with the solved accelerations:
+
+    m (Vdot_f + omega x V_f) + m omegadot x dr_cm = F_ext + m g_b + F1 + F2 + F4
+    J omegadot + m dr_cm x (Vdot_f + omega x V_f)
+        = tau_ext + m dr_cm x g_b - omega x J omega + M1 + M3 + M4
+
+    F1 = -m dr_cm'', F2 = -2 m omega x dr_cm', F3 = -m omegadot x dr_cm,
+    F4 = -m omega x (omega x dr_cm), M1 = -Jdot omega,
+    M2 = -m dr_cm x (Vdot_f + omega x V_f), M3 = -omega x sum m r x v',
+    M4 = -sum m r x v'dot.
+
+F3 and M2 hold the unknown accelerations, so the two equations form one 6x6
+system whose matrix [[m 1, -m [dr_cm x]], [m [dr_cm x], J]] is the spatial
+inertia at O; it is solved every evaluation (nothing is lagged). Every vector
+is in body axes F; forces in N, moments in N m about O.
+
+Time integration, actuators, trim and the aerodynamic coupling are the
+flight-dynamics work still to come; this module is the instantaneous core
+they will call.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .errors import InputError
+
+
+def _cross_matrix(v: NDArray[np.float64]) -> NDArray[np.float64]:
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+def _vec3(name: str, v: Any) -> NDArray[np.float64]:
+    a = np.asarray(v, dtype=float)
+    if a.shape != (3,) or not np.all(np.isfinite(a)):
+        raise InputError(f"{name} = {v!r} is invalid: it must be 3 finite numbers")
+    return a
+
+
+@dataclass(frozen=True)
+class BodyAccelerations:
+    """Solved accelerations and the morphing loads at one instant (body axes).
+
+    Attributes:
+        velocity_dot_body: Vdot_f, the body-axis derivative of V_f, m/s^2.
+        omega_dot_body: omegadot, rad/s^2.
+        morphing_force_f1 .. morphing_force_f4: F1..F4, N.
+        morphing_moment_m1 .. morphing_moment_m4: M1..M4, N m about O.
+    """
+
+    velocity_dot_body: NDArray[np.float64]
+    omega_dot_body: NDArray[np.float64]
+    morphing_force_f1: NDArray[np.float64]
+    morphing_force_f2: NDArray[np.float64]
+    morphing_force_f3: NDArray[np.float64]
+    morphing_force_f4: NDArray[np.float64]
+    morphing_moment_m1: NDArray[np.float64]
+    morphing_moment_m2: NDArray[np.float64]
+    morphing_moment_m3: NDArray[np.float64]
+    morphing_moment_m4: NDArray[np.float64]
+
+
+def body_accelerations(
+    sums: dict[str, Any],
+    velocity_body: Any,
+    omega_body: Any,
+    force_body: Any = (0.0, 0.0, 0.0),
+    moment_body: Any = (0.0, 0.0, 0.0),
+    gravity_body: Any = (0.0, 0.0, 0.0),
+) -> BodyAccelerations:
+    """Solve SPEC.md section 3's equations at one instant.
+
+    Args:
+        sums: the mass sums at (q, qdot, qddot), as returned by
+            ``Aircraft.compile().mass_sums(q, qdot, qddot)``.
+        velocity_body: V_f, m/s. omega_body: omega, rad/s.
+        force_body: external force other than gravity (aerodynamic, thrust), N.
+        moment_body: its moment about O, N m.
+        gravity_body: g_b = C^T g, m/s^2 (gravity acts at the CM).
+    """
+    v = _vec3("velocity_body", velocity_body)
+    w = _vec3("omega_body", omega_body)
+    f_ext = _vec3("force_body", force_body)
+    m_ext = _vec3("moment_body", moment_body)
+    g = _vec3("gravity_body", gravity_body)
+    m = float(sums["mass"])
+    if not m > 0.0:
+        raise InputError(f"sums['mass'] = {m!r} is invalid: the aircraft needs a positive mass")
+    md = np.asarray(sums["first_moment"], dtype=float)  # m dr_cm
+    md_rate = np.asarray(sums["first_moment_rate"], dtype=float)  # m dr_cm'
+    md_accel = np.asarray(sums["first_moment_accel"], dtype=float)  # m dr_cm''
+    j = np.asarray(sums["inertia"], dtype=float)
+    j_rate = np.asarray(sums["inertia_rate"], dtype=float)
+    h_rel = np.asarray(sums["relative_angular_momentum"], dtype=float)
+    h_rel_rate = np.asarray(sums["relative_angular_momentum_rate"], dtype=float)
+
+    f1 = -md_accel
+    f2 = -2.0 * np.cross(w, md_rate)
+    f4 = -np.cross(w, np.cross(w, md))
+    m1 = -j_rate @ w
+    m3 = -np.cross(w, h_rel)
+    m4 = -h_rel_rate
+    rhs = np.concatenate(
+        [
+            f_ext + m * g + f1 + f2 + f4,
+            m_ext + np.cross(md, g) - np.cross(w, j @ w) + m1 + m3 + m4,
+        ]
+    )
+    dx = _cross_matrix(md)
+    spatial_inertia = np.block([[m * np.eye(3), -dx], [dx, j]])
+    sol = np.linalg.solve(spatial_inertia, rhs)
+    a_o, w_dot = sol[:3], sol[3:]
+    return BodyAccelerations(
+        velocity_dot_body=a_o - np.cross(w, v),
+        omega_dot_body=w_dot,
+        morphing_force_f1=f1,
+        morphing_force_f2=f2,
+        morphing_force_f3=-np.cross(w_dot, md),
+        morphing_force_f4=f4,
+        morphing_moment_m1=m1,
+        morphing_moment_m2=-np.cross(md, a_o),
+        morphing_moment_m3=m3,
+        morphing_moment_m4=m4,
+    )
