@@ -9,12 +9,11 @@ silently. The format is documented in ``docs/aircraft-format.md``.
 from __future__ import annotations
 
 import math
+import tomllib
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
-
-import tomllib
 
 from .aircraft import JOINT_TYPES, Actuator, Aircraft, Body, Joint, Reference
 from .errors import ConfigError
