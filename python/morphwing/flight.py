@@ -166,7 +166,7 @@ class FlightModel:
     def rk4(self, x0: Vector, t_end: float, dt: float) -> tuple[Vector, Vector]:
         """Classical fourth-order Runge-Kutta with a fixed step; the
         quaternion is renormalized after each step. Returns (times, states)."""
-        n = int(round(t_end / dt))
+        n = round(t_end / dt)
         times = np.arange(n + 1) * dt
         xs = np.empty((n + 1, x0.size))
         xs[0] = x0
