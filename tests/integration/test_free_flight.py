@@ -47,3 +47,31 @@ def test_momentum_drift_falls_at_fourth_order(flight):
     fine = _drift(flight, 2.0, 0.01)
     for c, f in zip(coarse, fine, strict=True):
         assert 12.0 < c / f < 24.0, (coarse, fine)
+
+
+def test_torque_free_rigid_body_conserves_energy_and_momentum():
+    """A rigid (joints held, qdot = 0) asymmetric body, torque-free: kinetic
+    energy T = 1/2 m |V|^2 + V . (omega x m dr_cm) + 1/2 omega . J omega and the
+    momenta are constant (Euler's torque-free motion, Goldstein Sec. 5.6),
+    while omega itself tumbles. RK4 at 1 ms over 5 s holds them to 1e-9."""
+    ac = mw.gull_wing()
+    flight = FlightModel(ac, gravity=False)
+    x0 = flight.initial_state(velocity_body=(5.0, 1.0, -2.0), omega_body=(0.8, 0.3, 1.5))
+    _, xs = flight.rk4(x0, 5.0, 1e-3)
+    lay = flight.layout
+    zero = np.zeros(len(ac.joint_names))
+    s = flight.model.mass_sums(ac.q0, zero, zero)
+
+    def energy(x):
+        v, w = x[lay.velocity_body], x[lay.omega_body]
+        return 0.5 * s["mass"] * v @ v + v @ np.cross(w, s["first_moment"]) + 0.5 * w @ s["inertia"] @ w
+
+    e0 = energy(xs[0])
+    assert max(abs(energy(x) - e0) for x in xs) < 1e-9 * e0
+    p0, h0 = inertial_momenta(flight, xs[0])
+    p1, h1 = inertial_momenta(flight, xs[-1])
+    assert np.linalg.norm(p1 - p0) < 1e-9 * np.linalg.norm(p0)
+    assert np.linalg.norm(h1 - h0) < 1e-9 * np.linalg.norm(h0)
+    # The body-axis rate changes (tumbling): the test is not trivially static.
+    assert np.linalg.norm(xs[-1][lay.omega_body] - xs[0][lay.omega_body]) > 0.1
+    assert np.all(xs[:, lay.qdot] == 0.0)
