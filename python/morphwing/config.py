@@ -151,11 +151,10 @@ def _section(node: Node) -> Section:
     if camber is not None:
         if not isinstance(camber, str):
             raise node.fail("camber", camber, "it must be a string like 'NACA2412'")
-        with _located(node):
-            try:
-                naca4_camber(camber)
-            except ConfigError as e:
-                raise node.fail("camber", camber, str(e).split("is invalid: ", 1)[-1]) from None
+        try:
+            naca4_camber(camber)
+        except ConfigError as e:
+            raise node.fail("camber", camber, str(e).split("is invalid: ", 1)[-1]) from None
     sec = Section(
         le=node.vector("le"),  # type: ignore[arg-type]
         chord=node.number("chord", rule=lambda v: v > 0.0, rule_text="a chord must be > 0 (m)"),
