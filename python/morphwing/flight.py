@@ -199,3 +199,60 @@ def inertial_momenta(flight: FlightModel, x: Vector, t: float = 0.0) -> tuple[Ve
     d = md / m
     h_cm = h_o - np.cross(d, p_b)  # H_cm = H_O - r_cm x p
     return c @ p_b, c @ h_cm
+
+
+class LatticeLoads:
+    """Quasi-steady vortex-lattice loads on a morphing aircraft (SPEC.md
+    section 5), usable as :class:`FlightModel`'s ``loads``.
+
+    At each evaluation the panels are posed with their bodies at q, the
+    lattice is assembled and factored, and the onset at every collocation and
+    force point is ``-(V_f + omega x x_i + xdot_i)`` with ``xdot_i`` the
+    panel's morphing velocity from the exact joint Jacobians. Returns the
+    total aerodynamic force (N) and its moment about O (N m), body axes.
+
+    Args:
+        aircraft: the aircraft.
+        density: air density, kg/m^3.
+    """
+
+    def __init__(self, aircraft: Aircraft, density: float = 1.225) -> None:
+        from . import _core
+        from .aero import AeroModel
+
+        self.aircraft = aircraft
+        self.density = float(density)
+        self.model = aircraft.compile()
+        zero = np.zeros(len(aircraft.joint_names))
+        flat = AeroModel(aircraft, q=zero)  # the panels in F at q = 0
+        self._strips = flat.strip_of_panel
+        self._corners0 = flat.corners
+        order = aircraft.body_order
+        self._body = np.concatenate(
+            [np.full(s.n_panels, order.index(s.body or order[0]), dtype=np.int64) for s in aircraft.surfaces]
+        )
+        self._points0 = np.ascontiguousarray(np.concatenate([flat.collocation_points, flat.force_points]))
+        self._body2 = np.concatenate([self._body, self._body])
+        self._lattice_type = _core.VortexLattice
+
+    def panel_solution(self, velocity_body: Vector, omega_body: Vector, q: Vector, qdot: Vector):
+        """(lattice, gamma, panel forces) at one instant."""
+        rot, trans = self.model.body_poses(np.ascontiguousarray(q))
+        corners = np.einsum("pij,pkj->pki", rot[self._body], self._corners0) + trans[self._body][:, None, :]
+        lattice = self._lattice_type(np.ascontiguousarray(corners), self._strips)
+        pos, vel, _ = self.model.point_kinematics(
+            self._body2, self._points0, np.ascontiguousarray(q), np.ascontiguousarray(qdot)
+        )
+        onset = -(velocity_body[None, :] + np.cross(omega_body[None, :], pos) + vel)
+        n = self._body.size
+        gamma, force, _ = lattice.solve(
+            np.ascontiguousarray(onset[:n]), np.ascontiguousarray(onset[n:]), self.density
+        )
+        return lattice, gamma, force
+
+    def __call__(self, t: float, x: Vector, q: Vector, qdot: Vector) -> tuple[Vector, Vector]:
+        lay = StateLayout(len(q))
+        v, w = x[lay.velocity_body], x[lay.omega_body]
+        lattice, _, force = self.panel_solution(v, w, q, qdot)
+        moment = np.cross(lattice.force_points, force).sum(axis=0)
+        return force.sum(axis=0), moment

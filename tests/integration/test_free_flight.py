@@ -75,3 +75,71 @@ def test_torque_free_rigid_body_conserves_energy_and_momentum():
     # The body-axis rate changes (tumbling): the test is not trivially static.
     assert np.linalg.norm(xs[-1][lay.omega_body] - xs[0][lay.omega_body]) > 0.1
     assert np.all(xs[:, lay.qdot] == 0.0)
+
+
+def test_lattice_loads_equal_the_steady_analysis_when_frozen():
+    """With the joints still and no rotation, the flight loads are the steady
+    vortex-lattice analysis of the posed aircraft (same onset, same lattice)."""
+    from morphwing.flight import LatticeLoads
+
+    ac = mw.gull_wing()
+    loads = LatticeLoads(ac, density=1.1)
+    q = ac.q0 + np.array([-0.2, 0.1, 0.02, -0.2, 0.1, 0.02])
+    op = mw.OperatingPoint(speed=60.0, alpha_deg=2.0, density=1.1)
+    x = FlightModel(ac, loads=loads).initial_state(velocity_body=op.velocity_body, q=q)
+    force, moment = loads(0.0, x, q, np.zeros(6))
+    steady = mw.AeroModel(ac, q=q).analyze(op)
+    assert np.allclose(force, steady.force_body, rtol=1e-12, atol=1e-9)
+    assert np.allclose(moment, steady.moment_body, rtol=1e-12, atol=1e-9)  # reference point is O
+
+
+def test_morphing_velocity_enters_the_boundary_condition():
+    """Panel motion velocities enter the onset (SPEC.md section 5): raising the
+    wings (qdot > 0 on both wing joints) in forward flight moves the panels
+    up, so the air meets them from above and lift drops; lowering them adds
+    lift. The symmetric motion leaves no side force, roll or yaw."""
+    from morphwing.flight import LatticeLoads
+
+    ac = mw.gull_wing()
+    loads = LatticeLoads(ac)
+    x = FlightModel(ac, loads=loads).initial_state(velocity_body=(60.0, 0.0, 2.0))
+    q = ac.q0
+    names = ac.joint_names
+    up = np.array([1.0 if n.endswith("_wing") else 0.0 for n in names])
+    f_still, _ = loads(0.0, x, q, np.zeros(6))
+    f_up, m_up = loads(0.0, x, q, 2.0 * up)
+    f_down, _ = loads(0.0, x, q, -2.0 * up)
+    assert f_up[2] > f_still[2] > f_down[2]  # z down: less lift when raising
+    assert abs(f_up[1]) < 1e-9 * abs(f_up[2]) and abs(m_up[0]) < 1e-9 * abs(f_up[2])
+    assert abs(m_up[2]) < 1e-9 * abs(f_up[2])
+
+
+def test_symmetric_morphing_flight_has_no_lateral_motion():
+    """A symmetric aircraft in symmetric flight with symmetric morphing (both
+    wings and both winglets commanded alike) under vortex-lattice loads and
+    gravity stays in its plane of symmetry: side velocity, roll and yaw rates,
+    lateral position and the roll and yaw parts of the attitude stay at
+    round-off (mirror symmetry of SPEC.md sections 3 and 5)."""
+    from morphwing.flight import LatticeLoads
+
+    ac = mw.gull_wing()
+    q0 = ac.q0
+    wings = np.array([-0.35 if n.endswith(("_wing", "_winglet")) else 0.0 for n in ac.joint_names])
+    wings[[i for i, n in enumerate(ac.joint_names) if n.endswith("_winglet")]] = 0.3
+    flight = FlightModel(ac, commands=lambda t: q0 + wings * min(t / 0.3, 1.0) ** 2, loads=LatticeLoads(ac))
+    x0 = flight.initial_state(velocity_body=(60.0, 0.0, 1.5))
+    _, xs = flight.rk4(x0, 0.5, 5e-3)
+    lay = flight.layout
+    lateral = np.concatenate(
+        [
+            xs[:, 1:2],
+            xs[:, lay.velocity_body][:, 1:2],
+            xs[:, lay.omega_body][:, [0, 2]],
+            xs[:, lay.attitude][:, [1, 3]],
+        ],
+        axis=1,
+    )
+    assert np.abs(lateral).max() < 1e-10
+    # ...while the longitudinal motion is far from trivial.
+    assert np.abs(xs[:, lay.omega_body][:, 1]).max() > 1e-2
+    assert np.allclose(xs[:, lay.q][:, 0], xs[:, lay.q][:, 3], rtol=0, atol=1e-15)
