@@ -86,6 +86,9 @@ class StateLayout:
 class FlightModel:
     """The state derivative of an aircraft whose joints follow their actuators.
 
+    The actuators' declared angle and rate limits are not enforced yet (the
+    flight-dynamics work adds them); commands should stay inside them.
+
     Args:
         aircraft: the aircraft; every joint needs an ``[[actuator]]``.
         commands: joint commands q_c(t) (default: hold the reference q0).
