@@ -23,18 +23,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _core
+from ._validate import vector3
 from .aircraft import Aircraft
 from .errors import GeometryError, InputError
 
 #: Sea-level density of the ISA standard atmosphere, kg/m^3.
 RHO_SEA_LEVEL = 1.225
-
-
-def _vec3(name: str, value: Any) -> NDArray[np.float64]:
-    v = np.asarray(value, dtype=float)
-    if v.shape != (3,) or not np.all(np.isfinite(v)):
-        raise InputError(f"{name} = {value!r} is invalid: it must be 3 finite numbers")
-    return v
 
 
 @dataclass(frozen=True)
@@ -64,7 +58,7 @@ class OperatingPoint:
                 raise InputError(f"{key} = {v!r} is invalid: it must be finite and within (-90, 90) deg")
         if not (math.isfinite(self.density) and self.density > 0.0):
             raise InputError(f"density = {self.density!r} is invalid: it must be > 0 (kg/m^3)")
-        object.__setattr__(self, "rates", tuple(float(x) for x in _vec3("rates", self.rates)))
+        object.__setattr__(self, "rates", tuple(float(x) for x in vector3("rates", self.rates)))
 
     @property
     def velocity_body(self) -> NDArray[np.float64]:
@@ -176,7 +170,9 @@ class AeroModel:
         self.strip_of_panel = np.ascontiguousarray(np.concatenate(strips), dtype=np.int64)
         self.mesh_of_strip = np.asarray(strip_mesh, dtype=np.int64)
         try:
-            self.lattice = _core.VortexLattice(self.corners, self.strip_of_panel, _vec3("trailing", trailing))
+            self.lattice = _core.VortexLattice(
+                self.corners, self.strip_of_panel, vector3("trailing", trailing)
+            )
         except GeometryError as e:
             raise GeometryError(self._locate(str(e))) from None
         self.collocation_points = self.lattice.collocation_points

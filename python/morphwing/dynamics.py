@@ -33,18 +33,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ._validate import vector3
 from .errors import InputError
 
 
 def _cross_matrix(v: NDArray[np.float64]) -> NDArray[np.float64]:
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
-
-
-def _vec3(name: str, v: Any) -> NDArray[np.float64]:
-    a = np.asarray(v, dtype=float)
-    if a.shape != (3,) or not np.all(np.isfinite(a)):
-        raise InputError(f"{name} = {v!r} is invalid: it must be 3 finite numbers")
-    return a
 
 
 @dataclass(frozen=True)
@@ -88,11 +82,11 @@ def body_accelerations(
         moment_body: its moment about O, N m.
         gravity_body: g_b = C^T g, m/s^2 (gravity acts at the CM).
     """
-    v = _vec3("velocity_body", velocity_body)
-    w = _vec3("omega_body", omega_body)
-    f_ext = _vec3("force_body", force_body)
-    m_ext = _vec3("moment_body", moment_body)
-    g = _vec3("gravity_body", gravity_body)
+    v = vector3("velocity_body", velocity_body)
+    w = vector3("omega_body", omega_body)
+    f_ext = vector3("force_body", force_body)
+    m_ext = vector3("moment_body", moment_body)
+    g = vector3("gravity_body", gravity_body)
     m = float(sums["mass"])
     if not m > 0.0:
         raise InputError(f"sums['mass'] = {m!r} is invalid: the aircraft needs a positive mass")

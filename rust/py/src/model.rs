@@ -3,7 +3,7 @@
 use std::sync::Arc;
 
 use morphwing_core::model::{
-    point_masses_from_inertia as core_point_masses, Configuration, Joint, JointKind, Model,
+    point_masses_from_inertia as core_point_masses, Configuration, Joint, JointKind, MassSums, Model,
 };
 use morphwing_core::CoreError;
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
@@ -145,39 +145,7 @@ impl MultibodyModel {
         let s = py
             .detach(|| self.inner.mass_sums(&c))
             .map_err(PyCoreError::from)?;
-        let d = PyDict::new(py);
-        let n = self.inner.n_joints();
-        d.set_item("mass", s.mass)?;
-        d.set_item("first_moment", PyArray1::from_slice(py, &s.first_moment))?;
-        d.set_item(
-            "first_moment_rate",
-            PyArray1::from_slice(py, &s.first_moment_rate),
-        )?;
-        d.set_item(
-            "first_moment_accel",
-            PyArray1::from_slice(py, &s.first_moment_accel),
-        )?;
-        d.set_item(
-            "inertia",
-            mat(py, s.inertia.iter().flatten().copied().collect(), &[3, 3])?,
-        )?;
-        d.set_item(
-            "inertia_rate",
-            mat(py, s.inertia_rate.iter().flatten().copied().collect(), &[3, 3])?,
-        )?;
-        d.set_item(
-            "relative_angular_momentum",
-            PyArray1::from_slice(py, &s.relative_angular_momentum),
-        )?;
-        d.set_item(
-            "relative_angular_momentum_rate",
-            PyArray1::from_slice(py, &s.relative_angular_momentum_rate),
-        )?;
-        let cj: Vec<f64> = (0..3)
-            .flat_map(|i| s.cm_jacobian.iter().map(move |j| j[i]))
-            .collect();
-        d.set_item("cm_jacobian", mat(py, cj, &[3, n])?)?;
-        Ok(d)
+        sums_dict(py, std::slice::from_ref(&s), self.inner.n_joints(), &[])
     }
 
     /// Element kinematics at one configuration: `(position (ne, 3),
@@ -324,42 +292,7 @@ impl MultibodyModel {
                 .collect()
         });
         let sums = sums.map_err(PyCoreError::from)?;
-        let d = PyDict::new(py);
-        d.set_item(
-            "mass",
-            PyArray1::from_vec(py, sums.iter().map(|s| s.mass).collect()),
-        )?;
-        let v3 = |f: &dyn Fn(&morphwing_core::model::MassSums) -> [f64; 3]| -> Vec<f64> {
-            sums.iter().flat_map(f).collect()
-        };
-        d.set_item("first_moment", mat(py, v3(&|s| s.first_moment), &[nc, 3])?)?;
-        d.set_item(
-            "first_moment_rate",
-            mat(py, v3(&|s| s.first_moment_rate), &[nc, 3])?,
-        )?;
-        d.set_item(
-            "first_moment_accel",
-            mat(py, v3(&|s| s.first_moment_accel), &[nc, 3])?,
-        )?;
-        d.set_item(
-            "relative_angular_momentum",
-            mat(py, v3(&|s| s.relative_angular_momentum), &[nc, 3])?,
-        )?;
-        d.set_item(
-            "relative_angular_momentum_rate",
-            mat(py, v3(&|s| s.relative_angular_momentum_rate), &[nc, 3])?,
-        )?;
-        let m33 = |f: &dyn Fn(&morphwing_core::model::MassSums) -> [[f64; 3]; 3]| -> Vec<f64> {
-            sums.iter().flat_map(|s| f(s).into_iter().flatten()).collect()
-        };
-        d.set_item("inertia", mat(py, m33(&|s| s.inertia), &[nc, 3, 3])?)?;
-        d.set_item("inertia_rate", mat(py, m33(&|s| s.inertia_rate), &[nc, 3, 3])?)?;
-        let cj: Vec<f64> = sums
-            .iter()
-            .flat_map(|s| (0..3).flat_map(move |i| s.cm_jacobian.iter().map(move |j| j[i])))
-            .collect();
-        d.set_item("cm_jacobian", mat(py, cj, &[nc, 3, nj])?)?;
-        Ok(d)
+        sums_dict(py, &sums, nj, &[nc])
     }
 
     fn __repr__(&self) -> String {
@@ -371,6 +304,58 @@ impl MultibodyModel {
             self.inner.mass()
         )
     }
+}
+
+/// The mass sums as a dict of arrays, each with the leading shape `lead`
+/// (empty for one configuration, `[n_cases]` for a batch).
+fn sums_dict<'py>(
+    py: Python<'py>,
+    sums: &[MassSums],
+    nj: usize,
+    lead: &[usize],
+) -> PyResult<Bound<'py, PyDict>> {
+    let shape = |tail: &[usize]| -> Vec<usize> { lead.iter().chain(tail).copied().collect() };
+    let v3 = |f: &dyn Fn(&MassSums) -> [f64; 3]| -> Vec<f64> { sums.iter().flat_map(f).collect() };
+    let m33 = |f: &dyn Fn(&MassSums) -> [[f64; 3]; 3]| -> Vec<f64> {
+        sums.iter().flat_map(|s| f(s).into_iter().flatten()).collect()
+    };
+    let d = PyDict::new(py);
+    if lead.is_empty() {
+        d.set_item("mass", sums[0].mass)?;
+    } else {
+        d.set_item(
+            "mass",
+            PyArray1::from_vec(py, sums.iter().map(|s| s.mass).collect()),
+        )?;
+    }
+    d.set_item("first_moment", mat(py, v3(&|s| s.first_moment), &shape(&[3]))?)?;
+    d.set_item(
+        "first_moment_rate",
+        mat(py, v3(&|s| s.first_moment_rate), &shape(&[3]))?,
+    )?;
+    d.set_item(
+        "first_moment_accel",
+        mat(py, v3(&|s| s.first_moment_accel), &shape(&[3]))?,
+    )?;
+    d.set_item("inertia", mat(py, m33(&|s| s.inertia), &shape(&[3, 3]))?)?;
+    d.set_item(
+        "inertia_rate",
+        mat(py, m33(&|s| s.inertia_rate), &shape(&[3, 3]))?,
+    )?;
+    d.set_item(
+        "relative_angular_momentum",
+        mat(py, v3(&|s| s.relative_angular_momentum), &shape(&[3]))?,
+    )?;
+    d.set_item(
+        "relative_angular_momentum_rate",
+        mat(py, v3(&|s| s.relative_angular_momentum_rate), &shape(&[3]))?,
+    )?;
+    let cj: Vec<f64> = sums
+        .iter()
+        .flat_map(|s| (0..3).flat_map(move |i| s.cm_jacobian.iter().map(move |j| j[i])))
+        .collect();
+    d.set_item("cm_jacobian", mat(py, cj, &shape(&[3, nj]))?)?;
+    Ok(d)
 }
 
 /// Six point masses (6, 4) rows `[m, x, y, z]` that reproduce `mass` (kg),
