@@ -103,6 +103,10 @@ class SteadyResult:
     chord and point; ``force_body`` (N) and ``moment_body`` (N m, about the
     reference point) are body-axis vectors. ``CD_i`` is the near-field
     (Kutta-Joukowski) induced drag, ``CD_i_trefftz`` the Trefftz-plane estimate.
+    ``gamma`` (n_panels,) holds the horseshoe circulations, m^2/s (positive by
+    the right-hand rule about each bound leg); ``panel_force_body``
+    (n_panels, 3) the force on each bound leg, N, body axes; ``spanwise`` the
+    loading per strip.
     """
 
     operating_point: OperatingPoint
