@@ -9,6 +9,23 @@ use pyo3::prelude::*;
 use crate::arrays::{slice, view_f64, view_i64};
 use crate::errors::{InputError, PyCoreError};
 
+/// `(gamma (n,), force (n, 3), velocity (n, 3))` arrays of a solution.
+#[allow(clippy::type_complexity)]
+fn solution_arrays(
+    py: Python<'_>,
+    sol: vlm::Solution,
+) -> PyResult<(
+    Bound<'_, PyArray1<f64>>,
+    Bound<'_, PyArray2<f64>>,
+    Bound<'_, PyArray2<f64>>,
+)> {
+    Ok((
+        PyArray1::from_vec(py, sol.gamma),
+        rows3(py, sol.force)?,
+        rows3(py, sol.velocity)?,
+    ))
+}
+
 fn rows3<'py>(py: Python<'py>, v: Vec<f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let n = v.len() / 3;
     PyArray1::from_vec(py, v).reshape([n, 3])
@@ -168,18 +185,14 @@ impl VortexLattice {
         let sol = py
             .detach(|| self.inner.solve(uc, uf, density))
             .map_err(PyCoreError::from)?;
-        Ok((
-            PyArray1::from_vec(py, sol.gamma),
-            rows3(py, sol.force)?,
-            rows3(py, sol.velocity)?,
-        ))
+        solution_arrays(py, sol)
     }
 
     /// Solve for the rigid-body onset `-(V_f + omega x x)`; return
     /// `(gamma, force, velocity)` as `solve` does.
     ///
-    /// Superposes six unit solutions made on the first call, so each further
-    /// call costs O(n). `velocity_body`: V_f, m/s; `omega_body`: rad/s;
+    /// The first call solves directly; later calls superpose six unit
+    /// solutions (made on the second call) and cost O(n). `velocity_body`: V_f, m/s; `omega_body`: rad/s;
     /// body axes; `density`: kg/m^3.
     #[allow(clippy::type_complexity)]
     fn solve_rigid<'py>(
@@ -199,11 +212,7 @@ impl VortexLattice {
                 .solve_rigid(velocity_body, omega_body, density, &mut sol)
         })
         .map_err(PyCoreError::from)?;
-        Ok((
-            PyArray1::from_vec(py, sol.gamma),
-            rows3(py, sol.force)?,
-            rows3(py, sol.velocity)?,
-        ))
+        solution_arrays(py, sol)
     }
 
     /// Trefftz-plane induced drag, N, along the trailing direction.
