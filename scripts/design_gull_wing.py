@@ -242,6 +242,17 @@ def build(p) -> dict:
     }
 
 
+#: Drag, thrust and trim declarations (not fitted): a pusher propeller at the
+#: tail with its line through O, CD0 of a clean UAV, the ruddervons deflected
+#: symmetrically (equal and opposite joint angles, as their axes are mirrored)
+#: for pitch trim.
+PERFORMANCE = {
+    "drag": {"cd0": 0.02, "fuselage_area": 0.01},
+    "thrust": {"point": [-1.0, 0.0, 0.0], "direction": [1.0, 0.0, 0.0], "max": 400.0},
+    "trim": {"joints": {"left_ruddervon": 1.0, "right_ruddervon": -1.0}},
+}
+
+
 def shift_to_cm(data: dict) -> dict:
     """Translate every coordinate so that O is the CM of the reference configuration."""
     ac = parse_aircraft(data)
@@ -279,6 +290,7 @@ def residuals(p):
 def main() -> int:
     fit = least_squares(residuals, X0, bounds=(LO, HI), x_scale="jac")
     data = shift_to_cm(build(fit.x))
+    data.update(PERFORMANCE)
     ac = parse_aircraft(data)
     t2, t3 = tables(ac)
     print("parameters:", {k: round(float(v), 4) for k, v in zip(NAMES, fit.x, strict=True)})

@@ -157,6 +157,60 @@ class Reference:
 
 
 @dataclass(frozen=True)
+class Drag:
+    """Non-lifting drag, acting at the moment reference point against the
+    air-relative velocity of O (SPEC.md section 5):
+    D = 1/2 rho |u|^2 (cd0 S_ref + fuselage_area).
+
+    Attributes:
+        cd0: zero-lift drag coefficient on ``reference.area`` (>= 0).
+        fuselage_area: drag area CD S of the fuselage (and anything else not
+            meshed), m^2 (>= 0).
+    """
+
+    cd0: float = 0.0
+    fuselage_area: float = 0.0
+
+    def __post_init__(self) -> None:
+        for key in ("cd0", "fuselage_area"):
+            v = getattr(self, key)
+            if isinstance(v, bool) or not (isinstance(v, int | float) and math.isfinite(v) and v >= 0.0):
+                raise ConfigError(f"drag.{key} = {v!r} is invalid: it must be a finite number >= 0")
+            object.__setattr__(self, key, float(v))
+
+
+@dataclass(frozen=True)
+class Thrust:
+    """A body-fixed propulsive force: magnitude T (set by trim and held, or
+    given) along ``direction`` through ``point``.
+
+    Attributes:
+        point: point of application, m, body frame F.
+        direction: unit direction (normalized on construction), body frame.
+        max: largest thrust the propulsion can give, N, or None (no limit).
+    """
+
+    point: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    direction: tuple[float, float, float] = (1.0, 0.0, 0.0)
+    max: float | None = None
+
+    def __post_init__(self) -> None:
+        pt = tuple(float(v) for v in self.point)
+        if len(pt) != 3 or not all(math.isfinite(v) for v in pt):
+            raise ConfigError(f"thrust.point = {self.point!r} is invalid: it must be 3 finite numbers")
+        d = tuple(float(v) for v in self.direction)
+        norm = math.sqrt(sum(v * v for v in d)) if len(d) == 3 and all(math.isfinite(v) for v in d) else 0.0
+        if norm < 1e-12:
+            raise ConfigError(
+                f"thrust.direction = {self.direction!r} is invalid: it must be 3 finite numbers, not zero"
+            )
+        object.__setattr__(self, "point", pt)
+        object.__setattr__(self, "direction", tuple(v / norm for v in d))
+        if self.max is not None and not (math.isfinite(self.max) and self.max > 0.0):
+            raise ConfigError(f"thrust.max = {self.max!r} is invalid: it must be a finite number > 0")
+
+
+@dataclass(frozen=True)
 class Aircraft:
     """An aircraft: reference values, lifting surfaces, and (optionally) the
     tree of bodies, joints and actuators. Build one in code or read it with
@@ -168,11 +222,18 @@ class Aircraft:
     surfaces: tuple[Surface, ...]
     bodies: tuple[Body, ...] = ()
     actuators: tuple[Actuator, ...] = ()
+    drag: Drag = Drag()
+    thrust: Thrust | None = None
+    #: Joints that trim moves together, with their gains: q_j = q0_j + gain_j * delta.
+    trim_joints: tuple[tuple[str, float], ...] = ()
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "surfaces", tuple(self.surfaces))
         object.__setattr__(self, "bodies", tuple(self.bodies))
         object.__setattr__(self, "actuators", tuple(self.actuators))
+        object.__setattr__(
+            self, "trim_joints", tuple((str(n), float(g)) for n, g in dict(self.trim_joints).items())
+        )
         if not self.surfaces:
             raise ConfigError("surface: an aircraft needs at least one [[surface]]")
         order = _validate_tree(self.bodies)
@@ -222,6 +283,15 @@ class Aircraft:
         out["surface"] = [_surface_dict(s) for s in self.surfaces]
         if self.actuators:
             out["actuator"] = [_actuator_dict(a) for a in self.actuators]
+        if self.drag != Drag():
+            out["drag"] = {"cd0": self.drag.cd0, "fuselage_area": self.drag.fuselage_area}
+        if self.thrust is not None:
+            t = self.thrust
+            out["thrust"] = {"point": list(t.point), "direction": list(t.direction)}
+            if t.max is not None:
+                out["thrust"]["max"] = float(t.max)
+        if self.trim_joints:
+            out["trim"] = {"joints": dict(self.trim_joints)}
         return out
 
     def to_toml(self) -> str:
@@ -533,3 +603,11 @@ def _validate_attachments(ac: Aircraft) -> None:
             raise ConfigError(
                 f"actuator[{i}].rate_limit_deg = {a.rate_limit_deg!r} is invalid: it must be > 0"
             )
+    for name, gain in ac.trim_joints:
+        if name not in joints:
+            raise ConfigError(
+                f"trim.joints.{name} is invalid: no joint has this name "
+                f"(joints: {', '.join(joints) or 'none'})"
+            )
+        if not (math.isfinite(gain) and gain != 0.0):
+            raise ConfigError(f"trim.joints.{name} = {gain!r} is invalid: the gain must be finite and not 0")

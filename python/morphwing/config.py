@@ -15,7 +15,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-from .aircraft import JOINT_TYPES, Actuator, Aircraft, Body, Joint, Reference
+from .aircraft import JOINT_TYPES, Actuator, Aircraft, Body, Drag, Joint, Reference, Thrust
 from .errors import ConfigError
 from .geometry import SPACINGS, Section, Surface, naca4_camber
 
@@ -313,6 +313,42 @@ def _actuator(node: Node) -> Actuator:
     return Actuator(joint=joint, omega=omega, zeta=zeta, limits_deg=limits, rate_limit_deg=rate)
 
 
+def _drag(node: Node) -> Drag:
+    nonneg = {"rule": lambda v: v >= 0.0, "rule_text": "it must be >= 0"}
+    d = Drag(cd0=node.number("cd0", 0.0, **nonneg), fuselage_area=node.number("fuselage_area", 0.0, **nonneg))
+    node.done()
+    return d
+
+
+def _thrust(node: Node) -> Thrust:
+    point = node.vector("point")
+    direction = node.vector("direction", (1.0, 0.0, 0.0))
+    if sum(v * v for v in direction) < 1e-24:
+        raise node.fail("direction", list(direction), "it must not be the zero vector")
+    tmax = (
+        node.number("max", rule=lambda v: v > 0.0, rule_text="it must be > 0 N") if node.has("max") else None
+    )
+    node.done()
+    return Thrust(point=point, direction=direction, max=tmax)  # type: ignore[arg-type]
+
+
+def _trim_joints(node: Node) -> tuple[tuple[str, float], ...]:
+    joints = node.table("joints")
+    out = []
+    for name in list(joints.data):
+        out.append(
+            (
+                name,
+                joints.number(name, rule=lambda v: v != 0.0, rule_text="a trim gain must not be 0"),
+            )
+        )
+    joints.done()
+    node.done()
+    if not out:
+        raise node.fail("joints", {}, "name at least one joint and its gain")
+    return tuple(out)
+
+
 def parse_aircraft(data: dict[str, Any], source: str = "<aircraft>") -> Aircraft:
     """Validate a parsed aircraft table (as from ``tomllib``)."""
     root = Node(data, "", source)
@@ -321,6 +357,9 @@ def parse_aircraft(data: dict[str, Any], source: str = "<aircraft>") -> Aircraft
     bodies = [_body(b) for b in root.tables("body")]
     surfaces = [_surface(s, None) for s in root.tables("surface", required=True)]
     actuators = [_actuator(a) for a in root.tables("actuator")]
+    drag = _drag(root.table("drag")) if root.has("drag") else Drag()
+    thrust = _thrust(root.table("thrust")) if root.has("thrust") else None
+    trim_joints = _trim_joints(root.table("trim")) if root.has("trim") else ()
     seen: dict[str, int] = {}
     for i, s in enumerate(surfaces):
         if s.name in seen:
@@ -337,6 +376,9 @@ def parse_aircraft(data: dict[str, Any], source: str = "<aircraft>") -> Aircraft
             surfaces=tuple(surfaces),
             bodies=tuple(bodies),
             actuators=tuple(actuators),
+            drag=drag,
+            thrust=thrust,
+            trim_joints=trim_joints,
         )
     except ConfigError as e:
         raise ConfigError(f"{source}: {e}") from None

@@ -71,6 +71,7 @@ def body_accelerations(
     force_body: Any = (0.0, 0.0, 0.0),
     moment_body: Any = (0.0, 0.0, 0.0),
     gravity_body: Any = (0.0, 0.0, 0.0),
+    load_matrix: Any = None,
 ) -> BodyAccelerations:
     """Solve SPEC.md section 3's equations at one instant.
 
@@ -81,6 +82,11 @@ def body_accelerations(
         force_body: external force other than gravity (aerodynamic, thrust), N.
         moment_body: its moment about O, N m.
         gravity_body: g_b = C^T g, m/s^2 (gravity acts at the CM).
+        load_matrix: (6, 6) derivative of (force, moment) with respect to
+            (Vdot_f, omegadot) for loads that depend on the accelerations
+            (the quasi-unsteady lattice); the loads are then
+            ``force_body, moment_body`` plus this matrix times the solved
+            accelerations, and the matrix moves to the left-hand side.
     """
     v = vector3("velocity_body", velocity_body)
     w = vector3("omega_body", omega_body)
@@ -112,6 +118,13 @@ def body_accelerations(
     )
     dx = _cross_matrix(md)
     spatial_inertia = np.block([[m * np.eye(3), -dx], [dx, j]])
+    if load_matrix is not None:
+        b = np.asarray(load_matrix, dtype=float)
+        if b.shape != (6, 6) or not np.all(np.isfinite(b)):
+            raise InputError(f"load_matrix: expected a finite (6, 6) array, got shape {b.shape}")
+        # loads = L0 + B_V Vdot + B_w omegadot with Vdot = a_O - omega x V
+        rhs = rhs - b[:, :3] @ np.cross(w, v)
+        spatial_inertia = spatial_inertia - b
     sol = np.linalg.solve(spatial_inertia, rhs)
     a_o, w_dot = sol[:3], sol[3:]
     return BodyAccelerations(

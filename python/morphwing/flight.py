@@ -11,22 +11,34 @@ rotation matrix of the quaternion (body to NED); g_b = C^T g with g = (0, 0,
 9.80665) in NED. Each joint follows its actuator, qddot = -2 zeta w qdot -
 w^2 (q - q_c(t)) (SPEC.md section 4), whatever the loads.
 
-This module is the core the flight-dynamics work builds on: external loads
-enter through a callable, so aerodynamics, thrust and trim can be added
-without changing it.
+External loads: the vortex lattice (``aero``: quasi-steady, quasi-unsteady
+or none; :mod:`morphwing.aeroloads`), non-lifting drag at the reference point
+(``aircraft.drag``), thrust along ``aircraft.thrust`` (a constant or a
+schedule of time, N), and any further loads through a callable. Air density
+comes from the ISA at the current altitude (or is held constant).
+
+Actuator limits (SPEC.md section 4) are enforced: the command is clipped to
+the joint's angle limits; the joint stops at a limit (no acceleration
+outward, and :meth:`FlightModel.project` zeroes an outward rate and clips the
+angle after each step); the rate saturates at the rate limit (no acceleration
+beyond it, and the rate is clipped after each step).
 """
 
 from __future__ import annotations
 
+import inspect
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
+from .aeroloads import AeroEvaluation, LatticeLoads
 from .aircraft import Aircraft
+from .atmosphere import isa
 from .dynamics import BodyAccelerations, body_accelerations
-from .errors import ConfigError
+from .errors import ConfigError, InputError
 
 #: Standard gravity, m/s^2 (SPEC.md section 1).
 G0 = 9.80665
@@ -34,8 +46,8 @@ G0 = 9.80665
 Vector = NDArray[np.float64]
 #: External loads other than gravity: (t, state, q, qdot) -> (force_body N, moment_body N m about O).
 LoadsFn = Callable[[float, Vector, Vector, Vector], tuple[Vector, Vector]]
-#: Joint commands: t -> q_c (one per joint, rad or m).
-CommandFn = Callable[[float], Vector]
+#: Joint commands: t -> q_c, or (t, state) -> q_c (one per joint, rad or m).
+CommandFn = Callable[..., Vector]
 
 
 def quaternion_to_matrix(quat: Vector) -> Vector:
@@ -83,25 +95,76 @@ class StateLayout:
         return slice(13 + self.n_joints, 13 + 2 * self.n_joints)
 
 
+@dataclass(frozen=True)
+class Evaluation:
+    """Everything one evaluation of the state derivative computed.
+
+    Attributes:
+        accelerations: the solved (Vdot_f, omegadot) and F1..F4, M1..M4.
+        qddot: joint accelerations, rad/s^2 (m/s^2).
+        density: air density, kg/m^3.
+        aero_force, aero_moment: lattice force (N) and moment about O (N m),
+            unsteady part at the solved accelerations included.
+        drag_force, drag_moment: non-lifting drag and its moment about O.
+        thrust_force, thrust_moment: thrust and its moment about O.
+        aero: the lattice evaluation (panel forces), or None.
+    """
+
+    accelerations: BodyAccelerations
+    qddot: Vector
+    density: float
+    aero_force: Vector
+    aero_moment: Vector
+    drag_force: Vector
+    drag_moment: Vector
+    thrust_force: Vector
+    thrust_moment: Vector
+    aero: AeroEvaluation | None
+
+
+def _takes_state(fn: Callable) -> bool:
+    """Whether a command callable takes (t, state) rather than (t)."""
+    try:
+        params = [
+            p
+            for p in inspect.signature(fn).parameters.values()
+            if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD) and p.default is p.empty
+        ]
+    except (TypeError, ValueError):
+        return False
+    return len(params) >= 2
+
+
 class FlightModel:
     """The state derivative of an aircraft whose joints follow their actuators.
 
-    The actuators' declared angle and rate limits are not enforced yet (the
-    flight-dynamics work adds them); commands should stay inside them.
-
     Args:
         aircraft: the aircraft; every joint needs an ``[[actuator]]``.
-        commands: joint commands q_c(t) (default: hold the reference q0).
-        loads: external loads other than gravity (default: none, vacuum).
+        commands: joint commands q_c(t) or q_c(t, state) (default: hold q0).
+        aero: ``"none"`` (vacuum), ``"quasi-steady"``, ``"quasi-unsteady"``,
+            or a :class:`~morphwing.aeroloads.LatticeLoads`.
         gravity: include gravity (m g_b at the CM).
+        thrust: thrust magnitude, N: a constant or a callable of t (needs
+            ``aircraft.thrust``; 0 for none).
+        density: air density, kg/m^3; None (default) takes the ISA density at
+            the current altitude.
+        loads: further external loads (t, state, q, qdot) -> (force N,
+            moment about O N m), body axes.
+        omega_scale: multiplies every actuator's natural frequency (the
+            bandwidth studies of the paper's Figs. 10-11).
     """
 
     def __init__(
         self,
         aircraft: Aircraft,
         commands: CommandFn | None = None,
-        loads: LoadsFn | None = None,
+        *,
+        aero: str | LatticeLoads = "none",
         gravity: bool = True,
+        thrust: float | Callable[[float], float] = 0.0,
+        density: float | None = None,
+        loads: LoadsFn | None = None,
+        omega_scale: float = 1.0,
     ) -> None:
         self.aircraft = aircraft
         self.model = aircraft.compile()
@@ -112,31 +175,144 @@ class FlightModel:
             raise ConfigError(
                 f"actuator: joints {missing} have no [[actuator]]; every joint needs one to fly"
             )
-        self.omega_n = np.array([act[n].omega for n in names])
+        if not (math.isfinite(omega_scale) and omega_scale > 0.0):
+            raise InputError(f"omega_scale = {omega_scale!r} is invalid: it must be a finite number > 0")
+        self.omega_n = np.array([act[n].omega for n in names]) * omega_scale
         self.zeta = np.array([act[n].zeta for n in names])
+        bodies = {b.name: b for b in aircraft.bodies}
+        unit = [math.radians(1.0) if bodies[n].joint.type == "revolute" else 1.0 for n in names]  # type: ignore[union-attr]
+        inf = math.inf
+        self.q_min = np.array(
+            [
+                act[n].limits_deg[0] * u if act[n].limits_deg else -inf
+                for n, u in zip(names, unit, strict=True)
+            ]
+        )  # type: ignore[index]
+        self.q_max = np.array(
+            [act[n].limits_deg[1] * u if act[n].limits_deg else inf for n, u in zip(names, unit, strict=True)]
+        )  # type: ignore[index]
+        self.rate_max = np.array(
+            [
+                act[n].rate_limit_deg * u if act[n].rate_limit_deg else inf
+                for n, u in zip(names, unit, strict=True)
+            ]
+        )
         self.layout = StateLayout(len(names))
         q0 = aircraft.q0
-        self.commands = commands if commands is not None else (lambda t: q0)
+        self.commands: CommandFn = commands if commands is not None else (lambda t: q0)
+        self._commands_take_state = _takes_state(self.commands)
+        if isinstance(aero, LatticeLoads):
+            self.lattice: LatticeLoads | None = aero
+        elif aero == "none":
+            self.lattice = None
+        else:
+            self.lattice = LatticeLoads(aircraft, mode=aero)
+        self.aero_mode = "none" if self.lattice is None else self.lattice.mode
+        if callable(thrust):
+            self.thrust_fn: Callable[[float], float] = thrust
+        else:
+            value = float(thrust)
+            if not math.isfinite(value):
+                raise InputError(f"thrust = {thrust!r} is invalid: it must be a finite number of N")
+            self.thrust_fn = lambda t, value=value: value
+        self.has_thrust = callable(thrust) or float(thrust) != 0.0
+        if self.has_thrust and aircraft.thrust is None:
+            raise ConfigError("thrust: this aircraft declares no [thrust] (point and direction)")
+        if density is not None and not (math.isfinite(density) and density >= 0.0):
+            raise InputError(f"density = {density!r} is invalid: it must be a finite number >= 0 kg/m^3")
+        self.density = density
         self.loads = loads
         self.gravity = gravity
 
-    def joint_accelerations(self, t: float, q: Vector, qdot: Vector) -> Vector:
-        """qddot = -2 zeta w qdot - w^2 (q - q_c(t)) (SPEC.md section 4)."""
-        qc = np.asarray(self.commands(t), dtype=float)
-        return -2.0 * self.zeta * self.omega_n * qdot - self.omega_n**2 * (q - qc)
+    def command(self, t: float, x: Vector) -> Vector:
+        """The joint command q_c at (t, x), clipped to the angle limits."""
+        qc = self.commands(t, x) if self._commands_take_state else self.commands(t)
+        qc = np.asarray(qc, dtype=float)
+        if qc.shape != (self.layout.n_joints,):
+            raise InputError(
+                f"commands returned shape {qc.shape} at t = {t:g} s; expected one value per joint "
+                f"({', '.join(self.aircraft.joint_names)})"
+            )
+        return np.clip(qc, self.q_min, self.q_max)
 
-    def evaluate(self, t: float, x: Vector) -> tuple[Vector, BodyAccelerations]:
-        """The state derivative and the solved accelerations at (t, x)."""
+    def joint_accelerations(self, t: float, q: Vector, qdot: Vector, x: Vector | None = None) -> Vector:
+        """qddot = -2 zeta w qdot - w^2 (q - q_c(t)) (SPEC.md section 4), with
+        the angle and rate limits enforced."""
+        qc = self.command(t, x) if self._commands_take_state else self.command(t, None)  # type: ignore[arg-type]
+        qdd = -2.0 * self.zeta * self.omega_n * qdot - self.omega_n**2 * (q - qc)
+        stop = ((qdot >= self.rate_max) & (qdd > 0.0)) | ((qdot <= -self.rate_max) & (qdd < 0.0))
+        stop |= ((q >= self.q_max) & (qdot >= 0.0) & (qdd > 0.0)) | (
+            (q <= self.q_min) & (qdot <= 0.0) & (qdd < 0.0)
+        )
+        return np.where(stop, 0.0, qdd)
+
+    def project(self, x: Vector) -> Vector:
+        """Keep a state inside the joint limits (after an integration step):
+        the angle clipped, an outward rate at a limit zeroed, the rate clipped."""
+        lay = self.layout
+        q, qd = x[lay.q], x[lay.qdot]
+        qd = np.clip(qd, -self.rate_max, self.rate_max)
+        qd = np.where(((q >= self.q_max) & (qd > 0.0)) | ((q <= self.q_min) & (qd < 0.0)), 0.0, qd)
+        x[lay.q] = np.clip(q, self.q_min, self.q_max)
+        x[lay.qdot] = qd
+        return x
+
+    def air_density(self, x: Vector) -> float:
+        """Density at the state's altitude (ISA), or the constant given."""
+        if self.density is not None:
+            return self.density
+        return isa(-float(x[self.layout.position_ned][2])).density
+
+    def evaluate(self, t: float, x: Vector) -> tuple[Vector, Evaluation]:
+        """The state derivative and everything computed with it at (t, x)."""
         lay = self.layout
         quat = x[lay.attitude]
         v, w = x[lay.velocity_body], x[lay.omega_body]
         q, qd = x[lay.q], x[lay.qdot]
-        qdd = self.joint_accelerations(t, q, qd)
+        qdd = self.joint_accelerations(t, q, qd, x)
         c = quaternion_to_matrix(quat / np.linalg.norm(quat))
         g_b = c.T @ np.array([0.0, 0.0, G0]) if self.gravity else np.zeros(3)
-        f, m = self.loads(t, x, q, qd) if self.loads is not None else (np.zeros(3), np.zeros(3))
+        zero = np.zeros(3)
+        rho = (
+            self.air_density(x)
+            if (self.lattice is not None or self.aircraft.drag.cd0 or self.aircraft.drag.fuselage_area)
+            else 0.0
+        )
+        f_ext, m_ext = np.zeros(3), np.zeros(3)
+        aero_ev = None
+        load_matrix = None
+        if self.lattice is not None:
+            aero_ev = self.lattice.evaluate(v, w, q, qd, qdd, rho)
+            f_ext += aero_ev.force
+            m_ext += aero_ev.moment
+            load_matrix = aero_ev.load_matrix
+        drag_f, drag_m = zero, zero
+        area = self.aircraft.drag.cd0 * self.aircraft.reference.area + self.aircraft.drag.fuselage_area
+        if area > 0.0 and self.lattice is not None:
+            u = -v  # air relative to O (no wind)
+            drag_f = 0.5 * rho * float(np.linalg.norm(u)) * area * u
+            drag_m = np.cross(np.asarray(self.aircraft.reference.point), drag_f)
+            f_ext += drag_f
+            m_ext += drag_m
+        thr_f, thr_m = zero, zero
+        if self.has_thrust:
+            spec = self.aircraft.thrust
+            assert spec is not None
+            thr_f = float(self.thrust_fn(t)) * np.asarray(spec.direction)
+            thr_m = np.cross(np.asarray(spec.point), thr_f)
+            f_ext += thr_f
+            m_ext += thr_m
+        if self.loads is not None:
+            fu, mu = self.loads(t, x, q, qd)
+            f_ext += fu
+            m_ext += mu
         sums = self.model.mass_sums(np.ascontiguousarray(q), np.ascontiguousarray(qd), qdd)
-        acc = body_accelerations(sums, v, w, f, m, g_b)
+        acc = body_accelerations(sums, v, w, f_ext, m_ext, g_b, load_matrix=load_matrix)
+        af = aero_ev.force if aero_ev is not None else zero
+        am = aero_ev.moment if aero_ev is not None else zero
+        if load_matrix is not None:
+            extra = load_matrix @ np.concatenate([acc.velocity_dot_body, acc.omega_dot_body])
+            af, am = af + extra[:3], am + extra[3:]
         dx = np.empty_like(x)
         dx[lay.position_ned] = c @ v
         dx[lay.attitude] = quaternion_rate(quat, w)
@@ -144,7 +320,11 @@ class FlightModel:
         dx[lay.omega_body] = acc.omega_dot_body
         dx[lay.q] = qd
         dx[lay.qdot] = qdd
-        return dx, acc
+        return dx, Evaluation(acc, qdd, rho, af, am, drag_f, drag_m, thr_f, thr_m, aero_ev)
+
+    def derivative(self, t: float, x: Vector) -> Vector:
+        """The state derivative alone (for ODE solvers)."""
+        return self.evaluate(t, x)[0]
 
     def initial_state(
         self,
@@ -166,23 +346,28 @@ class FlightModel:
         x[lay.qdot] = 0.0 if qdot is None else qdot
         return x
 
+    def rk4_step(self, t: float, x: Vector, dt: float, k1: Vector | None = None) -> Vector:
+        """One classical fourth-order Runge-Kutta step; the quaternion is
+        renormalized and the joint limits applied after it."""
+        if k1 is None:
+            k1 = self.derivative(t, x)
+        k2 = self.derivative(t + dt / 2, x + dt / 2 * k1)
+        k3 = self.derivative(t + dt / 2, x + dt / 2 * k2)
+        k4 = self.derivative(t + dt, x + dt * k3)
+        x = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        att = self.layout.attitude
+        x[att] /= np.linalg.norm(x[att])
+        return self.project(x)
+
     def rk4(self, x0: Vector, t_end: float, dt: float) -> tuple[Vector, Vector]:
-        """Classical fourth-order Runge-Kutta with a fixed step; the
-        quaternion is renormalized after each step. Returns (times, states)."""
+        """Fixed-step RK4 from t = 0 to ``t_end``. Returns (times, states)."""
         n = round(t_end / dt)
         times = np.arange(n + 1) * dt
         xs = np.empty((n + 1, x0.size))
         xs[0] = x0
         x = x0.copy()
-        att = self.layout.attitude
         for k in range(n):
-            t = times[k]
-            k1 = self.evaluate(t, x)[0]
-            k2 = self.evaluate(t + dt / 2, x + dt / 2 * k1)[0]
-            k3 = self.evaluate(t + dt / 2, x + dt / 2 * k2)[0]
-            k4 = self.evaluate(t + dt, x + dt * k3)[0]
-            x = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-            x[att] /= np.linalg.norm(x[att])
+            x = self.rk4_step(times[k], x, dt)
             xs[k + 1] = x
         return times, xs
 
@@ -204,58 +389,12 @@ def inertial_momenta(flight: FlightModel, x: Vector, t: float = 0.0) -> tuple[Ve
     return c @ p_b, c @ h_cm
 
 
-class LatticeLoads:
-    """Quasi-steady vortex-lattice loads on a morphing aircraft (SPEC.md
-    section 5), usable as :class:`FlightModel`'s ``loads``.
-
-    At each evaluation the panels are posed with their bodies at q, the
-    lattice is assembled and factored, and the onset at every collocation and
-    force point is ``-(V_f + omega x x_i + xdot_i)`` with ``xdot_i`` the
-    panel's morphing velocity from the exact joint Jacobians. Returns the
-    total aerodynamic force (N) and its moment about O (N m), body axes.
-
-    Args:
-        aircraft: the aircraft.
-        density: air density, kg/m^3.
-    """
-
-    def __init__(self, aircraft: Aircraft, density: float = 1.225) -> None:
-        from . import _core
-        from .aero import AeroModel
-
-        self.aircraft = aircraft
-        self.density = float(density)
-        self.model = aircraft.compile()
-        zero = np.zeros(len(aircraft.joint_names))
-        flat = AeroModel(aircraft, q=zero)  # the panels in F at q = 0
-        self._strips = flat.strip_of_panel
-        self._corners0 = flat.corners
-        order = aircraft.body_order
-        self._body = np.concatenate(
-            [np.full(s.n_panels, order.index(s.body or order[0]), dtype=np.int64) for s in aircraft.surfaces]
-        )
-        self._points0 = np.ascontiguousarray(np.concatenate([flat.collocation_points, flat.force_points]))
-        self._body2 = np.concatenate([self._body, self._body])
-        self._lattice_type = _core.VortexLattice
-
-    def panel_solution(self, velocity_body: Vector, omega_body: Vector, q: Vector, qdot: Vector):
-        """(lattice, gamma, panel forces) at one instant."""
-        rot, trans = self.model.body_poses(np.ascontiguousarray(q))
-        corners = np.einsum("pij,pkj->pki", rot[self._body], self._corners0) + trans[self._body][:, None, :]
-        lattice = self._lattice_type(np.ascontiguousarray(corners), self._strips)
-        pos, vel, _ = self.model.point_kinematics(
-            self._body2, self._points0, np.ascontiguousarray(q), np.ascontiguousarray(qdot)
-        )
-        onset = -(velocity_body[None, :] + np.cross(omega_body[None, :], pos) + vel)
-        n = self._body.size
-        gamma, force, _ = lattice.solve(
-            np.ascontiguousarray(onset[:n]), np.ascontiguousarray(onset[n:]), self.density
-        )
-        return lattice, gamma, force
-
-    def __call__(self, t: float, x: Vector, q: Vector, qdot: Vector) -> tuple[Vector, Vector]:
-        lay = StateLayout(len(q))
-        v, w = x[lay.velocity_body], x[lay.omega_body]
-        lattice, _, force = self.panel_solution(v, w, q, qdot)
-        moment = np.cross(lattice.force_points, force).sum(axis=0)
-        return force.sum(axis=0), moment
+__all__ = [
+    "Evaluation",
+    "FlightModel",
+    "LatticeLoads",
+    "StateLayout",
+    "inertial_momenta",
+    "quaternion_rate",
+    "quaternion_to_matrix",
+]

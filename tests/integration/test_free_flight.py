@@ -80,14 +80,14 @@ def test_torque_free_rigid_body_conserves_energy_and_momentum():
 def test_lattice_loads_equal_the_steady_analysis_when_frozen():
     """With the joints still and no rotation, the flight loads are the steady
     vortex-lattice analysis of the posed aircraft (same onset, same lattice)."""
-    from morphwing.flight import LatticeLoads
+    from morphwing.aeroloads import LatticeLoads
 
     ac = mw.gull_wing()
-    loads = LatticeLoads(ac, density=1.1)
+    loads = LatticeLoads(ac)
     q = ac.q0 + np.array([-0.2, 0.1, 0.02, -0.2, 0.1, 0.02])
     op = mw.OperatingPoint(speed=60.0, alpha_deg=2.0, density=1.1)
-    x = FlightModel(ac, loads=loads).initial_state(velocity_body=op.velocity_body, q=q)
-    force, moment = loads(0.0, x, q, np.zeros(6))
+    ev = loads.evaluate(op.velocity_body, np.zeros(3), q, np.zeros(6), density=1.1)
+    force, moment = ev.force, ev.moment
     steady = mw.AeroModel(ac, q=q).analyze(op)
     assert np.allclose(force, steady.force_body, rtol=1e-12, atol=1e-9)
     assert np.allclose(moment, steady.moment_body, rtol=1e-12, atol=1e-9)  # reference point is O
@@ -98,17 +98,21 @@ def test_morphing_velocity_enters_the_boundary_condition():
     wings (qdot > 0 on both wing joints) in forward flight moves the panels
     up, so the air meets them from above and lift drops; lowering them adds
     lift. The symmetric motion leaves no side force, roll or yaw."""
-    from morphwing.flight import LatticeLoads
+    from morphwing.aeroloads import LatticeLoads
 
     ac = mw.gull_wing()
     loads = LatticeLoads(ac)
-    x = FlightModel(ac, loads=loads).initial_state(velocity_body=(60.0, 0.0, 2.0))
     q = ac.q0
     names = ac.joint_names
     up = np.array([1.0 if n.endswith("_wing") else 0.0 for n in names])
-    f_still, _ = loads(0.0, x, q, np.zeros(6))
-    f_up, m_up = loads(0.0, x, q, 2.0 * up)
-    f_down, _ = loads(0.0, x, q, -2.0 * up)
+
+    def at(qdot):
+        ev = loads.evaluate(np.array([60.0, 0.0, 2.0]), np.zeros(3), q, qdot)
+        return ev.force, ev.moment
+
+    f_still, _ = at(np.zeros(6))
+    f_up, m_up = at(2.0 * up)
+    f_down, _ = at(-2.0 * up)
     assert f_up[2] > f_still[2] > f_down[2]  # z down: less lift when raising
     assert abs(f_up[1]) < 1e-9 * abs(f_up[2]) and abs(m_up[0]) < 1e-9 * abs(f_up[2])
     assert abs(m_up[2]) < 1e-9 * abs(f_up[2])
@@ -120,13 +124,11 @@ def test_symmetric_morphing_flight_has_no_lateral_motion():
     gravity stays in its plane of symmetry: side velocity, roll and yaw rates,
     lateral position and the roll and yaw parts of the attitude stay at
     round-off (mirror symmetry of SPEC.md sections 3 and 5)."""
-    from morphwing.flight import LatticeLoads
-
     ac = mw.gull_wing()
     q0 = ac.q0
     wings = np.array([-0.35 if n.endswith(("_wing", "_winglet")) else 0.0 for n in ac.joint_names])
     wings[[i for i, n in enumerate(ac.joint_names) if n.endswith("_winglet")]] = 0.3
-    flight = FlightModel(ac, commands=lambda t: q0 + wings * min(t / 0.3, 1.0) ** 2, loads=LatticeLoads(ac))
+    flight = FlightModel(ac, commands=lambda t: q0 + wings * min(t / 0.3, 1.0) ** 2, aero="quasi-steady")
     x0 = flight.initial_state(velocity_body=(60.0, 0.0, 1.5))
     _, xs = flight.rk4(x0, 0.5, 5e-3)
     lay = flight.layout

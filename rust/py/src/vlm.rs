@@ -31,6 +31,43 @@ fn rows3<'py>(py: Python<'py>, v: Vec<f64>) -> PyResult<Bound<'py, PyArray2<f64>
     PyArray1::from_vec(py, v).reshape([n, 3])
 }
 
+/// Validated `(corners, strip ids)` of a lattice from the Python arrays.
+fn lattice_input(corners: &Bound<'_, PyAny>, strips: &Bound<'_, PyAny>) -> PyResult<(Vec<f64>, Vec<usize>)> {
+    let c = view_f64(corners, "corners", &[None, Some(4), Some(3)])?;
+    let n = c.shape()[0];
+    let s = view_i64(strips, "strips", Some(n))?;
+    let strip_ids = slice(&s, "strips")?;
+    if let Some(k) = strip_ids.iter().position(|&v| v < 0) {
+        return Err(InputError::new_err(format!(
+            "strips[{k}] = {} is invalid: strip ids must be >= 0",
+            strip_ids[k]
+        )));
+    }
+    let strip_ids: Vec<usize> = strip_ids.iter().map(|&v| v as usize).collect();
+    Ok((slice(&c, "corners")?.to_vec(), strip_ids))
+}
+
+/// Velocity (m, 3), m/s, induced at `points` (m, 3) by the horseshoes of the
+/// panels `corners` (n, 4, 3) with circulations `gamma` (n,), without
+/// assembling or factoring any system (for the geometry of a moving lattice
+/// at a nearby instant).
+#[pyfunction]
+#[pyo3(signature = (corners, strips, points, gamma, trailing = [-1.0, 0.0, 0.0]))]
+pub fn induced_velocity<'py>(
+    py: Python<'py>,
+    corners: &Bound<'py, PyAny>,
+    strips: &Bound<'py, PyAny>,
+    points: &Bound<'py, PyAny>,
+    gamma: &Bound<'py, PyAny>,
+    trailing: [f64; 3],
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let (corners, strip_ids) = lattice_input(corners, strips)?;
+    let lat = py
+        .detach(|| Lattice::new(&corners, &strip_ids, trailing))
+        .map_err(PyCoreError::from)?;
+    induced_velocity_impl(py, &lat, points, gamma)
+}
+
 /// A vortex lattice with its influence matrix assembled and LU-factored.
 ///
 /// One horseshoe vortex per quadrilateral panel (SPEC.md section 5). Build it
@@ -55,20 +92,9 @@ impl VortexLattice {
         strips: &Bound<'_, PyAny>,
         trailing: [f64; 3],
     ) -> PyResult<Self> {
-        let c = view_f64(corners, "corners", &[None, Some(4), Some(3)])?;
-        let n = c.shape()[0];
-        let s = view_i64(strips, "strips", Some(n))?;
-        let strip_ids = slice(&s, "strips")?;
-        if let Some(k) = strip_ids.iter().position(|&v| v < 0) {
-            return Err(InputError::new_err(format!(
-                "strips[{k}] = {} is invalid: strip ids must be >= 0",
-                strip_ids[k]
-            )));
-        }
-        let strip_ids: Vec<usize> = strip_ids.iter().map(|&v| v as usize).collect();
-        let corners = slice(&c, "corners")?;
+        let (corners, strip_ids) = lattice_input(corners, strips)?;
         let solver = py
-            .detach(|| Lattice::new(corners, &strip_ids, trailing).and_then(SteadySolver::new))
+            .detach(|| Lattice::new(&corners, &strip_ids, trailing).and_then(SteadySolver::new))
             .map_err(PyCoreError::from)?;
         Ok(Self {
             inner: Arc::new(solver),
@@ -233,6 +259,38 @@ impl VortexLattice {
         gamma: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         induced_velocity_impl(py, self.inner.lattice(), points, gamma)
+    }
+
+    /// Solve `A X = rhs` with the factored normal-wash matrix: `rhs` (n,) or
+    /// (n, k) normal velocities, m/s; returns X with the shape of `rhs`,
+    /// m^2/s (circulations per right-hand side).
+    fn solve_system<'py>(&self, py: Python<'py>, rhs: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.inner.lattice().len();
+        let nd = rhs.getattr("ndim")?.extract::<usize>().unwrap_or(0);
+        let (b, k) = if nd == 1 {
+            let v = view_f64(rhs, "rhs", &[Some(n)])?;
+            (slice(&v, "rhs")?.to_vec(), 1)
+        } else {
+            let v = view_f64(rhs, "rhs", &[Some(n), None])?;
+            let k = v.shape()[1];
+            let rows = slice(&v, "rhs")?;
+            // row-major (n, k) -> column-major n x k
+            let mut col = vec![0.0; n * k];
+            for i in 0..n {
+                for j in 0..k {
+                    col[j * n + i] = rows[i * k + j];
+                }
+            }
+            (col, k)
+        };
+        let mut x = b;
+        py.detach(|| self.inner.solve_system_in_place(&mut x, k))
+            .map_err(PyCoreError::from)?;
+        if nd == 1 {
+            return Ok(PyArray1::from_vec(py, x).into_any());
+        }
+        let arr = PyArray1::from_vec(py, x).reshape([k, n])?;
+        Ok(arr.transpose()?.into_any())
     }
 
     /// The (n, n) normal-wash influence matrix, 1/m: entry (i, j) is the

@@ -449,6 +449,16 @@ impl SteadySolver {
     pub fn solve_gamma_in_place(&self, rhs: &mut [f64]) {
         self.system.solve_in_place(rhs, 1);
     }
+
+    /// Overwrite the column-major `n x k` `rhs` with the solution of
+    /// `A X = rhs` (k right-hand sides at once).
+    pub fn solve_system_in_place(&self, rhs: &mut [f64], k: usize) -> CoreResult<()> {
+        let n = self.lattice.len();
+        check_len("rhs", rhs, n, k)?;
+        check_finite("rhs", rhs)?;
+        self.system.solve_in_place(rhs, k);
+        Ok(())
+    }
 }
 
 fn check_density(density: f64) -> CoreResult<()> {
