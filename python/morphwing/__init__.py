@@ -6,35 +6,71 @@ docs/ARCHITECTURE.md. Everything is SI, body frame x forward, y right, z down.
 
 from ._core import __version__
 from .aero import AeroModel, OperatingPoint, SpanwiseLoading, SteadyResult, analyze
-from .aircraft import Actuator, Aircraft, Body, Joint, MassProperties, Reference
+from .aircraft import Actuator, Aircraft, Body, Drag, Joint, MassProperties, Reference, Thrust
+from .atmosphere import isa
 from .avl import import_avl
+from .commands import JointCommands, Ramp, SmoothStep, Step, Table
 from .config import gull_wing, load_aircraft, parse_aircraft
-from .errors import ConfigError, GeometryError, InputError, MorphwingError, SolverError
+from .errors import (
+    ConfigError,
+    GeometryError,
+    InputError,
+    MorphwingError,
+    SimulationError,
+    SolverError,
+    TrimError,
+)
 from .geometry import Section, Surface, SurfaceMesh
+from .maneuver import Command, Maneuver, Phase, TrimSpec, load_maneuver, parse_maneuver, shipped_maneuvers
+from .result import SimulationResult, load_result
+from .simulation import simulate
+from .trim import TrimResult, trim
 
 __all__ = [
     "Actuator",
     "AeroModel",
     "Aircraft",
     "Body",
+    "Command",
     "ConfigError",
+    "Drag",
     "GeometryError",
     "InputError",
     "Joint",
+    "JointCommands",
+    "Maneuver",
     "MassProperties",
     "MorphwingError",
     "OperatingPoint",
+    "Phase",
+    "Ramp",
     "Reference",
     "Section",
+    "SimulationError",
+    "SimulationResult",
+    "SmoothStep",
     "SolverError",
     "SpanwiseLoading",
     "SteadyResult",
+    "Step",
     "Surface",
     "SurfaceMesh",
+    "Table",
+    "Thrust",
+    "TrimError",
+    "TrimResult",
+    "TrimSpec",
     "__version__",
     "analyze",
     "gull_wing",
     "import_avl",
+    "isa",
     "load_aircraft",
+    "load_maneuver",
+    "load_result",
     "parse_aircraft",
+    "parse_maneuver",
+    "shipped_maneuvers",
+    "simulate",
+    "trim",
 ]

@@ -1,0 +1,302 @@
+"""Maneuvers as data (docs/maneuver-format.md): joint commands over time,
+the trimmed flight they start from, the actuator bandwidth, declared phases.
+
+A maneuver file (TOML)::
+
+    name = "flatten"
+    t_end = 60.0
+
+    [trim]                      # start from steady level flight
+    speed = 70.0                # m/s
+    altitude = 1000.0           # m (ISA)
+
+    [[command]]                 # at t = 15 s, step both wings to flat
+    joints = ["left_wing", "right_wing"]
+    t = 15.0
+    q_deg = 0.0
+
+    [[command]]                 # at t = 20 s, return to where they started
+    joints = ["left_wing", "right_wing"]
+    t = 20.0
+    q_deg = "start"
+
+    [[phase]]
+    name = "morphing"
+    t0 = 15.0
+    t1 = 25.0
+
+Each joint's commands apply in time order from the joint's starting value
+(its trimmed or initial q): a ``step`` jumps to the target at ``t``; a
+``ramp`` or ``smooth`` (quintic) goes from the value before it to the target
+between ``t`` and ``t1``; a ``table`` follows ``times`` and ``q_deg`` (lists)
+piecewise-linearly. A target is a number (deg for revolute joints, m for
+prismatic ones: the key is ``q_deg`` for both, as in the aircraft file),
+``"start"`` (the joint's starting value) or ``"q0"`` (its reference value).
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, field
+from importlib import resources
+from itertools import pairwise
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .aircraft import Aircraft
+from .commands import SmoothStep
+from .config import Node
+from .errors import ConfigError, InputError
+
+COMMAND_TYPES = ("step", "ramp", "smooth", "table")
+AERO_CHOICES = ("quasi-steady", "quasi-unsteady", "none")
+
+
+@dataclass(frozen=True)
+class Command:
+    """One command entry for one or more joints.
+
+    Attributes:
+        joints: joint names.
+        type: ``step``, ``ramp``, ``smooth`` or ``table``.
+        t: start time, s (first table time for ``table``).
+        target: deg (m), or ``"start"`` / ``"q0"``; for ``table``, the values.
+        t1: end time of a ramp or smooth step, s.
+        times: table times, s.
+    """
+
+    joints: tuple[str, ...]
+    type: str = "step"
+    t: float = 0.0
+    target: float | str | tuple[float, ...] = "start"
+    t1: float | None = None
+    times: tuple[float, ...] = ()
+
+
+@dataclass(frozen=True)
+class Phase:
+    """A named interval of the maneuver, s (energy is reported per phase)."""
+
+    name: str
+    t0: float
+    t1: float
+
+
+@dataclass(frozen=True)
+class TrimSpec:
+    """Steady level flight to start from: airspeed m/s, altitude m."""
+
+    speed: float
+    altitude: float = 0.0
+
+
+@dataclass(frozen=True)
+class Maneuver:
+    """A maneuver: commands, duration, start, bandwidth, phases."""
+
+    name: str
+    t_end: float
+    commands: tuple[Command, ...] = ()
+    trim: TrimSpec | None = None
+    phases: tuple[Phase, ...] = ()
+    omega_scale: float = 1.0
+    dt: float | None = None
+    aero: str | None = None
+    description: str = ""
+    source: str = field(default="<maneuver>", compare=False)
+
+    def check(self, aircraft: Aircraft) -> None:
+        """Raise ConfigError if a command names a joint the aircraft lacks."""
+        names = aircraft.joint_names
+        for i, c in enumerate(self.commands):
+            for j in c.joints:
+                if j not in names:
+                    raise ConfigError(
+                        f"{self.source}: command[{i}].joints: {j!r} is not a joint of aircraft "
+                        f"{aircraft.name!r} (joints: {', '.join(names)})"
+                    )
+
+    def schedule(self, aircraft: Aircraft, q_start: NDArray[np.float64]) -> ManeuverCommands:
+        """The command function q_c(t) for ``aircraft`` starting at ``q_start``."""
+        self.check(aircraft)
+        return ManeuverCommands(self, aircraft, np.asarray(q_start, dtype=float))
+
+
+class ManeuverCommands:
+    """q_c(t) of a maneuver: per joint, its commands applied in time order."""
+
+    def __init__(self, maneuver: Maneuver, aircraft: Aircraft, q_start: NDArray[np.float64]) -> None:
+        names = aircraft.joint_names
+        bodies = {b.name: b for b in aircraft.bodies}
+        q0 = aircraft.q0
+        self.q_start = q_start
+        self._per_joint: list[list[tuple[Command, Any]]] = [[] for _ in names]
+        for c in sorted(maneuver.commands, key=lambda c: c.t):
+            for j in c.joints:
+                k = names.index(j)
+                unit = math.radians(1.0) if bodies[j].joint.type == "revolute" else 1.0  # type: ignore[union-attr]
+
+                def resolve(v, k=k, unit=unit):
+                    if v == "start":
+                        return float(q_start[k])
+                    if v == "q0":
+                        return float(q0[k])
+                    return float(v) * unit
+
+                if c.type == "table":
+                    self._per_joint[k].append((c, np.array([resolve(v) for v in c.target])))  # type: ignore[union-attr]
+                else:
+                    self._per_joint[k].append((c, resolve(c.target)))
+
+    def __call__(self, t: float) -> NDArray[np.float64]:
+        out = self.q_start.copy()
+        for k, entries in enumerate(self._per_joint):
+            value = out[k]
+            for c, target in entries:
+                if t < c.t:
+                    break
+                if c.type == "step":
+                    value = target
+                elif c.type == "table":
+                    value = float(np.interp(t, c.times, target))
+                else:
+                    assert c.t1 is not None
+                    s = min((t - c.t) / (c.t1 - c.t), 1.0)
+                    if c.type == "smooth":
+                        s = SmoothStep(0.0, 1.0, 0.0, 1.0)(s)
+                    value = value + (target - value) * s
+            out[k] = value
+        return out
+
+
+def _command(node: Node) -> Command:
+    if node.has("joints") and node.has("joint"):
+        raise node.fail("joint", node.data["joint"], "give either joint or joints, not both")
+    if node.has("joint"):
+        joints: tuple[str, ...] = (node.string("joint"),)
+    else:
+        v = node.get("joints", what="a joint name or a list of them (joint = ... or joints = [...])")
+        if not (isinstance(v, list) and v and all(isinstance(x, str) for x in v)):
+            raise node.fail("joints", v, "it must be a non-empty list of joint names")
+        joints = tuple(v)
+    kind = node.string("type", "step", choices=COMMAND_TYPES)
+    if kind == "table":
+        times = node.get("times", what="a list of times, s")
+        values = node.get("q_deg", what="a list of values, one per time")
+        ok = isinstance(times, list) and isinstance(values, list) and len(times) == len(values) >= 1
+        if not ok:
+            raise node.fail("times", times, "times and q_deg must be lists of the same length, at least one")
+        for key, lst in (("times", times), ("q_deg", values)):
+            for x in lst:
+                if isinstance(x, bool) or not isinstance(x, int | float) or not math.isfinite(x):
+                    raise node.fail(key, lst, "every entry must be a finite number")
+        if any(b <= a for a, b in pairwise(times)):
+            raise node.fail("times", times, "times must increase strictly")
+        node.done()
+        return Command(joints, "table", float(times[0]), tuple(float(x) for x in values), None, tuple(times))
+    t = node.number("t", rule=lambda v: v >= 0.0, rule_text="it must be >= 0 s")
+    raw = node.get("q_deg", what='a target: a number, "start" or "q0"')
+    if isinstance(raw, str):
+        if raw not in ("start", "q0"):
+            raise node.fail("q_deg", raw, 'it must be a number, "start" or "q0"')
+        target: float | str = raw
+    else:
+        target = node.number("q_deg")
+    t1 = None
+    if kind in ("ramp", "smooth"):
+        t1 = node.number("t1", rule=lambda v: v > t, rule_text=f"it must be later than t = {t:g} s")
+    node.done()
+    return Command(joints, kind, t, target, t1)
+
+
+def parse_maneuver(data: dict[str, Any], source: str = "<maneuver>") -> Maneuver:
+    """Validate a parsed maneuver table (as from ``tomllib``)."""
+    root = Node(data, "", source)
+    name = root.string("name", Path(source).stem if source != "<maneuver>" else "maneuver")
+    description = root.string("description", "")
+    t_end = root.number("t_end", rule=lambda v: v > 0.0, rule_text="it must be > 0 s")
+    dt = (
+        root.number("dt", rule=lambda v: 0.0 < v <= t_end, rule_text="it must be > 0 and <= t_end")
+        if root.has("dt")
+        else None
+    )
+    aero = root.string("aero", choices=AERO_CHOICES) if root.has("aero") else None
+    trim = None
+    if root.has("trim"):
+        tn = root.table("trim")
+        trim = TrimSpec(
+            speed=tn.number("speed", rule=lambda v: v > 0.0, rule_text="it must be > 0 m/s"),
+            altitude=tn.number(
+                "altitude",
+                0.0,
+                rule=lambda v: -5000.0 <= v <= 20000.0,
+                rule_text="the ISA covers -5000 to 20000 m",
+            ),
+        )
+        tn.done()
+    omega_scale = 1.0
+    if root.has("actuators"):
+        an = root.table("actuators")
+        omega_scale = an.number("omega_scale", 1.0, rule=lambda v: v > 0.0, rule_text="it must be > 0")
+        an.done()
+    commands = tuple(_command(c) for c in root.tables("command"))
+    phases = []
+    for p in root.tables("phase"):
+        pname = p.string("name")
+        t0 = p.number("t0", rule=lambda v: v >= 0.0, rule_text="it must be >= 0 s")
+        t1 = p.number("t1", rule=lambda v, t0=t0: v > t0, rule_text=f"it must be later than t0 = {t0:g} s")
+        p.done()
+        phases.append(Phase(pname, t0, t1))
+    root.done()
+    return Maneuver(
+        name=name,
+        t_end=t_end,
+        commands=commands,
+        trim=trim,
+        phases=tuple(phases),
+        omega_scale=omega_scale,
+        dt=dt,
+        aero=aero,
+        description=description,
+        source=source,
+    )
+
+
+def shipped_maneuvers() -> tuple[str, ...]:
+    """Names of the maneuvers shipped with morphwing."""
+    folder = resources.files("morphwing") / "data" / "maneuvers"
+    return tuple(sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml")))
+
+
+def load_maneuver(name_or_path: str | Path) -> Maneuver:
+    """Read a maneuver: a shipped name (``flatten``, ``flatten-slow``,
+    ``turn``) or a path to a TOML file."""
+    path = Path(name_or_path)
+    if not path.suffix and str(name_or_path) in shipped_maneuvers():
+        res = resources.files("morphwing") / "data" / "maneuvers" / f"{name_or_path}.toml"
+        text, source = res.read_text(encoding="utf-8"), f"maneuver {name_or_path!r}"
+    else:
+        try:
+            text, source = path.read_text(encoding="utf-8"), str(path)
+        except OSError as e:
+            shipped = ", ".join(shipped_maneuvers())
+            raise ConfigError(
+                f"{path}: cannot read the maneuver file: {e.strerror} (shipped maneuvers: {shipped})"
+            ) from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise ConfigError(f"{source}: not valid TOML: {e}") from None
+    return parse_maneuver(data, source)
+
+
+def as_maneuver(m: Any) -> Maneuver:
+    if isinstance(m, Maneuver):
+        return m
+    if isinstance(m, str | Path):
+        return load_maneuver(m)
+    raise InputError(f"maneuver = {m!r} is invalid: give a Maneuver, a shipped name or a TOML path")

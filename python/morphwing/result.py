@@ -1,0 +1,244 @@
+"""The typed result of a simulation (:class:`SimulationResult`): time and
+every state, the accelerations, the morphing forces F1..F4 and moments
+M1..M4, the aerodynamic, drag and thrust loads, the aerodynamic coefficients
+and the derived flight variables, each with its unit.
+
+``save(path)`` writes NetCDF (``.nc``, via xarray; the variables, their units
+and the run's attributes) or CSV (``.csv``, one column per component,
+``name[unit]`` headers); :func:`load_result` reads either back.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .errors import InputError
+
+Array = NDArray[np.float64]
+
+#: name -> (unit, component labels or None (scalar) or "joints").
+VARIABLES: dict[str, tuple[str, Any]] = {
+    "position_ned": ("m", ("north", "east", "down")),
+    "attitude": ("1", ("w", "x", "y", "z")),
+    "velocity_body": ("m/s", ("x", "y", "z")),
+    "omega_body": ("rad/s", ("x", "y", "z")),
+    "q": ("rad", "joints"),
+    "qdot": ("rad/s", "joints"),
+    "qddot": ("rad/s^2", "joints"),
+    "q_command": ("rad", "joints"),
+    "velocity_dot_body": ("m/s^2", ("x", "y", "z")),
+    "omega_dot_body": ("rad/s^2", ("x", "y", "z")),
+    "morphing_force_f1": ("N", ("x", "y", "z")),
+    "morphing_force_f2": ("N", ("x", "y", "z")),
+    "morphing_force_f3": ("N", ("x", "y", "z")),
+    "morphing_force_f4": ("N", ("x", "y", "z")),
+    "morphing_moment_m1": ("N m", ("x", "y", "z")),
+    "morphing_moment_m2": ("N m", ("x", "y", "z")),
+    "morphing_moment_m3": ("N m", ("x", "y", "z")),
+    "morphing_moment_m4": ("N m", ("x", "y", "z")),
+    "aero_force_body": ("N", ("x", "y", "z")),
+    "aero_moment_body": ("N m", ("x", "y", "z")),
+    "drag_force_body": ("N", ("x", "y", "z")),
+    "thrust_force_body": ("N", ("x", "y", "z")),
+    "density": ("kg/m^3", None),
+    "airspeed": ("m/s", None),
+    "alpha": ("rad", None),
+    "beta": ("rad", None),
+    "euler_angles": ("rad", ("roll", "pitch", "yaw")),
+    "altitude": ("m", None),
+    "CL": ("1", None),
+    "CD": ("1", None),
+    "CY": ("1", None),
+    "Cl": ("1", None),
+    "Cm": ("1", None),
+    "Cn": ("1", None),
+}
+
+
+@dataclass
+class SimulationResult:
+    """Time histories of one simulation (every vector in body axes F unless
+    named ``_ned``; moments about O; angles in rad).
+
+    ``data[name]`` holds each variable of :data:`VARIABLES` as an array whose
+    first axis is time; they are also attributes (``result.alpha``).
+    ``status`` is ``"completed"`` or ``"failed"`` (then ``failure_time`` and
+    ``failure_reason`` say when and why).
+    """
+
+    time: Array
+    data: dict[str, Array]
+    joint_names: tuple[str, ...]
+    attrs: dict[str, Any] = field(default_factory=dict)
+    status: str = "completed"
+    failure_time: float | None = None
+    failure_reason: str | None = None
+
+    def __getattr__(self, name: str) -> Array:
+        data = self.__dict__.get("data")
+        if data is not None and name in data:
+            return data[name]
+        raise AttributeError(name)
+
+    def unit(self, name: str) -> str:
+        return VARIABLES[name][0] if name in VARIABLES else self.attrs.get("units", {}).get(name, "")
+
+    def __len__(self) -> int:
+        return int(self.time.size)
+
+    def _components(self, name: str) -> tuple[str, ...] | None:
+        spec = VARIABLES.get(name, (None, None))[1]
+        if spec == "joints":
+            return self.joint_names
+        if spec is None:
+            arr = self.data[name]
+            if arr.ndim == 2:  # per-joint extras (issue-5 style) without a declared spec
+                return self.joint_names if arr.shape[1] == len(self.joint_names) else None
+            return None
+        return tuple(spec)
+
+    def to_dataframe(self):
+        """A pandas DataFrame indexed by time (s), one column per component,
+        named ``variable[component]``; units in ``df.attrs['units']``."""
+        import pandas as pd
+
+        cols: dict[str, Array] = {}
+        units: dict[str, str] = {}
+        for name, arr in self.data.items():
+            comps = self._components(name)
+            if arr.ndim == 1:
+                cols[name] = arr
+                units[name] = self.unit(name)
+            else:
+                labels = comps or tuple(str(i) for i in range(arr.shape[1]))
+                for i, c in enumerate(labels):
+                    key = f"{name}[{c}]"
+                    cols[key] = arr[:, i]
+                    units[key] = self.unit(name)
+        df = pd.DataFrame(cols, index=pd.Index(self.time, name="time"))
+        df.attrs["units"] = units
+        return df
+
+    def to_dataset(self):
+        """An xarray Dataset (dimension ``time`` and one per component set)."""
+        import xarray as xr
+
+        coords: dict[str, Any] = {"time": ("time", self.time, {"units": "s"})}
+        coords["joint"] = ("joint", list(self.joint_names))
+        variables = {}
+        for name, arr in self.data.items():
+            comps = self._components(name)
+            attrs = {"units": self.unit(name)}
+            if arr.ndim == 1:
+                variables[name] = (("time",), arr, attrs)
+            elif comps is not None and comps == self.joint_names:
+                variables[name] = (("time", "joint"), arr, attrs)
+            else:
+                dim = f"{name}_component"
+                labels = comps or tuple(str(i) for i in range(arr.shape[1]))
+                coords[dim] = (dim, list(labels))
+                variables[name] = (("time", dim), arr, attrs)
+        attrs = {
+            k: (json.dumps(v) if not isinstance(v, str | int | float) else v) for k, v in self.attrs.items()
+        }
+        attrs.update(
+            status=self.status,
+            failure_time=float("nan") if self.failure_time is None else self.failure_time,
+            failure_reason=self.failure_reason or "",
+        )
+        return xr.Dataset(variables, coords=coords, attrs=attrs)
+
+    def save(self, path: str | Path) -> Path:
+        """Write the result to ``path``: ``.nc`` (NetCDF) or ``.csv``."""
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        if path.suffix == ".nc":
+            self.to_dataset().to_netcdf(path, engine="scipy")
+        elif path.suffix == ".csv":
+            df = self.to_dataframe()
+            units = df.attrs["units"]
+            df.columns = [f"{c}[{units[c]}]" for c in df.columns]
+            meta = {
+                "joint_names": list(self.joint_names),
+                "status": self.status,
+                "failure_time": self.failure_time,
+                "failure_reason": self.failure_reason,
+                **self.attrs,
+            }
+            with path.open("w", encoding="utf-8") as fh:
+                fh.write("# morphwing " + json.dumps(meta) + "\n")
+                df.to_csv(fh, index_label="time[s]")
+        else:
+            raise InputError(f"path = {str(path)!r} is invalid: the suffix must be .nc or .csv")
+        return path
+
+    def at(self, t: float) -> dict[str, Array]:
+        """Every variable at the recorded time closest to ``t``."""
+        k = int(np.argmin(np.abs(self.time - t)))
+        return {name: arr[k] for name, arr in self.data.items()}
+
+
+def _csv_result(path: Path) -> SimulationResult:
+    import pandas as pd
+
+    with path.open(encoding="utf-8") as fh:
+        first = fh.readline()
+        if not first.startswith("# morphwing "):
+            raise InputError(f"{path}: not a morphwing result CSV (no '# morphwing' header line)")
+        meta = json.loads(first[len("# morphwing ") :])
+        df = pd.read_csv(fh)
+    time = df.iloc[:, 0].to_numpy()
+    groups: dict[str, list[tuple[str, Array]]] = {}
+    for col in df.columns[1:]:
+        head = col.rsplit("[", 1)[0]  # drop [unit]
+        if head.endswith("]"):
+            name, comp = head[:-1].split("[", 1)
+        else:
+            name, comp = head, None
+        groups.setdefault(name, []).append((comp or "", df[col].to_numpy()))
+    data = {}
+    for name, cols in groups.items():
+        data[name] = (
+            cols[0][1] if len(cols) == 1 and cols[0][0] == "" else np.column_stack([c for _, c in cols])
+        )
+    joints = tuple(meta.pop("joint_names"))
+    status = meta.pop("status")
+    ft = meta.pop("failure_time")
+    fr = meta.pop("failure_reason")
+    return SimulationResult(time, data, joints, meta, status, ft, fr)
+
+
+def load_result(path: str | Path) -> SimulationResult:
+    """Read a result written by :meth:`SimulationResult.save` (.nc or .csv)."""
+    path = Path(path)
+    if not path.exists():
+        raise InputError(f"{path}: no such result file")
+    if path.suffix == ".csv":
+        return _csv_result(path)
+    if path.suffix != ".nc":
+        raise InputError(f"path = {str(path)!r} is invalid: the suffix must be .nc or .csv")
+    import xarray as xr
+
+    with xr.open_dataset(path, engine="scipy") as ds:
+        ds.load()
+        time = ds["time"].to_numpy()
+        joints = tuple(str(j) for j in ds["joint"].to_numpy())
+        data = {name: ds[name].to_numpy() for name in ds.data_vars}
+        attrs = dict(ds.attrs)
+    status = str(attrs.pop("status", "completed"))
+    ft = float(attrs.pop("failure_time", math.nan))
+    fr = str(attrs.pop("failure_reason", "")) or None
+    for k, v in list(attrs.items()):
+        if isinstance(v, str) and v[:1] in "[{":
+            try:
+                attrs[k] = json.loads(v)
+            except ValueError:
+                pass
+    return SimulationResult(time, data, joints, attrs, status, None if math.isnan(ft) else ft, fr)

@@ -1,0 +1,228 @@
+"""Steady level flight (SPEC.md sections 3 and 5): at a given speed and
+altitude, find the pitch attitude theta (= angle of attack alpha, the flight
+path being level), the deflection delta of the trim joints (q_j = q0_j +
+gain_j delta, e.g. both ruddervons deflected symmetrically) and the thrust T
+at which the equations of motion give zero accelerations.
+
+The unknowns (alpha, delta, T) are solved by Newton's method on the three
+longitudinal residuals (udot, wdot, qdot of the body), with a Jacobian by
+central differences and a backtracking line search; the three lateral
+residuals (vdot, pdot, rdot) are reported with them (zero to round-off on a
+symmetric aircraft). The air density is the ISA density at the altitude. A
+trim outside the trim joints' actuator limits, with negative thrust or thrust
+above ``thrust.max``, or beyond the angle of attack the lattice is valid for,
+raises :class:`~morphwing.errors.TrimError`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .aircraft import Aircraft
+from .atmosphere import isa
+from .errors import ConfigError, InputError, TrimError
+
+Vector = NDArray[np.float64]
+
+#: Default largest |alpha| for which the linear vortex lattice is trusted, deg.
+ALPHA_LIMIT_DEG = 20.0
+
+
+@dataclass(frozen=True)
+class TrimResult:
+    """A steady level-flight point.
+
+    Attributes:
+        speed: airspeed, m/s. altitude: m. density: kg/m^3.
+        alpha: angle of attack = pitch attitude, rad.
+        delta: trim-joint deflection, rad (m for prismatic joints).
+        thrust: N.
+        q: joint coordinates at trim, ``aircraft.joint_names`` order.
+        velocity_body: V_f, m/s. attitude: scalar-first quaternion.
+        residuals: (6,) udot, vdot, wdot (m/s^2), pdot, qdot, rdot (rad/s^2).
+        iterations: Newton iterations.
+        trim_joints: (name, gain) pairs that were moved.
+    """
+
+    speed: float
+    altitude: float
+    density: float
+    alpha: float
+    delta: float
+    thrust: float
+    q: Vector
+    velocity_body: Vector
+    attitude: Vector
+    residuals: Vector
+    iterations: int
+    trim_joints: tuple[tuple[str, float], ...]
+
+    @property
+    def alpha_deg(self) -> float:
+        return math.degrees(self.alpha)
+
+    @property
+    def delta_deg(self) -> float:
+        return math.degrees(self.delta)
+
+    @property
+    def position_ned(self) -> Vector:
+        return np.array([0.0, 0.0, -self.altitude])
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "speed": self.speed,
+            "altitude": self.altitude,
+            "density": self.density,
+            "alpha_deg": self.alpha_deg,
+            "delta_deg": self.delta_deg,
+            "thrust": self.thrust,
+            "q_deg": [math.degrees(v) for v in self.q],
+            "residuals": [float(r) for r in self.residuals],
+            "iterations": self.iterations,
+        }
+
+
+def _level_state(alpha: float, speed: float):
+    v = speed * np.array([math.cos(alpha), 0.0, math.sin(alpha)])
+    quat = np.array([math.cos(alpha / 2), 0.0, math.sin(alpha / 2), 0.0])
+    return v, quat
+
+
+def trim(
+    aircraft: Aircraft,
+    speed: float,
+    altitude: float = 0.0,
+    *,
+    joints: dict[str, float] | None = None,
+    alpha_limit_deg: float = ALPHA_LIMIT_DEG,
+    tolerance: float = 1e-10,
+    max_iterations: int = 40,
+) -> TrimResult:
+    """Trim ``aircraft`` for steady level flight at ``speed`` (m/s) and
+    ``altitude`` (m).
+
+    Args:
+        joints: trim joints and gains (default: the aircraft's ``[trim]``).
+        alpha_limit_deg: largest |alpha| accepted, deg.
+        tolerance: on the largest longitudinal residual, in units of g
+            (m/s^2 / 9.80665, and rad/s^2 / 9.80665).
+    """
+    from .flight import FlightModel
+
+    if not (isinstance(speed, int | float) and math.isfinite(speed) and speed > 0.0):
+        raise InputError(f"speed = {speed!r} is invalid: it must be a finite number > 0 m/s")
+    atm = isa(altitude)
+    if aircraft.thrust is None:
+        raise ConfigError("thrust: steady level flight needs a [thrust] table (point, direction)")
+    pairs = tuple(joints.items()) if joints is not None else aircraft.trim_joints
+    if not pairs:
+        raise ConfigError(
+            "trim: name the trim joints and their gains ([trim] joints = { name = gain, ... } "
+            "in the aircraft file, or joints= here)"
+        )
+    names = aircraft.joint_names
+    gains = np.zeros(len(names))
+    for name, gain in pairs:
+        if name not in names:
+            raise InputError(f"joints: {name!r} is not a joint of this aircraft (joints: {', '.join(names)})")
+        if not (math.isfinite(gain) and gain != 0.0):
+            raise InputError(f"joints[{name!r}] = {gain!r} is invalid: the gain must be finite and not 0")
+        gains[names.index(name)] = float(gain)
+    q0 = aircraft.q0
+    flight = FlightModel(aircraft, aero="quasi-steady", gravity=True, thrust=1.0, density=atm.density)
+    lay = flight.layout
+    direction = np.asarray(aircraft.thrust.direction)
+
+    def residuals(z: Vector) -> Vector:
+        alpha, delta, thrust = z
+        q = q0 + gains * delta
+        v, quat = _level_state(alpha, speed)
+        x = flight.initial_state(velocity_body=v, attitude=quat, position_ned=(0, 0, -altitude), q=q)
+        flight.thrust_fn = lambda t: thrust
+        flight.commands = lambda t: q  # the joints held where they are (qddot = 0)
+        dx, _ = flight.evaluate(0.0, x)
+        return np.concatenate([dx[lay.velocity_body], dx[lay.omega_body]]) / 9.80665
+
+    long = [0, 2, 4]
+    weight = aircraft.mass_properties().mass * 9.80665
+    z = np.array([0.0, 0.0, 0.05 * weight / max(abs(direction[0]), 0.1)])
+    steps = np.array([1e-6, 1e-6, 1e-4 * weight])
+    r = residuals(z)
+    it = 0
+    for it in range(1, max_iterations + 1):
+        if np.abs(r[long]).max() < tolerance:
+            it -= 1
+            break
+        jac = np.empty((3, 3))
+        for k in range(3):
+            e = np.zeros(3)
+            e[k] = steps[k]
+            jac[:, k] = (residuals(z + e)[long] - residuals(z - e)[long]) / (2 * steps[k])
+        try:
+            dz = np.linalg.solve(jac, -r[long])
+        except np.linalg.LinAlgError:
+            raise TrimError(
+                "trim: the trim Jacobian is singular (do the trim joints move the pitching moment?)", z
+            ) from None
+        lam = 1.0
+        while True:
+            z_new = z + lam * dz
+            r_new = residuals(z_new)
+            if np.abs(r_new[long]).max() < np.abs(r[long]).max() or lam < 1e-4:
+                break
+            lam /= 2
+        z, r = z_new, r_new
+    if np.abs(r[long]).max() >= tolerance:
+        raise TrimError(
+            f"trim: no steady level flight found at {speed:g} m/s, {altitude:g} m after {it} iterations "
+            f"(largest residual {np.abs(r[long]).max():.3g} g; alpha {math.degrees(z[0]):.3g} deg, "
+            f"delta {math.degrees(z[1]):.3g} deg, thrust {z[2]:.4g} N)",
+            z,
+        )
+    alpha, delta, thrust = (float(v) for v in z)
+    q = q0 + gains * delta
+    v, quat = _level_state(alpha, speed)
+    result = TrimResult(
+        speed=float(speed),
+        altitude=float(altitude),
+        density=atm.density,
+        alpha=alpha,
+        delta=delta,
+        thrust=thrust,
+        q=q,
+        velocity_body=v,
+        attitude=quat,
+        residuals=r * 9.80665,
+        iterations=it,
+        trim_joints=tuple((n, float(g)) for n, g in pairs),
+    )
+    where = f"trim at {speed:g} m/s, {altitude:g} m"
+    if abs(math.degrees(alpha)) > alpha_limit_deg:
+        raise TrimError(
+            f"{where}: alpha = {math.degrees(alpha):.3g} deg lies beyond the lattice's range "
+            f"(|alpha| <= {alpha_limit_deg:g} deg)",
+            result,
+        )
+    if thrust < 0.0:
+        raise TrimError(
+            f"{where}: thrust = {thrust:.4g} N is negative (the aircraft would need a brake)", result
+        )
+    tmax = aircraft.thrust.max
+    if tmax is not None and thrust > tmax:
+        raise TrimError(f"{where}: thrust = {thrust:.4g} N exceeds thrust.max = {tmax:g} N", result)
+    for k, name in enumerate(names):
+        if gains[k] == 0.0:
+            continue
+        if not flight.q_min[k] <= q[k] <= flight.q_max[k]:
+            raise TrimError(
+                f"{where}: joint {name!r} would need {math.degrees(q[k]):.3g} deg, outside its actuator "
+                f"limits [{math.degrees(flight.q_min[k]):g}, {math.degrees(flight.q_max[k]):g}] deg",
+                result,
+            )
+    return result
