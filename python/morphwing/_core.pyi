@@ -14,6 +14,7 @@ __all__ = [
     "SolverError",
     "VortexLattice",
     "__version__",
+    "induced_velocity",
     "point_masses_from_inertia",
 ]
 
@@ -73,6 +74,7 @@ class VortexLattice:
     def induced_velocity(
         self, points: NDArray[np.float64], gamma: NDArray[np.float64]
     ) -> NDArray[np.float64]: ...
+    def solve_system(self, rhs: NDArray[np.float64]) -> NDArray[np.float64]: ...
     def normalwash_matrix(self) -> NDArray[np.float64]: ...
 
 @final
@@ -121,4 +123,12 @@ class MultibodyModel:
 
 def point_masses_from_inertia(
     mass: float, cm: list[float] | tuple[float, float, float], inertia: list[list[float]]
+) -> NDArray[np.float64]: ...
+
+def induced_velocity(
+    corners: NDArray[np.float64],
+    strips: NDArray[np.int64],
+    points: NDArray[np.float64],
+    gamma: NDArray[np.float64],
+    trailing: tuple[float, float, float] | list[float] | NDArray[np.float64] = ...,
 ) -> NDArray[np.float64]: ...

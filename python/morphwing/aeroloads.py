@@ -127,16 +127,10 @@ class LatticeLoads:
         self._centroids0 = self._corners0.mean(axis=1)
         self._corner_points0 = np.ascontiguousarray(self._corners0.reshape(-1, 3))
         self._body4 = np.repeat(self._body, 4)
+        self._cache: tuple | None = None
         self._order, self._start = _strip_cumsum_index(self._strips, np.asarray(flat.lattice.chord_indices))
 
     # -- geometry -----------------------------------------------------------
-
-    def posed_corners(self, q: Vector) -> Vector:
-        """(n, 4, 3) panel corners at q, m, body axes."""
-        rot, trans = self.model.body_poses(np.ascontiguousarray(q))
-        return np.ascontiguousarray(
-            np.einsum("pij,pkj->pki", rot[self._body], self._corners0) + trans[self._body][:, None, :]
-        )
 
     def _pose(self, q: Vector):
         rot, trans = self.model.body_poses(np.ascontiguousarray(q))
@@ -170,6 +164,14 @@ class LatticeLoads:
         w = np.asarray(omega_body, dtype=float)
         q = np.ascontiguousarray(q, dtype=float)
         qd = np.ascontiguousarray(qdot, dtype=float)
+        if not np.any(qd) and (qddot is None or not np.any(qddot)):
+            return self._frozen(v, w, q, density)
+        return self._full(v, w, q, qd, qddot, density)
+
+    def _full(
+        self, v: Vector, w: Vector, q: Vector, qd: Vector, qddot: Vector | None, density: float
+    ) -> AeroEvaluation:
+        """Pose, assemble, factor and solve at this instant."""
         n = self.n_panels
         rot, trans, corners = self._pose(q)
         lattice = _core.VortexLattice(corners, self._strips)
@@ -238,6 +240,41 @@ class LatticeLoads:
             centroids=centroids,
             unsteady_force=f_u0,
             unsteady_force_rate=f_rate,
+        )
+
+    def _frozen(self, v: Vector, w: Vector, q: Vector, density: float) -> AeroEvaluation:
+        """Joints at rest: the panel geometry is fixed in body axes, so the
+        factored lattice of this q is kept and every new (V_f, omega) is a
+        superposition of six unit solutions (no N x N work); in
+        quasi-unsteady mode the unsteady force is then the apparent-mass
+        part alone, whose matrix depends on the geometry only."""
+        key = q.tobytes()
+        cache = self._cache if self._cache is not None and self._cache[0] == key else None
+        if cache is None:
+            lattice = _core.VortexLattice(self._pose(q)[2], self._strips)
+            unit = None
+            if self.mode == "quasi-unsteady":
+                zero = np.zeros(q.size)
+                unit = self._full(np.array([1.0, 0.0, 0.0]), np.zeros(3), q, zero, zero, 1.0)
+            self._cache = cache = (key, lattice, unit)
+        _, lattice, unit = cache
+        gamma, force, _ = lattice.solve_rigid(v, w, density)
+        xf = lattice.force_points
+        total_f = force.sum(axis=0)
+        total_m = np.cross(xf, force).sum(axis=0)
+        if unit is None:
+            return AeroEvaluation(gamma, xf, force, total_f, total_m)
+        assert unit.load_matrix is not None and unit.unsteady_force_rate is not None
+        return AeroEvaluation(
+            gamma,
+            xf,
+            force,
+            total_f,
+            total_m,
+            load_matrix=unit.load_matrix * density,
+            centroids=unit.centroids,
+            unsteady_force=np.zeros_like(force),
+            unsteady_force_rate=unit.unsteady_force_rate * density,
         )
 
     def gamma_rate(

@@ -322,7 +322,7 @@ def _drag(node: Node) -> Drag:
 
 def _thrust(node: Node) -> Thrust:
     point = node.vector("point")
-    direction = node.vector("direction", (1.0, 0.0, 0.0))
+    direction = node.vector("direction", [1.0, 0.0, 0.0])
     if sum(v * v for v in direction) < 1e-24:
         raise node.fail("direction", list(direction), "it must not be the zero vector")
     tmax = (

@@ -70,8 +70,10 @@ class _Recorder:
         self.time = np.empty(n)
         self.data: dict[str, Vector] = {}
         for name, (_, comps) in VARIABLES.items():
-            width = nj if comps == "joints" else (len(comps) if comps else 0)
-            self.data[name] = np.empty((n, width)) if width else np.empty(n)
+            if comps == "joints":
+                self.data[name] = np.empty((n, nj))
+            else:
+                self.data[name] = np.empty((n, len(comps))) if comps else np.empty(n)
 
     def add(self, t: float, x: Vector, ev: Evaluation) -> None:
         fl, lay, k = self.flight, self.flight.layout, self.n
@@ -328,6 +330,8 @@ def simulate(
     }
     if trimmed is not None:
         attrs["trim"] = trimmed.to_dict()
+    if aero == "none":
+        alpha_limit_deg = math.inf  # no lattice, no range of validity in alpha
     if method == "rk4":
         result = _run_rk4(flight, x0, t_end, dt, output_dt, alpha_limit_deg, v0, progress, attrs)
     else:

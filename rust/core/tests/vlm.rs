@@ -255,3 +255,25 @@ fn multi_column_kernel_sum_matches_single() {
         }
     }
 }
+
+#[test]
+fn multi_rhs_solve_satisfies_the_system_and_checks_its_input() {
+    let s = solver();
+    let n = s.lattice().len();
+    let k = 3;
+    let rhs: Vec<f64> = (0..n * k).map(|i| ((i * 37 % 11) as f64 - 5.0) * 0.1).collect();
+    let mut x = rhs.clone();
+    s.solve_system_in_place(&mut x, k).unwrap();
+    let a = s.normalwash(); // column-major n x n
+    for c in 0..k {
+        for i in 0..n {
+            let ax: f64 = (0..n).map(|j| a[j * n + i] * x[c * n + j]).sum();
+            assert!((ax - rhs[c * n + i]).abs() < 1e-11, "column {c} row {i}: {ax} vs {}", rhs[c * n + i]);
+        }
+    }
+    let mut short = vec![0.0; n * k - 1];
+    assert!(matches!(s.solve_system_in_place(&mut short, k), Err(CoreError::Shape { .. })));
+    let mut bad = rhs.clone();
+    bad[4] = f64::NAN;
+    assert!(matches!(s.solve_system_in_place(&mut bad, k), Err(CoreError::NotFinite { .. })));
+}

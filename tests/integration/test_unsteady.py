@@ -1,0 +1,103 @@
+"""The quasi-unsteady lattice (SPEC.md section 5)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+import morphwing as mw
+from morphwing.aeroloads import LatticeLoads
+
+
+def test_gamma_rate_is_the_time_derivative_of_the_linear_system():
+    """SPEC.md section 5: dGamma/dt from A dGamma/dt = bdot - Adot Gamma
+    (with the panels morphing, the body accelerating and rotating) equals the
+    central difference of the quasi-steady Gamma(t) along the same motion;
+    the difference falls as h^2 (second-order difference), so it is the
+    difference's error and not a modelling gap."""
+    ac = mw.gull_wing()
+    unsteady, steady = LatticeLoads(ac, "quasi-unsteady"), LatticeLoads(ac)
+    rng = np.random.default_rng(1)
+    q0, qd, qdd = ac.q0, rng.normal(size=6), 5.0 * rng.normal(size=6)
+    v0, w0 = np.array([60.0, 1.0, 3.0]), np.array([0.1, -0.2, 0.05])
+    vd, wd = np.array([1.0, -0.5, 2.0]), np.array([0.3, 0.2, -0.1])
+
+    def gamma(t):
+        q = q0 + qd * t + 0.5 * qdd * t * t
+        return steady.evaluate(v0 + vd * t, w0 + wd * t, q, qd + qdd * t).gamma
+
+    exact = unsteady.gamma_rate(v0, w0, q0, qd, qdd, vd, wd)
+    errs = [
+        np.abs((gamma(h) - gamma(-h)) / (2 * h) - exact).max() / np.abs(exact).max() for h in (1e-3, 1e-4)
+    ]
+    assert errs[1] < 1e-7
+    assert 50.0 < errs[0] / errs[1] < 150.0  # h^2
+
+
+def _plate(aspect_ratio: float, chordwise: int) -> mw.Aircraft:
+    b = aspect_ratio
+    return mw.parse_aircraft(
+        {
+            "name": "plate",
+            "reference": {"area": b, "span": b, "chord": 1.0},
+            "body": [
+                {"name": "b", "mass": 1.0, "cm": [0, 0, 0], "inertia": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}
+            ],
+            "surface": [
+                {
+                    "name": "w",
+                    "body": "b",
+                    "sections": [{"le": [0, -b / 2, 0], "chord": 1.0}, {"le": [0, b / 2, 0], "chord": 1.0}],
+                    "chordwise": chordwise,
+                    "spanwise": int(2 * b),
+                    "spacing": "cosine",
+                }
+            ],
+        }
+    )
+
+
+def test_plunge_apparent_mass_tends_to_the_thin_airfoil_value():
+    """Analytic 2D limit of this model: a flat plate of chord c plunging with
+    acceleration hddot has the quasi-steady thin-airfoil loading
+    gamma(x) = 2 hdot sqrt((c - x)/x) (total Gamma = pi c hdot), and the
+    unsteady pressure rho d(dphi)/dt integrates to
+    rho hddot int_0^c int_0^x gamma = rho hddot 2 c^2 B(1/2, 5/2) =
+    (3 pi / 4) rho c^2 hddot per unit span (Katz and Plotkin's lumped-vortex
+    pressure term with a steady wake). The lattice's d(force_z)/d(wdot) per
+    unit span, extrapolated in 1/AR from AR 40 and 80 (the finite-wing
+    reduction is first order in 1/AR), approaches it as the chordwise panels
+    are refined; the residual is the first-order error of lumping dphi at
+    the panels (about 1/(3 N) relative), so 16 panels must be within 2.5 %
+    and closer than 8."""
+    target = 3.0 * np.pi / 4.0
+    errors = []
+    for nc in (8, 16):
+        per_span = []
+        for ar in (40.0, 80.0):
+            ev = LatticeLoads(_plate(ar, nc), "quasi-unsteady").evaluate(
+                np.array([30.0, 0.0, 0.0]), np.zeros(3), np.zeros(0), np.zeros(0), np.zeros(0), 1.0
+            )
+            assert ev.load_matrix is not None
+            per_span.append(-ev.load_matrix[2, 2] / ar)  # opposes the acceleration
+        errors.append(abs((2 * per_span[1] - per_span[0]) / target - 1.0))
+    assert errors[1] < 0.025 and errors[1] < errors[0]
+
+
+def test_quasi_unsteady_flight_differs_only_while_morphing_or_accelerating():
+    """In trimmed flight (nothing accelerates) the two modes are the same
+    model; during a flattening the unsteady term changes the loads, but by
+    a small fraction of the weight (the apparent mass is ~1 kg of 50)."""
+    ac = mw.gull_wing()
+    man = mw.Maneuver(
+        "f",
+        0.6,
+        (mw.Command(("left_wing", "right_wing"), "step", 0.2, 0.0),),
+        mw.TrimSpec(70.0, 1000.0),
+    )
+    a = mw.simulate(ac, man, dt=0.01, progress=False)
+    b = mw.simulate(ac, man, dt=0.01, aero="quasi-unsteady", progress=False)
+    before = a.time < 0.2
+    np.testing.assert_allclose(b.aero_force_body[before], a.aero_force_body[before], rtol=1e-9, atol=1e-9)
+    diff = np.abs(b.aero_force_body[~before] - a.aero_force_body[~before]).max()
+    weight = ac.mass_properties().mass * 9.80665
+    assert 1e-4 * weight < diff < 0.2 * weight
