@@ -124,7 +124,6 @@ class MultibodyModel:
 def point_masses_from_inertia(
     mass: float, cm: list[float] | tuple[float, float, float], inertia: list[list[float]]
 ) -> NDArray[np.float64]: ...
-
 def induced_velocity(
     corners: NDArray[np.float64],
     strips: NDArray[np.int64],

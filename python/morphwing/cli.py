@@ -1,8 +1,13 @@
 """The ``morphwing`` command line.
 
-``morphwing aero AIRCRAFT.toml --speed V --alpha-deg A`` runs a steady
-vortex-lattice analysis and prints the coefficients (``--json`` for a JSON
-object, ``--out DIR`` to also write ``aero.json`` and a spanwise-loading figure).
+- ``morphwing run MANEUVER|FILE.toml [--aircraft FILE] [--out DIR]`` flies a
+  maneuver (default aircraft: the paper's gull-wing) and writes the result
+  (NetCDF and CSV), a summary and the figures.
+- ``morphwing plot RESULT`` redraws the figures of a saved result.
+- ``morphwing aero AIRCRAFT.toml --speed V --alpha-deg A`` runs a steady
+  vortex-lattice analysis and prints the coefficients (``--json`` for a JSON
+  object, ``--out DIR`` to also write ``aero.json`` and a spanwise-loading figure).
+- ``morphwing plot-aircraft AIRCRAFT.toml -o FILE`` draws an aircraft.
 """
 
 from __future__ import annotations
@@ -157,12 +162,183 @@ def _plot_aircraft(args: argparse.Namespace) -> int:
     return 0
 
 
+def _run_parser(sub: argparse._SubParsersAction) -> None:
+    from .maneuver import shipped_maneuvers
+
+    p = sub.add_parser(
+        "run",
+        help="fly a maneuver and write the result, a summary and figures",
+        description=(
+            "Trim the aircraft (if the maneuver has a [trim] table), fly the maneuver through "
+            "the actuators with the vortex lattice at every evaluation, and write result.nc "
+            "(NetCDF), result.csv, summary.json, summary.txt and the figures (PNG) to --out. "
+            f"Shipped maneuvers: {', '.join(shipped_maneuvers())}; or give a maneuver TOML file "
+            "(docs/maneuver-format.md)."
+        ),
+    )
+    p.add_argument("maneuver", help="a shipped maneuver name or a maneuver TOML file")
+    p.add_argument("--aircraft", type=Path, help="aircraft TOML file (default: the paper's gull-wing)")
+    p.add_argument("--out", type=Path, help="output folder (default: results/<maneuver>)")
+    p.add_argument("--dt", type=float, help="RK4 step, s (default: the maneuver's, else 0.005)")
+    p.add_argument("--t-end", type=float, help="duration, s (default: the maneuver's)")
+    p.add_argument(
+        "--aero",
+        choices=("quasi-steady", "quasi-unsteady", "none"),
+        help="aerodynamic model (default: the maneuver's, else quasi-steady)",
+    )
+    p.add_argument(
+        "--method", default="rk4", help="rk4 (default) or a scipy solve_ivp method (RK45, DOP853, ...)"
+    )
+    p.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+
+
+def _summary(result) -> dict:
+    import numpy as np
+
+    t = result.time
+    s: dict = {
+        "aircraft": result.attrs.get("aircraft"),
+        "maneuver": result.attrs.get("maneuver"),
+        "aero": result.attrs.get("aero"),
+        "status": result.status,
+        "t_end": float(t[-1]),
+        "trim": result.attrs.get("trim"),
+        "altitude_min_max_m": [float(result.altitude.min()), float(result.altitude.max())],
+        "airspeed_min_max_m_s": [float(result.airspeed.min()), float(result.airspeed.max())],
+        "alpha_min_max_deg": [float(np.degrees(result.alpha.min())), float(np.degrees(result.alpha.max()))],
+        "pitch_rate_min_max_deg_s": [
+            float(np.degrees(result.omega_body[:, 1].min())),
+            float(np.degrees(result.omega_body[:, 1].max())),
+        ],
+        "peak_morphing_moment_N_m": {
+            f"M{i}": float(np.abs(getattr(result, f"morphing_moment_m{i}")).max()) for i in range(1, 5)
+        },
+        "peak_morphing_force_N": {
+            f"F{i}": float(np.abs(getattr(result, f"morphing_force_f{i}")).max()) for i in range(1, 5)
+        },
+        "peak_joint_rate_deg_s": {
+            n: float(np.degrees(np.abs(result.qdot[:, k]).max())) for k, n in enumerate(result.joint_names)
+        },
+    }
+    if result.status != "completed":
+        s["failure"] = {"time": result.failure_time, "reason": result.failure_reason}
+    return s
+
+
+def _summary_text(s: dict) -> str:
+    lines = [f"{s['maneuver']} on {s['aircraft']} ({s['aero']}): {s['status']}, {s['t_end']:g} s"]
+    if s.get("trim"):
+        tr = s["trim"]
+        lines.append(
+            f"trim: {tr['speed']:g} m/s at {tr['altitude']:g} m, alpha {tr['alpha_deg']:.3f} deg, "
+            f"trim joints {tr['delta_deg']:.3f} deg, thrust {tr['thrust']:.2f} N"
+        )
+    for key in (
+        "altitude_min_max_m",
+        "airspeed_min_max_m_s",
+        "alpha_min_max_deg",
+        "pitch_rate_min_max_deg_s",
+    ):
+        lo, hi = s[key]
+        lines.append(f"{key:<28s} {lo:12.4f} {hi:12.4f}")
+    lines.append(
+        "peak |morphing moment|, N m: "
+        + "  ".join(f"{k} {v:.3f}" for k, v in s["peak_morphing_moment_N_m"].items())
+    )
+    lines.append(
+        "peak |morphing force|, N:    "
+        + "  ".join(f"{k} {v:.3f}" for k, v in s["peak_morphing_force_N"].items())
+    )
+    lines.append(f"{'joint':<18s} {'peak rate, deg/s':>18s}")
+    for n, v in s["peak_joint_rate_deg_s"].items():
+        lines.append(f"{n:<18s} {v:18.3f}")
+    if "failure" in s:
+        lines.append(f"FAILED at t = {s['failure']['time']:g} s: {s['failure']['reason']}")
+    return "\n".join(lines) + "\n"
+
+
+def _write_figures(result, out: Path) -> list[Path]:
+    import matplotlib.pyplot as plt
+
+    from .plotting import result_figures
+
+    paths = []
+    for stem, fig in result_figures(result).items():
+        path = out / f"{stem}.png"
+        fig.savefig(path, dpi=130)
+        plt.close(fig)
+        paths.append(path)
+    return paths
+
+
+def _run(args: argparse.Namespace) -> int:
+    from .config import gull_wing
+    from .errors import SimulationError
+    from .maneuver import load_maneuver
+    from .simulation import simulate
+
+    aircraft = load_aircraft(args.aircraft) if args.aircraft else gull_wing()
+    maneuver = load_maneuver(args.maneuver)
+    out = args.out or Path("results") / maneuver.name
+    out.mkdir(parents=True, exist_ok=True)
+    failed = None
+    try:
+        result = simulate(
+            aircraft,
+            maneuver,
+            t_end=args.t_end,
+            dt=args.dt,
+            aero=args.aero,
+            method=args.method,
+            progress=False if args.no_progress else None,
+        )
+    except SimulationError as e:
+        result, failed = e.result, e
+    result.save(out / "result.nc")
+    result.save(out / "result.csv")
+    summary = _summary(result)
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
+    text = _summary_text(summary)
+    (out / "summary.txt").write_text(text, encoding="utf-8")
+    figures = _write_figures(result, out)
+    print(text, end="")
+    print(f"wrote {out}/result.nc, result.csv, summary.json, summary.txt and {len(figures)} figures")
+    if failed is not None:
+        print(f"morphwing run: error: {failed}", file=sys.stderr)
+        return 3
+    return 0
+
+
+def _plot_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "plot",
+        help="redraw the figures of a saved result",
+        description="Read a result written by 'morphwing run' (result.nc or result.csv) "
+        "and write its figures.",
+    )
+    p.add_argument("result", type=Path, help="result.nc or result.csv")
+    p.add_argument("--out", type=Path, help="folder for the PNGs (default: beside the result)")
+
+
+def _plot(args: argparse.Namespace) -> int:
+    from .result import load_result
+
+    result = load_result(args.result)
+    out = args.out or args.result.parent
+    out.mkdir(parents=True, exist_ok=True)
+    figures = _write_figures(result, out)
+    print(f"wrote {len(figures)} figures to {out}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="morphwing",
         description="Flight dynamics and actuator loads of morphing-wing aircraft.",
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    _run_parser(sub)
+    _plot_parser(sub)
     _aero_parser(sub)
     _plot_aircraft_parser(sub)
     return parser
@@ -171,7 +347,8 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
-        return {"aero": _aero, "plot-aircraft": _plot_aircraft}[args.command](args)
+        commands = {"run": _run, "plot": _plot, "aero": _aero, "plot-aircraft": _plot_aircraft}
+        return commands[args.command](args)
     except MorphwingError as e:
         print(f"morphwing {args.command}: error: {e}", file=sys.stderr)
         return 2

@@ -101,3 +101,102 @@ def plot_aircraft(aircraft, q=None, title: str | None = None) -> Figure:
     ax.legend(handles=handles, fontsize="small", loc="upper left", bbox_to_anchor=(0.0, 1.0))
     ax.set_title(title or aircraft.name)
     return fig
+
+
+def _deg(x):
+    return np.degrees(x)
+
+
+def plot_joint_angles(result) -> Figure:
+    """Joint angles and their commands against time (the paper's Figs. 3, 13)."""
+    fig, ax = plt.subplots(figsize=(8.0, 4.5), constrained_layout=True)
+    for k, name in enumerate(result.joint_names):
+        (line,) = ax.plot(result.time, _deg(result.q[:, k]), label=name)
+        ax.plot(result.time, _deg(result.q_command[:, k]), ls=":", color=line.get_color(), lw=0.9)
+    ax.set_xlabel("time, s")
+    ax.set_ylabel("joint angle, deg (dotted: command)")
+    ax.set_title(f"{result.attrs.get('maneuver', '')}: joint angles")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, ncol=2)
+    return fig
+
+
+def plot_state(result) -> Figure:
+    """Pitch rate, altitude, airspeed, angle of attack, pitch and roll
+    angles against time (the paper's Figs. 5, 15)."""
+    fig, axes = plt.subplots(3, 2, figsize=(10.0, 8.0), sharex=True, constrained_layout=True)
+    panels = [
+        (_deg(result.omega_body), ("p", "q", "r"), "body rates, deg/s"),
+        (result.altitude, None, "altitude, m"),
+        (result.airspeed, None, "airspeed, m/s"),
+        (_deg(result.alpha), None, "angle of attack, deg"),
+        (_deg(result.euler_angles[:, :2]), ("roll", "pitch"), "attitude, deg"),
+        (_deg(result.beta), None, "sideslip, deg"),
+    ]
+    for ax, (y, labels, ylabel) in zip(axes.ravel(), panels, strict=True):
+        if labels is None:
+            ax.plot(result.time, y)
+        else:
+            for i, lab in enumerate(labels):
+                ax.plot(result.time, y[:, i], label=lab)
+            ax.legend(fontsize=8)
+        ax.set_ylabel(ylabel)
+        ax.grid(alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel("time, s")
+    fig.suptitle(f"{result.attrs.get('maneuver', '')}: aircraft state")
+    return fig
+
+
+def plot_morphing_moments(result, t_range: tuple[float, float] | None = None) -> Figure:
+    """Aerodynamic pitching moment (change from its initial value) against
+    the morphing moments M1..M4 (pitch components, N m; the paper's Figs.
+    6, 7), and the morphing forces F1..F4 (x and z)."""
+    t = result.time
+    k = np.ones(t.size, dtype=bool) if t_range is None else (t >= t_range[0]) & (t <= t_range[1])
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8.0, 7.0), sharex=True, constrained_layout=True)
+    aero = result.aero_moment_body[:, 1] - result.aero_moment_body[0, 1]
+    ax1.plot(t[k], aero[k], color="k", lw=1.6, label="aerodynamic (change from trim)")
+    for i in range(1, 5):
+        ax1.plot(t[k], getattr(result, f"morphing_moment_m{i}")[k, 1], label=f"M{i}")
+    ax1.set_ylabel("pitching moment about O, N m")
+    ax1.legend(fontsize=8)
+    ax1.grid(alpha=0.3)
+    for i in range(1, 5):
+        f = getattr(result, f"morphing_force_f{i}")
+        ax2.plot(t[k], f[k, 0], label=f"F{i} x")
+        ax2.plot(t[k], f[k, 2], ls="--", label=f"F{i} z")
+    ax2.set_ylabel("morphing force, N (body axes)")
+    ax2.set_xlabel("time, s")
+    ax2.legend(fontsize=8, ncol=2)
+    ax2.grid(alpha=0.3)
+    fig.suptitle(f"{result.attrs.get('maneuver', '')}: morphing moments and forces")
+    return fig
+
+
+def plot_trajectory(result) -> Figure:
+    """3D flight path (north, east, altitude) (the paper's Figs. 4, 14)."""
+    fig = plt.figure(figsize=(8.0, 6.0), constrained_layout=True)
+    ax = fig.add_subplot(projection="3d")
+    p = result.position_ned
+    ax.plot(p[:, 0], p[:, 1], -p[:, 2], color="C0")
+    ax.set_xlabel("north, m")
+    ax.set_ylabel("east, m")
+    ax.set_zlabel("altitude, m")
+    ax.set_title(f"{result.attrs.get('maneuver', '')}: trajectory")
+    return fig
+
+
+def result_figures(result) -> dict[str, Figure]:
+    """Every figure of a simulation result, by file stem."""
+    figs = {
+        "joint_angles": plot_joint_angles(result),
+        "state": plot_state(result),
+        "morphing_moments": plot_morphing_moments(result),
+        "trajectory": plot_trajectory(result),
+    }
+    phases = [p for p in result.attrs.get("phases", []) if p and p[0] != "trimmed"]
+    if phases:
+        t0 = float(phases[0][1])
+        figs["morphing_moments_zoom"] = plot_morphing_moments(result, (t0 - 0.2, t0 + 2.0))
+    return figs

@@ -312,3 +312,33 @@ def test_commands_can_close_the_loop_on_the_state(gull):
     closed = mw.simulate(gull, None, t_end=3.0, dt=0.01, trim=tr, commands=damper, progress=False)
     assert np.abs(closed.omega_body[:, 1]).max() < np.abs(open_loop.omega_body[:, 1]).max()
     assert not np.allclose(closed.q[:, kl], tr.q[kl])
+
+
+def test_cli_run_writes_result_summary_and_figures_that_load_back(tmp_path):
+    """`morphwing run FILE --out DIR` writes result.nc/.csv, the summary and
+    the PNGs; `morphwing plot` redraws them from the saved result."""
+    from morphwing.cli import main
+
+    man = tmp_path / "short.toml"
+    man.write_text(
+        'name = "short"\nt_end = 0.3\ndt = 0.01\n[trim]\nspeed = 70.0\naltitude = 1000.0\n'
+        '[[command]]\njoints = ["left_wing", "right_wing"]\nt = 0.1\nq_deg = 0.0\n'
+        '[[phase]]\nname = "morphing"\nt0 = 0.1\nt1 = 0.3\n',
+        encoding="utf-8",
+    )
+    out = tmp_path / "out"
+    assert main(["run", str(man), "--out", str(out), "--no-progress"]) == 0
+    for name in (
+        "result.nc",
+        "result.csv",
+        "summary.json",
+        "summary.txt",
+        "state.png",
+        "morphing_moments.png",
+    ):
+        assert (out / name).stat().st_size > 0, name
+    back = mw.load_result(out / "result.nc")
+    assert back.time[-1] == pytest.approx(0.3) and back.attrs["maneuver"] == "short"
+    assert main(["plot", str(out / "result.csv"), "--out", str(tmp_path / "again")]) == 0
+    assert (tmp_path / "again" / "joint_angles.png").exists()
+    assert main(["run", str(tmp_path / "missing.toml"), "--out", str(out)]) == 2

@@ -268,12 +268,22 @@ fn multi_rhs_solve_satisfies_the_system_and_checks_its_input() {
     for c in 0..k {
         for i in 0..n {
             let ax: f64 = (0..n).map(|j| a[j * n + i] * x[c * n + j]).sum();
-            assert!((ax - rhs[c * n + i]).abs() < 1e-11, "column {c} row {i}: {ax} vs {}", rhs[c * n + i]);
+            assert!(
+                (ax - rhs[c * n + i]).abs() < 1e-11,
+                "column {c} row {i}: {ax} vs {}",
+                rhs[c * n + i]
+            );
         }
     }
     let mut short = vec![0.0; n * k - 1];
-    assert!(matches!(s.solve_system_in_place(&mut short, k), Err(CoreError::Shape { .. })));
+    assert!(matches!(
+        s.solve_system_in_place(&mut short, k),
+        Err(CoreError::Shape { .. })
+    ));
     let mut bad = rhs.clone();
     bad[4] = f64::NAN;
-    assert!(matches!(s.solve_system_in_place(&mut bad, k), Err(CoreError::NotFinite { .. })));
+    assert!(matches!(
+        s.solve_system_in_place(&mut bad, k),
+        Err(CoreError::NotFinite { .. })
+    ));
 }
