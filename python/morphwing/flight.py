@@ -353,7 +353,10 @@ class FlightModel:
             k1 = self.derivative(t, x)
         k2 = self.derivative(t + dt / 2, x + dt / 2 * k1)
         k3 = self.derivative(t + dt / 2, x + dt / 2 * k2)
-        k4 = self.derivative(t + dt, x + dt * k3)
+        # The last stage takes the command's left limit at t + dt, so a step
+        # command at a grid time acts from the next step on and RK4 keeps its
+        # fourth order across it.
+        k4 = self.derivative(t + dt * (1.0 - 1e-9), x + dt * k3)
         x = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
         att = self.layout.attitude
         x[att] /= np.linalg.norm(x[att])

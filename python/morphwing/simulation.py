@@ -12,8 +12,12 @@ Integration (``method``):
   applied. The step must resolve the fastest dynamics: the actuators
   (natural frequency w up to ~10-20 rad/s, so w dt <= 0.1-0.2 keeps RK4's
   error small) and the short-period mode; ``dt = 5 ms`` is the default and
-  the paper's maneuvers converge at it (halving it changes the joint moments
-  by far less than the figures resolve; the tests measure the order).
+  a step command at a multiple of dt is met by the step boundary (the last
+  stage takes the command's left limit), so RK4 keeps its fourth order
+  across it; put command times on the grid. Measured on the gull-wing
+  flattening (1.5 s from trim, step at 0.1 s): the pitch rate changes by
+  1.5e-6 (relative to its peak) from dt = 10 ms to 5 ms and by 9.4e-8 from
+  5 ms to 2.5 ms, M4 by 3.7e-7 and 2.3e-8 (ratio 16: fourth order).
 - any :func:`scipy.integrate.solve_ivp` method (``"RK45"``, ``"DOP853"``,
   ``"Radau"``, ...): adaptive steps to ``rtol``/``atol``, dense output
   sampled at the output times, quaternion renormalized at the samples. The
@@ -377,7 +381,7 @@ def _run_rk4(flight, x0, t_end, dt, output_dt, alpha_limit, v0, progress, attrs)
     bar = _progress(t_end, progress, f"{attrs['maneuver'] or 'simulation'} ({attrs['aero']})")
     try:
         for k in range(n + 1):
-            t = k * dt
+            t = round(k * dt, 12)  # grid times exact to 1e-12 s, so commands at them line up
             try:
                 k1, ev = flight.evaluate(t, x)
             except MorphwingError as e:
