@@ -21,6 +21,7 @@ from .errors import (
     TrimError,
 )
 from .geometry import Section, Surface, SurfaceMesh
+from .loads import JointLoads, joint_loads
 from .maneuver import Command, Maneuver, Phase, TrimSpec, load_maneuver, parse_maneuver, shipped_maneuvers
 from .result import SimulationResult, load_result
 from .simulation import simulate
@@ -38,6 +39,7 @@ __all__ = [
     "InputError",
     "Joint",
     "JointCommands",
+    "JointLoads",
     "Maneuver",
     "MassProperties",
     "MorphwingError",
@@ -65,6 +67,7 @@ __all__ = [
     "gull_wing",
     "import_avl",
     "isa",
+    "joint_loads",
     "load_aircraft",
     "load_maneuver",
     "load_result",

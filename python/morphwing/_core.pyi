@@ -111,6 +111,21 @@ class MultibodyModel:
     def mass_sums_batch(
         self, q: NDArray[np.float64], qdot: NDArray[np.float64], qddot: NDArray[np.float64]
     ) -> dict[str, Any]: ...
+    def generalized_forces(
+        self,
+        q: NDArray[np.float64],
+        qdot: NDArray[np.float64],
+        qddot: NDArray[np.float64],
+        velocity_body: Any,
+        omega_body: Any,
+        velocity_dot_body: Any,
+        omega_dot_body: Any,
+        gravity_body: Any,
+        point_body: NDArray[np.int64],
+        points: NDArray[np.float64],
+        forces: NDArray[np.float64],
+        hessian: bool = True,
+    ) -> dict[str, NDArray[np.float64]]: ...
     def element_kinematics(
         self, q: NDArray[np.float64], qdot: NDArray[np.float64], qddot: NDArray[np.float64]
     ) -> tuple[

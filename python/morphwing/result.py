@@ -53,6 +53,23 @@ VARIABLES: dict[str, tuple[str, Any]] = {
     "beta": ("rad", None),
     "euler_angles": ("rad", ("roll", "pitch", "yaw")),
     "altitude": ("m", None),
+    "joint_moment": ("N m", "joints"),
+    "joint_moment_cm": ("N m", "joints"),
+    "joint_moment_rotation": ("N m", "joints"),
+    "joint_moment_coriolis": ("N m", "joints"),
+    "joint_moment_morph_accel": ("N m", "joints"),
+    "joint_moment_morph_hessian": ("N m", "joints"),
+    "joint_moment_aero": ("N m", "joints"),
+    "joint_moment_gravity": ("N m", "joints"),
+    "joint_moment_paper": ("N m", "joints"),
+    "joint_moment_paper_panel": ("N m", "joints"),
+    "joint_moment_paper_panel_rate": ("N m", "joints"),
+    "joint_moment_paper_mixed": ("N m", "joints"),
+    "joint_moment_paper_mixed_literal": ("N m", "joints"),
+    "joint_power": ("W", "joints"),
+    "joint_energy": ("J", "joints"),
+    "joint_energy_drawn": ("J", "joints"),
+    "joint_energy_returned": ("J", "joints"),
     "CL": ("1", None),
     "CD": ("1", None),
     "CY": ("1", None),
@@ -71,6 +88,18 @@ class SimulationResult:
     first axis is time; they are also attributes (``result.alpha``).
     ``status`` is ``"completed"`` or ``"failed"`` (then ``failure_time`` and
     ``failure_reason`` say when and why).
+
+    Joint loads (SPEC.md section 6; N m for revolute joints, N for
+    prismatic ones, whatever the unit column says): ``joint_moment`` is the
+    exact Q_j, ``joint_moment_<term>`` its terms (cm, rotation, coriolis,
+    morph_accel, morph_hessian, aero, gravity; they sum to it),
+    ``joint_moment_paper`` the paper's Eqs. 27-30 sum (Q_Mixed read with
+    dr_e/dq_j) and ``joint_moment_paper_<term>`` its panel, panel-rate and
+    mixed terms (``paper_mixed_literal``: Eq. 30 read with dr_cm/dq_j).
+    ``joint_power`` = Q_j qdot_j (Eq. 35), ``joint_energy`` its running
+    integral (trapezoid over the recorded times), ``joint_energy_drawn`` and
+    ``joint_energy_returned`` the running integrals of its positive and
+    negative parts.
     """
 
     time: Array
@@ -178,6 +207,32 @@ class SimulationResult:
         else:
             raise InputError(f"path = {str(path)!r} is invalid: the suffix must be .nc or .csv")
         return path
+
+    def energy_by_phase(self) -> list[dict[str, Any]]:
+        """Per declared phase (and the whole run): energy drawn and returned
+        (J) and peak positive power (W), per joint."""
+        phases = [("all", float(self.time[0]), float(self.time[-1]))]
+        phases += [(str(p[0]), float(p[1]), float(p[2])) for p in self.attrs.get("phases", []) or []]
+        out = []
+        p = self.data["joint_power"]
+        for name, t0, t1 in phases:
+            k = (self.time >= t0 - 1e-12) & (self.time <= t1 + 1e-12)
+            if k.sum() < 2:
+                continue
+            t = self.time[k]
+            pos = np.trapezoid(np.maximum(p[k], 0.0), t, axis=0)
+            neg = np.trapezoid(np.minimum(p[k], 0.0), t, axis=0)
+            out.append(
+                {
+                    "phase": name,
+                    "t0": t0,
+                    "t1": t1,
+                    "energy_drawn_J": dict(zip(self.joint_names, map(float, pos), strict=True)),
+                    "energy_returned_J": dict(zip(self.joint_names, map(float, neg), strict=True)),
+                    "peak_power_W": dict(zip(self.joint_names, map(float, p[k].max(axis=0)), strict=True)),
+                }
+            )
+        return out
 
     def at(self, t: float) -> dict[str, Array]:
         """Every variable at the recorded time closest to ``t``."""

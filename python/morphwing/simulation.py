@@ -45,7 +45,8 @@ from numpy.typing import NDArray
 from .aircraft import Aircraft
 from .commands import JointCommands
 from .errors import InputError, MorphwingError, SimulationError
-from .flight import Evaluation, FlightModel
+from .flight import G0, Evaluation, FlightModel, quaternion_to_matrix
+from .loads import EXACT_TERMS, generalized_forces, lattice_point_forces
 from .maneuver import AERO_CHOICES, Maneuver, TrimSpec, as_maneuver
 from .result import VARIABLES, SimulationResult
 from .trim import ALPHA_LIMIT_DEG, TrimResult
@@ -67,8 +68,9 @@ def _euler(quat: Vector) -> Vector:
 class _Recorder:
     """Preallocated time histories, filled one output time at a time."""
 
-    def __init__(self, flight: FlightModel, n: int) -> None:
+    def __init__(self, flight: FlightModel, n: int, hessian: bool = True) -> None:
         self.flight = flight
+        self.hessian = hessian
         nj = flight.layout.n_joints
         self.n = 0
         self.time = np.empty(n)
@@ -125,11 +127,55 @@ class _Recorder:
         else:
             for c in ("CL", "CD", "CY", "Cl", "Cm", "Cn"):
                 d[c][k] = math.nan
+        self._loads(k, x, ev)
         self.time[k] = t
         self.n += 1
 
+    def _loads(self, k: int, x: Vector, ev: Evaluation) -> None:
+        """The generalized actuator forces at this record (SPEC.md section 6)."""
+        fl, lay, d = self.flight, self.flight.layout, self.data
+        acc = ev.accelerations
+        accel = np.concatenate([acc.velocity_dot_body, acc.omega_dot_body])
+        quat = x[lay.attitude] / np.linalg.norm(x[lay.attitude])
+        g_b = quaternion_to_matrix(quat).T @ np.array([0.0, 0.0, G0]) if fl.gravity else np.zeros(3)
+        body = points = forces = None
+        if fl.lattice is not None and ev.aero is not None:
+            body, points, forces = lattice_point_forces(fl.lattice, ev.aero, accel)
+        jl = generalized_forces(
+            fl.aircraft,
+            x[lay.q],
+            x[lay.qdot],
+            ev.qddot,
+            x[lay.velocity_body],
+            x[lay.omega_body],
+            acc.velocity_dot_body,
+            acc.omega_dot_body,
+            g_b,
+            body,
+            points,
+            forces,
+            self.hessian,
+        )
+        d["joint_moment"][k] = jl.total
+        for term in EXACT_TERMS:
+            d[f"joint_moment_{term}"][k] = getattr(jl, term)
+        d["joint_moment_paper"][k] = jl.paper_total
+        for term in ("panel", "panel_rate", "mixed", "mixed_literal"):
+            d[f"joint_moment_paper_{term}"][k] = getattr(jl, f"paper_{term}")
+        d["joint_power"][k] = jl.total * x[lay.qdot]
+
     def result(self, attrs: dict[str, Any]) -> SimulationResult:
         n = self.n
+        t, p = self.time[:n], self.data["joint_power"][:n]
+        for name, part in (
+            ("joint_energy", p),
+            ("joint_energy_drawn", np.maximum(p, 0.0)),
+            ("joint_energy_returned", np.minimum(p, 0.0)),
+        ):
+            e = self.data[name][:n]
+            if n:
+                e[0] = 0.0
+                e[1:] = np.cumsum(0.5 * (part[1:] + part[:-1]) * np.diff(t)[:, None], axis=0)
         return SimulationResult(
             self.time[:n].copy(),
             {k: v[:n].copy() for k, v in self.data.items()},
@@ -201,6 +247,7 @@ def simulate(
     alpha_limit_deg: float = ALPHA_LIMIT_DEG,
     progress: bool | None = None,
     raise_on_failure: bool = True,
+    hessian: bool = True,
 ) -> SimulationResult:
     """Fly ``aircraft`` through ``maneuver`` and record everything.
 
@@ -229,6 +276,8 @@ def simulate(
         progress: show a progress bar (default: on a terminal).
         raise_on_failure: raise SimulationError on failure (else return the
             partial result with status "failed").
+        hessian: False drops the second-order geometric terms from the
+            joint loads (the paper's Eq. 34; the flight itself stays exact).
     """
     man = as_maneuver(maneuver) if maneuver is not None and not callable(maneuver) else None
     if maneuver is not None and callable(maneuver) and not isinstance(maneuver, Maneuver):
@@ -328,6 +377,7 @@ def simulate(
         "dt": dt,
         "t_end": t_end,
         "gravity": int(bool(gravity)),
+        "hessian": int(bool(hessian)),
         "wake": "along -x of the body frame",
         "omega_scale": man.omega_scale if man is not None else 1.0,
         "phases": [[p.name, p.t0, p.t1] for p in man.phases] if man is not None else [],
@@ -374,7 +424,7 @@ def _run_rk4(flight, x0, t_end, dt, output_dt, alpha_limit, v0, progress, attrs)
         raise InputError(
             f"output_dt = {output_dt!r} is invalid: for RK4 it must be a multiple of dt = {dt:g} s"
         )
-    rec = _Recorder(flight, n // every + 2)
+    rec = _Recorder(flight, n // every + 2, bool(attrs["hessian"]))
     x = x0.copy()
     reason = None
     t = 0.0
@@ -450,7 +500,7 @@ def _run_ivp(flight, x0, t_end, dt, output_dt, method, rtol, atol, alpha_limit, 
     finally:
         bar.close()
     keep = times[times <= (t_stop if sol is not None else -1.0) + 1e-12]
-    rec = _Recorder(flight, keep.size)
+    rec = _Recorder(flight, keep.size, bool(attrs["hessian"]))
     for t in keep:
         x = sol.sol(t)
         x[lay.attitude] /= np.linalg.norm(x[lay.attitude])

@@ -3,7 +3,8 @@
 use std::sync::Arc;
 
 use morphwing_core::model::{
-    point_masses_from_inertia as core_point_masses, Configuration, Joint, JointKind, MassSums, Model,
+    point_masses_from_inertia as core_point_masses, BodyMotion, Configuration, Joint, JointKind, MassSums,
+    Model, PointForces,
 };
 use morphwing_core::CoreError;
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
@@ -258,6 +259,94 @@ impl MultibodyModel {
             mat(py, flat(&vel), &[np_, 3])?,
             mat(py, jf, &[np_, nj, 3])?,
         ))
+    }
+
+    /// Generalized actuator forces at one instant (SPEC.md section 6), a dict
+    /// of (n_joints,) arrays, N m (N for prismatic joints): `total` and the
+    /// terms that sum to it (`cm`, `rotation`, `coriolis`, `morph_accel`,
+    /// `morph_hessian`, `aero`, `gravity`), and the paper's Eqs. 27-30
+    /// (`paper_panel`, `paper_panel_rate`, `paper_mixed`,
+    /// `paper_mixed_literal`). Body motion: `velocity_body`, `omega_body`,
+    /// `velocity_dot_body`, `omega_dot_body`, `gravity_body` (3,) body axes.
+    /// External point forces: `point_body` (np,) int64, `points` (np, 3) m in
+    /// F at q = 0, `forces` (np, 3) N in F. `hessian=False` drops the
+    /// second-order geometric terms (the paper's Eq. 34).
+    #[pyo3(signature = (q, qdot, qddot, velocity_body, omega_body, velocity_dot_body, omega_dot_body, gravity_body, point_body, points, forces, hessian = true))]
+    #[allow(clippy::too_many_arguments)]
+    fn generalized_forces<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qdot: &Bound<'py, PyAny>,
+        qddot: &Bound<'py, PyAny>,
+        velocity_body: [f64; 3],
+        omega_body: [f64; 3],
+        velocity_dot_body: [f64; 3],
+        omega_dot_body: [f64; 3],
+        gravity_body: [f64; 3],
+        point_body: &Bound<'py, PyAny>,
+        points: &Bound<'py, PyAny>,
+        forces: &Bound<'py, PyAny>,
+        hessian: bool,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let nj = self.inner.n_joints();
+        let (q, qd, qdd) = (
+            view_f64(q, "q", &[Some(nj)])?,
+            view_f64(qdot, "qdot", &[Some(nj)])?,
+            view_f64(qddot, "qddot", &[Some(nj)])?,
+        );
+        let b = view_i64(point_body, "point_body", None)?;
+        let np_ = b.shape()[0];
+        let p = view_f64(points, "points", &[Some(np_), Some(3)])?;
+        let f = view_f64(forces, "forces", &[Some(np_), Some(3)])?;
+        let bodies: Vec<usize> = slice(&b, "point_body")?
+            .iter()
+            .map(|&x| usize::try_from(x).unwrap_or(usize::MAX))
+            .collect();
+        let pts = vec3s(slice(&p, "points")?);
+        let frc = vec3s(slice(&f, "forces")?);
+        let c = Configuration {
+            q: slice(&q, "q")?,
+            qdot: slice(&qd, "qdot")?,
+            qddot: slice(&qdd, "qddot")?,
+        };
+        let motion = BodyMotion {
+            velocity: velocity_body,
+            omega: omega_body,
+            velocity_dot: velocity_dot_body,
+            omega_dot: omega_dot_body,
+            gravity: gravity_body,
+        };
+        let model = &self.inner;
+        let g = py
+            .detach(|| {
+                let mut ws = model.workspace();
+                let pf = PointForces {
+                    body: &bodies,
+                    point0: &pts,
+                    force: &frc,
+                };
+                model.generalized_forces(&c, &motion, &pf, hessian, &mut ws)
+            })
+            .map_err(PyCoreError::from)?;
+        let d = PyDict::new(py);
+        for (name, v) in [
+            ("total", g.total),
+            ("cm", g.cm),
+            ("rotation", g.rotation),
+            ("coriolis", g.coriolis),
+            ("morph_accel", g.morph_accel),
+            ("morph_hessian", g.morph_hessian),
+            ("aero", g.aero),
+            ("gravity", g.gravity),
+            ("paper_panel", g.paper_panel),
+            ("paper_panel_rate", g.paper_panel_rate),
+            ("paper_mixed", g.paper_mixed),
+            ("paper_mixed_literal", g.paper_mixed_literal),
+        ] {
+            d.set_item(name, PyArray1::from_vec(py, v))?;
+        }
+        Ok(d)
     }
 
     /// Mass sums at many configurations: `q`, `qdot`, `qddot` are

@@ -11,9 +11,11 @@
 //! or translates by `q` along the axis (prismatic).
 
 mod eval;
+mod loads;
 mod masses;
 
 pub use eval::{Configuration, ElementKinematics, MassSums, PointKinematics, Poses, Workspace};
+pub use loads::{BodyMotion, GeneralizedForces, PointForces};
 pub use masses::{point_masses_from_inertia, MIN_PRINCIPAL_MOMENT_FRACTION};
 
 use crate::error::{CoreError, CoreResult};

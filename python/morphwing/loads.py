@@ -1,0 +1,223 @@
+"""Actuator loads (SPEC.md section 6): the generalized force Q_j each joint's
+actuator must supply, exactly, with the terms that sum to it, and the
+paper's Eqs. 27-30 as a second view.
+
+    Q_j = sum_e m_e a_e . r_{e,j} - sum_i F_i . x_{i,j} - m g_b . dr_cm,j
+
+Terms (each per joint, N m; N for prismatic joints): ``cm`` (m a_O .
+dr_cm,j, the paper's Q_CM), ``rotation``, ``coriolis`` (factor 2),
+``morph_accel``, ``morph_hessian``, ``aero``, ``gravity``; they sum to
+``total`` to round-off. The paper's view: ``paper_cm`` (= ``cm``),
+``paper_panel`` (Eq. 28, Coriolis factor 3), ``paper_panel_rate`` (Eq. 29),
+``paper_mixed`` (Eq. 30 read with dr_e/dq_j), ``paper_mixed_literal`` (read
+with dr_cm/dq_j); ``paper_total`` = Q_CM + Q_Panel + Q_Panel-Rate + Q_Mixed
++ aero + gravity, and ``paper_minus_exact`` its difference from ``total``
+(SPEC.md: Q_Panel-Rate + d(1/2 omega^T J omega)/dq_j).
+
+The sums over elements and panel points run in the Rust core, one pass for
+all joints (``MultibodyModel.generalized_forces``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ._validate import vector3
+from .aircraft import Aircraft
+from .errors import InputError
+
+Vector = NDArray[np.float64]
+
+EXACT_TERMS = ("cm", "rotation", "coriolis", "morph_accel", "morph_hessian", "aero", "gravity")
+PAPER_TERMS = ("paper_cm", "paper_panel", "paper_panel_rate", "paper_mixed", "paper_mixed_literal")
+
+
+@dataclass(frozen=True)
+class JointLoads:
+    """Generalized actuator forces at one instant, ordered as ``joint_names``.
+
+    ``total`` and one array per term of :data:`EXACT_TERMS` and
+    :data:`PAPER_TERMS`, plus ``paper_total`` and ``paper_minus_exact``.
+    """
+
+    joint_names: tuple[str, ...]
+    total: Vector
+    cm: Vector
+    rotation: Vector
+    coriolis: Vector
+    morph_accel: Vector
+    morph_hessian: Vector
+    aero: Vector
+    gravity: Vector
+    paper_cm: Vector
+    paper_panel: Vector
+    paper_panel_rate: Vector
+    paper_mixed: Vector
+    paper_mixed_literal: Vector
+    paper_total: Vector
+    paper_minus_exact: Vector
+
+    def as_dict(self) -> dict[str, Vector]:
+        return {
+            k: getattr(self, k)
+            for k in ("total", *EXACT_TERMS, *PAPER_TERMS, "paper_total", "paper_minus_exact")
+        }
+
+
+def _from_core(names: tuple[str, ...], g: dict[str, Any]) -> JointLoads:
+    paper_total = (
+        g["cm"] + g["paper_panel"] + g["paper_panel_rate"] + g["paper_mixed"] + g["aero"] + g["gravity"]
+    )
+    return JointLoads(
+        joint_names=names,
+        total=g["total"],
+        cm=g["cm"],
+        rotation=g["rotation"],
+        coriolis=g["coriolis"],
+        morph_accel=g["morph_accel"],
+        morph_hessian=g["morph_hessian"],
+        aero=g["aero"],
+        gravity=g["gravity"],
+        paper_cm=g["cm"],
+        paper_panel=g["paper_panel"],
+        paper_panel_rate=g["paper_panel_rate"],
+        paper_mixed=g["paper_mixed"],
+        paper_mixed_literal=g["paper_mixed_literal"],
+        paper_total=paper_total,
+        paper_minus_exact=paper_total - g["total"],
+    )
+
+
+def generalized_forces(
+    aircraft: Aircraft,
+    q: Vector,
+    qdot: Vector,
+    qddot: Vector,
+    velocity_body: Vector,
+    omega_body: Vector,
+    velocity_dot_body: Vector,
+    omega_dot_body: Vector,
+    gravity_body: Vector,
+    point_body: NDArray[np.int64] | None = None,
+    points0: Vector | None = None,
+    forces: Vector | None = None,
+    hessian: bool = True,
+) -> JointLoads:
+    """Q_j from the motion and external point forces (``points0`` in F at
+    q = 0 on bodies ``point_body``, ``forces`` in F, N)."""
+    model = aircraft.compile()
+    if point_body is None:
+        point_body, points0, forces = np.zeros(0, dtype=np.int64), np.zeros((0, 3)), np.zeros((0, 3))
+    g = model.generalized_forces(
+        np.ascontiguousarray(q, dtype=float),
+        np.ascontiguousarray(qdot, dtype=float),
+        np.ascontiguousarray(qddot, dtype=float),
+        velocity_body,
+        omega_body,
+        velocity_dot_body,
+        omega_dot_body,
+        gravity_body,
+        np.ascontiguousarray(point_body, dtype=np.int64),
+        np.ascontiguousarray(points0, dtype=float),
+        np.ascontiguousarray(forces, dtype=float),
+        hessian,
+    )
+    return _from_core(aircraft.joint_names, g)
+
+
+def lattice_point_forces(lattice, ev, accelerations: Vector):
+    """(point_body, points0, forces) of a lattice evaluation: the
+    Kutta-Joukowski forces at the force points and, in quasi-unsteady mode,
+    the unsteady forces at the panel centroids at the solved accelerations."""
+    n = lattice.n_panels
+    body = lattice._body
+    points = lattice._points0[n:]
+    forces = ev.panel_force
+    unsteady = ev.unsteady_panel_force(accelerations)
+    if unsteady is not None:
+        body = np.concatenate([body, body])
+        points = np.concatenate([points, lattice._centroids0])
+        forces = np.concatenate([forces, unsteady])
+    return body, points, forces
+
+
+def joint_loads(
+    aircraft: Aircraft,
+    *,
+    q: Any,
+    qdot: Any,
+    qddot: Any,
+    velocity_body: Any,
+    omega_body: Any,
+    acceleration_body: Any,
+    angular_acceleration_body: Any,
+    attitude: Any = (1.0, 0.0, 0.0, 0.0),
+    aero: str = "quasi-steady",
+    gravity: bool = True,
+    density: float = 1.225,
+    hessian: bool = True,
+) -> JointLoads:
+    """The generalized actuator forces at a single instant.
+
+    Args:
+        q, qdot, qddot: joint coordinates, rates, accelerations (rad, rad/s,
+            rad/s^2; m for prismatic), ``aircraft.joint_names`` order.
+        velocity_body: V_f, m/s. omega_body: rad/s.
+        acceleration_body: Vdot_f, the body-axis derivative of V_f (u-dot,
+            v-dot, w-dot), m/s^2. angular_acceleration_body: omegadot, rad/s^2.
+        attitude: scalar-first quaternion (body to NED), for gravity.
+        aero: ``"quasi-steady"``, ``"quasi-unsteady"`` or ``"none"``.
+        gravity: include gravity. density: air density, kg/m^3.
+        hessian: False drops the second-order geometric terms (paper Eq. 34).
+    """
+    from .aeroloads import AERO_MODES, LatticeLoads
+    from .flight import G0, quaternion_to_matrix
+
+    nj = len(aircraft.joint_names)
+    arrays = {}
+    for name, value in (("q", q), ("qdot", qdot), ("qddot", qddot)):
+        a = np.asarray(value, dtype=float)
+        if a.shape != (nj,) or not np.all(np.isfinite(a)):
+            raise InputError(
+                f"{name} = {value!r} is invalid: it must be {nj} finite numbers "
+                f"(one per joint of {list(aircraft.joint_names)})"
+            )
+        arrays[name] = a
+    v = vector3("velocity_body", velocity_body)
+    w = vector3("omega_body", omega_body)
+    vd = vector3("acceleration_body", acceleration_body)
+    wd = vector3("angular_acceleration_body", angular_acceleration_body)
+    quat = np.asarray(attitude, dtype=float)
+    if quat.shape != (4,) or not np.all(np.isfinite(quat)) or not np.linalg.norm(quat) > 0:
+        raise InputError(f"attitude = {attitude!r} is invalid: it must be a non-zero scalar-first quaternion")
+    if aero not in AERO_MODES:
+        raise InputError(f"aero = {aero!r} is invalid: choose one of {', '.join(AERO_MODES)}")
+    g_b = (
+        quaternion_to_matrix(quat / np.linalg.norm(quat)).T @ np.array([0.0, 0.0, G0])
+        if gravity
+        else np.zeros(3)
+    )
+    point_body = points0 = forces = None
+    if aero != "none":
+        lattice = LatticeLoads(aircraft, mode=aero)
+        ev = lattice.evaluate(v, w, arrays["q"], arrays["qdot"], arrays["qddot"], density)
+        point_body, points0, forces = lattice_point_forces(lattice, ev, np.concatenate([vd, wd]))
+    return generalized_forces(
+        aircraft,
+        arrays["q"],
+        arrays["qdot"],
+        arrays["qddot"],
+        v,
+        w,
+        vd,
+        wd,
+        g_b,
+        point_body,
+        points0,
+        forces,
+        hessian,
+    )
