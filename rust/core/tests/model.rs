@@ -2,7 +2,9 @@
 //! sums against direct computation.
 #![allow(clippy::unwrap_used)] // fixtures are known-good
 
-use morphwing_core::model::{point_masses_from_inertia, Configuration, Joint, JointKind, Model};
+use morphwing_core::model::{
+    point_masses_from_inertia, BodyMotion, Configuration, Joint, JointKind, Model, PointForces,
+};
 
 struct Rng(u64);
 impl Rng {
@@ -376,4 +378,127 @@ fn workspace_evaluation_matches_explicit_hessians() {
         }
         assert_eq!(sums, model.mass_sums(&c).unwrap());
     }
+}
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// SPEC.md section 6: the one-pass generalized forces equal the direct sum
+/// over elements built from the explicit Jacobians and Hessians (element by
+/// element, every joint), for a random tree of revolute and prismatic
+/// joints with point forces on several bodies; Q_Panel-Rate uses
+/// d/dt r_j = sum_k r_jk qdot_k from the explicit Hessian.
+#[test]
+fn generalized_forces_match_the_direct_sum_over_elements() {
+    let model = random_tree(5, 8);
+    let nj = model.n_joints();
+    let mut rng = Rng(11);
+    let mut ws = model.workspace();
+    let q: Vec<f64> = (0..nj).map(|_| rng.next()).collect();
+    let qd: Vec<f64> = (0..nj).map(|_| 2.0 * rng.next()).collect();
+    let qdd: Vec<f64> = (0..nj).map(|_| rng.next()).collect();
+    let c = Configuration {
+        q: &q,
+        qdot: &qd,
+        qddot: &qdd,
+    };
+    let motion = BodyMotion {
+        velocity: [30.0, 1.0, -2.0],
+        omega: rng.v3(),
+        velocity_dot: rng.v3(),
+        omega_dot: rng.v3(),
+        gravity: [0.5, -1.0, 9.7],
+    };
+    let body: Vec<usize> = (0..12).map(|i| i % model.n_bodies()).collect();
+    let point0: Vec<[f64; 3]> = (0..12).map(|_| rng.v3()).collect();
+    let force: Vec<[f64; 3]> = (0..12).map(|_| rng.v3().map(|x| 50.0 * x)).collect();
+    let pf = PointForces {
+        body: &body,
+        point0: &point0,
+        force: &force,
+    };
+    let g = model.generalized_forces(&c, &motion, &pf, true, &mut ws).unwrap();
+
+    let k = model.element_kinematics(&c).unwrap();
+    let w = motion.omega;
+    let vxw = cross(w, motion.velocity);
+    let a_o = [
+        motion.velocity_dot[0] + vxw[0],
+        motion.velocity_dot[1] + vxw[1],
+        motion.velocity_dot[2] + vxw[2],
+    ];
+    let mut total = vec![0.0; nj];
+    let mut rate = vec![0.0; nj];
+    for (e, &m) in model.element_masses().iter().enumerate() {
+        let (r, v, a) = (k.position[e], k.velocity[e], k.acceleration[e]);
+        let wr = cross(w, r);
+        let wwr = cross(w, wr);
+        let wdr = cross(motion.omega_dot, r);
+        let wv = cross(w, v);
+        let acc: Vec<f64> = (0..3)
+            .map(|i| a_o[i] + wdr[i] + wwr[i] + 2.0 * wv[i] + a[i] - motion.gravity[i])
+            .collect();
+        for j in 0..nj {
+            let rj = k.jacobian[e][j];
+            total[j] += m * (acc[0] * rj[0] + acc[1] * rj[1] + acc[2] * rj[2]);
+            let mut d = [0.0; 3];
+            for l in 0..nj {
+                for i in 0..3 {
+                    d[i] += k.hessian[e][j][l][i] * qd[l];
+                }
+            }
+            rate[j] += m * dot([wr[0] + v[0], wr[1] + v[1], wr[2] + v[2]], d);
+        }
+    }
+    let poses = model.poses(&q).unwrap();
+    for i in 0..body.len() {
+        let (_, jac, _) = model.point_kinematics(&poses, body[i], point0[i], false);
+        for j in 0..nj {
+            total[j] -= dot(force[i], jac[j]);
+        }
+    }
+    let scale = total.iter().fold(1.0f64, |s, v| s.max(v.abs()));
+    for j in 0..nj {
+        assert!(
+            (g.total[j] - total[j]).abs() < 1e-11 * scale,
+            "joint {j}: {} vs {}",
+            g.total[j],
+            total[j]
+        );
+        assert!(
+            (g.paper_panel_rate[j] - rate[j]).abs() < 1e-11 * scale,
+            "rate {j}"
+        );
+        let parts = g.cm[j]
+            + g.rotation[j]
+            + g.coriolis[j]
+            + g.morph_accel[j]
+            + g.morph_hessian[j]
+            + g.aero[j]
+            + g.gravity[j];
+        assert!((parts - g.total[j]).abs() < 1e-12 * scale);
+    }
+    let bad_body = vec![model.n_bodies(); 1];
+    let bad = PointForces {
+        body: &bad_body,
+        point0: &point0[..1],
+        force: &force[..1],
+    };
+    assert!(model
+        .generalized_forces(&c, &motion, &bad, true, &mut ws)
+        .is_err());
+    let nan = BodyMotion {
+        omega: [f64::NAN, 0.0, 0.0],
+        ..motion
+    };
+    assert!(model.generalized_forces(&c, &nan, &pf, true, &mut ws).is_err());
 }

@@ -206,7 +206,7 @@ impl Model {
             let cor = cross(w, v);
             let cor2 = [2.0 * cor[0], 2.0 * cor[1], 2.0 * cor[2]];
             let rel = add(w_r, v); // omega x r + v'
-                                   // Suffix sums of qdot_k r_k along the path, for d/dt r_j.
+                                   // Per joint on the path; d/dt r_j = sum_k r_jk qdot_k for Q_Panel-Rate.
             for (ij, &j) in path.iter().enumerate() {
                 let rj = jac[j];
                 g.rotation[j] += m * dot(rot, rj);
