@@ -220,6 +220,23 @@ def _summary(result) -> dict:
             n: float(np.degrees(np.abs(result.qdot[:, k]).max())) for k, n in enumerate(result.joint_names)
         },
     }
+    if "joint_moment" in result.data:
+        trimmed = result.joint_moment[0]
+        s["joints"] = {
+            n: {
+                "trim_moment_N_m": float(trimmed[k]),
+                "peak_moment_N_m": float(np.abs(result.joint_moment[:, k]).max()),
+                "peak_power_W": float(result.joint_power[:, k].max()),
+                "min_power_W": float(result.joint_power[:, k].min()),
+                "energy_drawn_J": float(result.joint_energy_drawn[-1, k]),
+                "energy_returned_J": float(result.joint_energy_returned[-1, k]),
+                "peak_paper_minus_exact_N_m": float(
+                    np.abs(result.joint_moment_paper[:, k] - result.joint_moment[:, k]).max()
+                ),
+            }
+            for k, n in enumerate(result.joint_names)
+        }
+        s["phases"] = result.energy_by_phase()
     if result.status != "completed":
         s["failure"] = {"time": result.failure_time, "reason": result.failure_reason}
     return s
@@ -249,9 +266,37 @@ def _summary_text(s: dict) -> str:
         "peak |morphing force|, N:    "
         + "  ".join(f"{k} {v:.3f}" for k, v in s["peak_morphing_force_N"].items())
     )
-    lines.append(f"{'joint':<18s} {'peak rate, deg/s':>18s}")
-    for n, v in s["peak_joint_rate_deg_s"].items():
-        lines.append(f"{n:<18s} {v:18.3f}")
+    if "joints" in s:
+        lines.append("")
+        head = ("trim Q", "peak |Q|", "peak P", "min P", "E drawn", "E returned", "paper-exact", "peak rate")
+        units = ("N m", "N m", "W", "W", "J", "J", "N m", "deg/s")
+        lines.append(f"{'joint':<16s}" + "".join(f"{h:>12s}" for h in head))
+        lines.append(f"{'':<16s}" + "".join(f"{u:>12s}" for u in units))
+        for n, j in s["joints"].items():
+            vals = (
+                j["trim_moment_N_m"],
+                j["peak_moment_N_m"],
+                j["peak_power_W"],
+                j["min_power_W"],
+                j["energy_drawn_J"],
+                j["energy_returned_J"],
+                j["peak_paper_minus_exact_N_m"],
+                s["peak_joint_rate_deg_s"][n],
+            )
+            lines.append(f"{n:<16s}" + "".join(f"{v:12.3f}" for v in vals))
+        for ph in s.get("phases", []):
+            if ph["phase"] == "all":
+                continue
+            drawn = sum(ph["energy_drawn_J"].values())
+            back = sum(ph["energy_returned_J"].values())
+            lines.append(
+                f"phase {ph['phase']:<12s} {ph['t0']:6.2f}-{ph['t1']:6.2f} s: energy drawn {drawn:9.3f} J, "
+                f"returned {back:9.3f} J (all joints)"
+            )
+    else:
+        lines.append(f"{'joint':<18s} {'peak rate, deg/s':>18s}")
+        for n, v in s["peak_joint_rate_deg_s"].items():
+            lines.append(f"{n:<18s} {v:18.3f}")
     if "failure" in s:
         lines.append(f"FAILED at t = {s['failure']['time']:g} s: {s['failure']['reason']}")
     return "\n".join(lines) + "\n"

@@ -187,6 +187,105 @@ def plot_trajectory(result) -> Figure:
     return fig
 
 
+EXACT_LABELS = {
+    "cm": "cm (Q_CM)",
+    "rotation": "rotation",
+    "coriolis": "coriolis",
+    "morph_accel": "morph accel",
+    "morph_hessian": "morph hessian",
+    "aero": "aero",
+    "gravity": "gravity",
+}
+PAPER_LABELS = {
+    "cm": "Q_CM",
+    "paper_panel": "Q_Panel",
+    "paper_panel_rate": "Q_Panel-Rate",
+    "paper_mixed": "Q_Mixed",
+    "aero": "aero",
+    "gravity": "gravity",
+}
+
+
+def _joint_grid(result, title: str):
+    n = len(result.joint_names)
+    cols = 2 if n > 1 else 1
+    rows = (n + cols - 1) // cols
+    # gull-wing order (left joints, then right): show left in column 0, right in column 1
+    fig, axes = plt.subplots(
+        rows, cols, figsize=(11.0, 2.8 * rows + 0.6), sharex=True, squeeze=False, constrained_layout=True
+    )
+    fig.suptitle(title)
+    order = list(range(n))
+    if n % 2 == 0 and all(a.startswith("left") for a in result.joint_names[: n // 2]):
+        order = [k for pair in zip(range(n // 2), range(n // 2, n), strict=True) for k in pair]
+    return fig, [(axes.ravel()[i], k) for i, k in enumerate(order)], axes
+
+
+def plot_joint_moments(result, view: str = "exact", t_range: tuple[float, float] | None = None) -> Figure:
+    """Per joint, the actuator moment split by term (the paper's Figs. 8, 16,
+    17): ``view="exact"`` shows the exact terms that sum to Q_j;
+    ``view="paper"`` the paper's Eqs. 27-30 beside the exact total."""
+    t = result.time
+    k = np.ones(t.size, dtype=bool) if t_range is None else (t >= t_range[0]) & (t <= t_range[1])
+    labels = EXACT_LABELS if view == "exact" else PAPER_LABELS
+    what = "exact terms" if view == "exact" else "the paper's Eqs. 27-30"
+    fig, cells, axes = _joint_grid(result, f"{result.attrs.get('maneuver', '')}: joint moments, {what}")
+    for ax, j in cells:
+        ax.plot(t[k], result.joint_moment[k, j], color="k", lw=1.8, label="total (exact)")
+        if view == "paper":
+            ax.plot(t[k], result.joint_moment_paper[k, j], color="0.5", lw=1.2, ls="--", label="paper total")
+        for term, lab in labels.items():
+            key = f"joint_moment_{term}"
+            ax.plot(t[k], getattr(result, key)[k, j], lw=1.0, label=lab)
+        ax.set_title(result.joint_names[j], fontsize=10)
+        ax.set_ylabel("N m")
+        ax.grid(alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel("time, s")
+    cells[0][0].legend(fontsize=7, ncol=3)
+    return fig
+
+
+def plot_joint_power(result, t_range: tuple[float, float] | None = None) -> Figure:
+    """Per joint, the actuator power Q_j qdot_j (W; Eq. 35; the paper's
+    Figs. 9, 10) and the energy drawn and returned (J)."""
+    t = result.time
+    k = np.ones(t.size, dtype=bool) if t_range is None else (t >= t_range[0]) & (t <= t_range[1])
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(9.0, 7.0), sharex=True, constrained_layout=True)
+    for j, name in enumerate(result.joint_names):
+        (line,) = ax1.plot(t[k], result.joint_power[k, j], label=name)
+        ax2.plot(t[k], result.joint_energy_drawn[k, j], color=line.get_color(), label=f"{name} drawn")
+        ax2.plot(t[k], result.joint_energy_returned[k, j], color=line.get_color(), ls="--")
+    ax1.set_ylabel("actuator power, W")
+    ax1.legend(fontsize=8, ncol=2)
+    ax1.grid(alpha=0.3)
+    ax2.set_ylabel("energy, J (solid drawn, dashed returned)")
+    ax2.set_xlabel("time, s")
+    ax2.grid(alpha=0.3)
+    fig.suptitle(f"{result.attrs.get('maneuver', '')}: actuator power and energy")
+    return fig
+
+
+def plot_peak_power_vs_bandwidth(omega_scale, peak_power, joint_names, fit=None) -> Figure:
+    """Peak actuator power against actuator bandwidth (the paper's Fig. 11):
+    ``omega_scale`` (n,), ``peak_power`` (n, n_joints) W."""
+    fig, ax = plt.subplots(figsize=(7.0, 4.5), constrained_layout=True)
+    x = np.asarray(omega_scale)
+    for j, name in enumerate(joint_names):
+        p = np.asarray(peak_power)[:, j]
+        if np.abs(p).max() <= 0.0:
+            continue
+        (line,) = ax.plot(x, p, marker="o", ls="", label=name)
+        if fit is not None and name in fit:
+            a, b, r2 = fit[name]
+            ax.plot(x, a * x + b, color=line.get_color(), lw=0.9, label=f"fit, R^2 = {r2:.4f}")
+    ax.set_xlabel("actuator bandwidth (natural frequency / nominal)")
+    ax.set_ylabel("peak actuator power, W")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return fig
+
+
 def result_figures(result) -> dict[str, Figure]:
     """Every figure of a simulation result, by file stem."""
     figs = {
@@ -195,8 +294,16 @@ def result_figures(result) -> dict[str, Figure]:
         "morphing_moments": plot_morphing_moments(result),
         "trajectory": plot_trajectory(result),
     }
+    if "joint_moment" in result.data:
+        figs["joint_moments"] = plot_joint_moments(result, "exact")
+        figs["joint_moments_paper"] = plot_joint_moments(result, "paper")
+        figs["joint_power"] = plot_joint_power(result)
     phases = [p for p in result.attrs.get("phases", []) if p and p[0] != "trimmed"]
     if phases:
         t0 = float(phases[0][1])
-        figs["morphing_moments_zoom"] = plot_morphing_moments(result, (t0 - 0.2, t0 + 2.0))
+        zoom = (t0 - 0.2, t0 + 2.0)
+        figs["morphing_moments_zoom"] = plot_morphing_moments(result, zoom)
+        if "joint_moment" in result.data:
+            figs["joint_moments_zoom"] = plot_joint_moments(result, "exact", zoom)
+            figs["joint_power_zoom"] = plot_joint_power(result, zoom)
     return figs

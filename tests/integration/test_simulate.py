@@ -335,6 +335,9 @@ def test_cli_run_writes_result_summary_and_figures_that_load_back(tmp_path):
         "summary.txt",
         "state.png",
         "morphing_moments.png",
+        "joint_moments.png",
+        "joint_moments_paper.png",
+        "joint_power.png",
     ):
         assert (out / name).stat().st_size > 0, name
     back = mw.load_result(out / "result.nc")
