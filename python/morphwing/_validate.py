@@ -16,3 +16,13 @@ def vector3(name: str, value: Any) -> NDArray[np.float64]:
     if v.shape != (3,) or not np.all(np.isfinite(v)):
         raise InputError(f"{name} = {value!r} is invalid: it must be 3 finite numbers")
     return v
+
+
+def cross(a: Any, b: Any) -> NDArray[np.float64]:
+    """a x b over the last axis (3), broadcasting; a lighter np.cross for the
+    per-evaluation path (np.cross costs ~40 us per call on 3-vectors)."""
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)

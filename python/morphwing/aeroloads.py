@@ -36,6 +36,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _core
+from ._validate import cross
 from .aircraft import Aircraft
 from .errors import InputError
 
@@ -164,8 +165,11 @@ class LatticeLoads:
         w = np.asarray(omega_body, dtype=float)
         q = np.ascontiguousarray(q, dtype=float)
         qd = np.ascontiguousarray(qdot, dtype=float)
-        if not np.any(qd) and (qddot is None or not np.any(qddot)):
-            return self._frozen(v, w, q, density)
+        still = not np.any(qd) and (qddot is None or not np.any(qddot))
+        if self.mode == "quasi-steady" or still:
+            cached = self._shape_cache(q)
+            if cached is not None:
+                return self._same_shape(cached, v, w, qd, density)
         return self._full(v, w, q, qd, qddot, density)
 
     def _full(
@@ -176,13 +180,20 @@ class LatticeLoads:
         rot, trans, corners = self._pose(q)
         lattice = _core.VortexLattice(corners, self._strips)
         pos, vel, _ = self.model.point_kinematics(self._body2, self._points0, q, qd)
-        onset = -(v[None, :] + np.cross(w[None, :], pos) + vel)
+        onset = -(v[None, :] + cross(w[None, :], pos) + vel)
         gamma, force, _ = lattice.solve(
             np.ascontiguousarray(onset[:n]), np.ascontiguousarray(onset[n:]), density
         )
         xf = pos[n:]
         total_f = force.sum(axis=0)
-        total_m = np.cross(xf, force).sum(axis=0)
+        total_m = cross(xf, force).sum(axis=0)
+        self._cache = {
+            "key": q.tobytes(),
+            "q": q.copy(),
+            "lattice": lattice,
+            "force_points": xf,
+            "basis": None,
+        }
         if self.mode == "quasi-steady":
             return AeroEvaluation(gamma, xf, force, total_f, total_m)
         if qddot is None:
@@ -195,8 +206,8 @@ class LatticeLoads:
         cvel = cvel.reshape(n, 4, 3)
         a, b = corners[:, 3] - corners[:, 0], corners[:, 1] - corners[:, 2]
         da, db = cvel[:, 3] - cvel[:, 0], cvel[:, 1] - cvel[:, 2]
-        big_n = np.cross(a, b)
-        big_n_dot = np.cross(da, b) + np.cross(a, db)
+        big_n = cross(a, b)
+        big_n_dot = cross(da, b) + cross(a, db)
         size = np.linalg.norm(big_n, axis=1)[:, None]
         n_dot = (big_n_dot - nrm * np.einsum("pi,pi->p", nrm, big_n_dot)[:, None]) / size
         # Collocation-point accelerations along the motion (central difference).
@@ -205,7 +216,7 @@ class LatticeLoads:
         _, v_plus, _ = self.model.point_kinematics(self._body, cp0, q + h * qd, qd + h * qdd)
         _, v_minus, _ = self.model.point_kinematics(self._body, cp0, q - h * qd, qd - h * qdd)
         acc_c = (v_plus - v_minus) / (2.0 * h)
-        du0 = -(np.cross(w[None, :], vc) + acc_c)
+        du0 = -(cross(w[None, :], vc) + acc_c)
         bdot0 = -(np.einsum("pi,pi->p", du0, nrm) + np.einsum("pi,pi->p", uc, n_dot))
         adot_gamma = np.zeros(n)
         if np.any(qd != 0.0):
@@ -220,7 +231,7 @@ class LatticeLoads:
         rhs = np.empty((n, 7))
         rhs[:, 0] = bdot0 - adot_gamma
         rhs[:, 1:4] = nrm  # d b / d Vdot_f
-        rhs[:, 4:7] = np.cross(xc, nrm)  # d b / d omegadot
+        rhs[:, 4:7] = cross(xc, nrm)  # d b / d omegadot
         gamma_dot = lattice.solve_system(np.ascontiguousarray(rhs))
         dphi_dot = self.upstream_sum(gamma_dot)
         scale = density * self._areas
@@ -235,33 +246,51 @@ class LatticeLoads:
             xf,
             force,
             total_f + f_u0.sum(axis=0),
-            total_m + np.cross(centroids, f_u0).sum(axis=0),
+            total_m + cross(centroids, f_u0).sum(axis=0),
             load_matrix=load,
             centroids=centroids,
             unsteady_force=f_u0,
             unsteady_force_rate=f_rate,
         )
 
-    def _frozen(self, v: Vector, w: Vector, q: Vector, density: float) -> AeroEvaluation:
-        """Joints at rest: the panel geometry is fixed in body axes, so the
-        factored lattice of this q is kept and every new (V_f, omega) is a
-        superposition of six unit solutions (no N x N work); in
-        quasi-unsteady mode the unsteady force is then the apparent-mass
-        part alone, whose matrix depends on the geometry only."""
-        key = q.tobytes()
-        cache = self._cache if self._cache is not None and self._cache[0] == key else None
-        if cache is None:
-            lattice = _core.VortexLattice(self._pose(q)[2], self._strips)
-            unit = None
+    def _shape_cache(self, q: Vector) -> dict | None:
+        """The cached lattice of the last shape if ``q`` is bitwise the same
+        (the panels have not moved in body axes), else None."""
+        c = self._cache
+        return c if c is not None and c["key"] == q.tobytes() else None
+
+    def _same_shape(self, c: dict, v: Vector, w: Vector, qd: Vector, density: float) -> AeroEvaluation:
+        """The shape has not moved since the last evaluation: the factored
+        lattice is kept and the onset -(V_f + omega x x + sum_j x_j qdot_j)
+        is a superposition of 6 + n_joints unit solutions (made on the first
+        repeat, then O(n) per evaluation, no n x n work). In quasi-unsteady
+        mode (joints at rest) the unsteady force is the apparent-mass part
+        alone, whose matrix depends on the geometry only."""
+        lattice = c["lattice"]
+        if c["basis"] is None:
+            q = c["q"]
+            n, nj = self.n_panels, q.size
+            pos, _, jac = self.model.point_kinematics(self._body2, self._points0, q, np.zeros(nj))
+            units = np.empty((6 + nj, 2 * n, 3))
+            for k in range(3):
+                e = np.zeros(3)
+                e[k] = 1.0
+                units[k] = -e
+                units[3 + k] = -cross(e[None, :], pos)
+            units[6:] = -np.transpose(jac, (1, 0, 2))
+            c["basis"] = lattice.superposition(
+                np.ascontiguousarray(units[:, :n]), np.ascontiguousarray(units[:, n:])
+            )
             if self.mode == "quasi-unsteady":
-                zero = np.zeros(q.size)
-                unit = self._full(np.array([1.0, 0.0, 0.0]), np.zeros(3), q, zero, zero, 1.0)
-            self._cache = cache = (key, lattice, unit)
-        _, lattice, unit = cache
-        gamma, force, _ = lattice.solve_rigid(v, w, density)
-        xf = lattice.force_points
+                zero = np.zeros(nj)
+                c["unit"] = self._full(np.array([1.0, 0.0, 0.0]), np.zeros(3), q, zero, zero, 1.0)
+                self._cache = c  # _full replaced it; keep this shape's entry
+        coefficients = np.concatenate([v, w, qd])
+        gamma, force, _ = c["basis"].solve(coefficients, density)
+        xf = c["force_points"]
         total_f = force.sum(axis=0)
-        total_m = np.cross(xf, force).sum(axis=0)
+        total_m = cross(xf, force).sum(axis=0)
+        unit = c.get("unit")
         if unit is None:
             return AeroEvaluation(gamma, xf, force, total_f, total_m)
         assert unit.load_matrix is not None and unit.unsteady_force_rate is not None

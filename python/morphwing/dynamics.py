@@ -33,7 +33,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ._validate import vector3
+from ._validate import cross, vector3
 from .errors import InputError
 
 
@@ -105,37 +105,41 @@ def body_accelerations(
     h_rel_rate = np.asarray(sums["relative_angular_momentum_rate"], dtype=float)
 
     f1 = -md_accel
-    f2 = -2.0 * np.cross(w, md_rate)
-    f4 = -np.cross(w, np.cross(w, md))
+    f2 = -2.0 * cross(w, md_rate)
+    f4 = -cross(w, cross(w, md))
     m1 = -j_rate @ w
-    m3 = -np.cross(w, h_rel)
+    m3 = -cross(w, h_rel)
     m4 = -h_rel_rate
     rhs = np.concatenate(
         [
             f_ext + m * g + f1 + f2 + f4,
-            m_ext + np.cross(md, g) - np.cross(w, j @ w) + m1 + m3 + m4,
+            m_ext + cross(md, g) - cross(w, j @ w) + m1 + m3 + m4,
         ]
     )
     dx = _cross_matrix(md)
-    spatial_inertia = np.block([[m * np.eye(3), -dx], [dx, j]])
+    spatial_inertia = np.zeros((6, 6))
+    spatial_inertia[0, 0] = spatial_inertia[1, 1] = spatial_inertia[2, 2] = m
+    spatial_inertia[:3, 3:] = -dx
+    spatial_inertia[3:, :3] = dx
+    spatial_inertia[3:, 3:] = j
     if load_matrix is not None:
         b = np.asarray(load_matrix, dtype=float)
         if b.shape != (6, 6) or not np.all(np.isfinite(b)):
             raise InputError(f"load_matrix: expected a finite (6, 6) array, got shape {b.shape}")
         # loads = L0 + B_V Vdot + B_w omegadot with Vdot = a_O - omega x V
-        rhs = rhs - b[:, :3] @ np.cross(w, v)
+        rhs = rhs - b[:, :3] @ cross(w, v)
         spatial_inertia = spatial_inertia - b
     sol = np.linalg.solve(spatial_inertia, rhs)
     a_o, w_dot = sol[:3], sol[3:]
     return BodyAccelerations(
-        velocity_dot_body=a_o - np.cross(w, v),
+        velocity_dot_body=a_o - cross(w, v),
         omega_dot_body=w_dot,
         morphing_force_f1=f1,
         morphing_force_f2=f2,
-        morphing_force_f3=-np.cross(w_dot, md),
+        morphing_force_f3=-cross(w_dot, md),
         morphing_force_f4=f4,
         morphing_moment_m1=m1,
-        morphing_moment_m2=-np.cross(md, a_o),
+        morphing_moment_m2=-cross(md, a_o),
         morphing_moment_m3=m3,
         morphing_moment_m4=m4,
     )

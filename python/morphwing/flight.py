@@ -34,6 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from ._validate import cross
 from .aeroloads import AeroEvaluation, LatticeLoads
 from .aircraft import Aircraft
 from .atmosphere import isa
@@ -291,7 +292,7 @@ class FlightModel:
         if area > 0.0 and self.lattice is not None:
             u = -v  # air relative to O (no wind)
             drag_f = 0.5 * rho * float(np.linalg.norm(u)) * area * u
-            drag_m = np.cross(np.asarray(self.aircraft.reference.point), drag_f)
+            drag_m = cross(np.asarray(self.aircraft.reference.point), drag_f)
             f_ext += drag_f
             m_ext += drag_m
         thr_f, thr_m = zero, zero
@@ -299,7 +300,7 @@ class FlightModel:
             spec = self.aircraft.thrust
             assert spec is not None
             thr_f = float(self.thrust_fn(t)) * np.asarray(spec.direction)
-            thr_m = np.cross(np.asarray(spec.point), thr_f)
+            thr_m = cross(np.asarray(spec.point), thr_f)
             f_ext += thr_f
             m_ext += thr_m
         if self.loads is not None:
@@ -385,10 +386,10 @@ def inertial_momenta(flight: FlightModel, x: Vector, t: float = 0.0) -> tuple[Ve
     c = quaternion_to_matrix(x[lay.attitude])
     v, w = x[lay.velocity_body], x[lay.omega_body]
     m, md, mdr = s["mass"], s["first_moment"], s["first_moment_rate"]
-    p_b = m * v + np.cross(w, md) + mdr
-    h_o = s["inertia"] @ w + s["relative_angular_momentum"] + np.cross(md, v)
+    p_b = m * v + cross(w, md) + mdr
+    h_o = s["inertia"] @ w + s["relative_angular_momentum"] + cross(md, v)
     d = md / m
-    h_cm = h_o - np.cross(d, p_b)  # H_cm = H_O - r_cm x p
+    h_cm = h_o - cross(d, p_b)  # H_cm = H_O - r_cm x p
     return c @ p_b, c @ h_cm
 
 

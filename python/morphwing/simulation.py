@@ -42,6 +42,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ._validate import cross
 from .aircraft import Aircraft
 from .commands import JointCommands
 from .errors import InputError, MorphwingError, SimulationError
@@ -115,7 +116,7 @@ class _Recorder:
         ref = fl.aircraft.reference
         qs = 0.5 * ev.density * speed * speed * ref.area
         force = ev.aero_force + ev.drag_force
-        moment = ev.aero_moment + ev.drag_moment - np.cross(np.asarray(ref.point), force)
+        moment = ev.aero_moment + ev.drag_moment - cross(np.asarray(ref.point), force)
         if qs > 0.0:
             lift_dir = np.array([math.sin(alpha), 0.0, -math.cos(alpha)])
             d["CL"][k] = force @ lift_dir / qs

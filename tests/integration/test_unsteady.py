@@ -101,3 +101,29 @@ def test_quasi_unsteady_flight_differs_only_while_morphing_or_accelerating():
     diff = np.abs(b.aero_force_body[~before] - a.aero_force_body[~before]).max()
     weight = ac.mass_properties().mass * 9.80665
     assert 1e-4 * weight < diff < 0.2 * weight
+
+
+def test_unchanged_shape_superposition_equals_the_full_solve():
+    """SPEC.md section 5 is linear in the onset: while the panels stay put
+    in body axes (q bitwise unchanged) the lattice is not rebuilt and the
+    onset -(V_f + omega x x + sum_j x_j qdot_j) is a superposition of
+    6 + n_joints unit solutions; it equals the assembled-and-factored solve
+    to round-off (1e-12 relative), morphing rates included."""
+    ac = mw.gull_wing()
+    fast = LatticeLoads(ac)
+    rng = np.random.default_rng(4)
+    q = ac.q0 + 0.2 * rng.normal(size=6)
+    fast.evaluate(np.array([60.0, 0, 3.0]), np.zeros(3), q, np.zeros(6))  # builds and caches the lattice
+    for _ in range(3):
+        v, w, qd = (
+            np.array([55.0, 2.0, 4.0]) + rng.normal(size=3),
+            0.3 * rng.normal(size=3),
+            rng.normal(size=6),
+        )
+        a = fast.evaluate(v, w, q, qd, density=1.1)
+        b = LatticeLoads(ac).evaluate(v, w, q, qd, density=1.1)  # fresh: full path
+        assert fast._cache is not None and fast._cache["basis"] is not None
+        scale = np.abs(b.panel_force).max()
+        assert np.abs(a.panel_force - b.panel_force).max() < 1e-12 * scale
+        assert np.abs(a.gamma - b.gamma).max() < 1e-12 * np.abs(b.gamma).max()
+        np.testing.assert_allclose(a.moment, b.moment, rtol=1e-11, atol=1e-11 * scale)

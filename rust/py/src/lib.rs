@@ -20,6 +20,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("GeometryError", py.get_type::<errors::GeometryError>())?;
     m.add("SolverError", py.get_type::<errors::SolverError>())?;
     m.add_class::<vlm::VortexLattice>()?;
+    m.add_class::<vlm::LatticeBasis>()?;
     m.add_function(wrap_pyfunction!(vlm::induced_velocity, m)?)?;
     m.add_class::<model::MultibodyModel>()?;
     m.add_function(wrap_pyfunction!(model::point_masses_from_inertia, m)?)?;

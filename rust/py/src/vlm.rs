@@ -293,6 +293,30 @@ impl VortexLattice {
         Ok(arr.transpose()?.into_any())
     }
 
+    /// Unit solutions for superposition: `onset_collocation`, `onset_force`
+    /// (k, n, 3) unit onsets (air velocity relative to the points, m/s per
+    /// unit coefficient). Returns a `LatticeBasis` whose `solve(coefficients,
+    /// density)` solves any combination in O(n k).
+    fn superposition(
+        &self,
+        py: Python<'_>,
+        onset_collocation: &Bound<'_, PyAny>,
+        onset_force: &Bound<'_, PyAny>,
+    ) -> PyResult<LatticeBasis> {
+        let n = self.inner.lattice().len();
+        let uc = view_f64(onset_collocation, "onset_collocation", &[None, Some(n), Some(3)])?;
+        let k = uc.shape()[0];
+        let uf = view_f64(onset_force, "onset_force", &[Some(k), Some(n), Some(3)])?;
+        let (uc, uf) = (slice(&uc, "onset_collocation")?, slice(&uf, "onset_force")?);
+        let basis = py
+            .detach(|| self.inner.basis(uc, uf, k))
+            .map_err(PyCoreError::from)?;
+        Ok(LatticeBasis {
+            solver: Arc::clone(&self.inner),
+            basis,
+        })
+    }
+
     /// The (n, n) normal-wash influence matrix, 1/m: entry (i, j) is the
     /// normal velocity at collocation point i per unit circulation of panel j.
     fn normalwash_matrix<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
@@ -308,6 +332,53 @@ impl VortexLattice {
             "VortexLattice(n_panels={}, n_strips={})",
             lat.len(),
             lat.n_strips()
+        )
+    }
+}
+
+/// Unit solutions of a factored lattice, for superposition (made by
+/// `VortexLattice.superposition`).
+#[derive(Debug)]
+#[pyclass(frozen, module = "morphwing._core")]
+pub struct LatticeBasis {
+    solver: Arc<SteadySolver>,
+    basis: vlm::OnsetBasis,
+}
+
+#[pymethods]
+impl LatticeBasis {
+    /// Number of unit onsets.
+    #[getter]
+    fn n_units(&self) -> usize {
+        self.basis.len()
+    }
+
+    /// Solve the onset `sum_u coefficients[u] * unit_u`; return `(gamma,
+    /// force, velocity)` as `VortexLattice.solve` does.
+    #[allow(clippy::type_complexity)]
+    fn solve<'py>(
+        &self,
+        py: Python<'py>,
+        coefficients: &Bound<'py, PyAny>,
+        density: f64,
+    ) -> PyResult<(
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray2<f64>>,
+        Bound<'py, PyArray2<f64>>,
+    )> {
+        let c = view_f64(coefficients, "coefficients", &[Some(self.basis.len())])?;
+        let c = slice(&c, "coefficients")?;
+        let mut sol = vlm::Solution::default();
+        py.detach(|| self.solver.solve_basis(&self.basis, c, density, &mut sol))
+            .map_err(PyCoreError::from)?;
+        solution_arrays(py, sol)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "LatticeBasis(n_panels={}, n_units={})",
+            self.solver.lattice().len(),
+            self.basis.len()
         )
     }
 }

@@ -14,6 +14,6 @@ pub mod solver;
 
 pub use lattice::Lattice;
 pub use solver::{
-    assemble_normalwash, assemble_velocity, induced_velocity, total_force_moment, trefftz_drag, Solution,
-    SteadySolver,
+    assemble_normalwash, assemble_velocity, induced_velocity, total_force_moment, trefftz_drag, OnsetBasis,
+    Solution, SteadySolver,
 };

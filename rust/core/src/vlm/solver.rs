@@ -212,6 +212,31 @@ struct RigidBasis {
     induced: Vec<f64>,
 }
 
+/// Unit solutions for superposition ([`SteadySolver::basis`]): per unit,
+/// the circulations and the local velocity (onset plus induced) at the
+/// force points; both are linear in the onset.
+#[derive(Debug, Clone)]
+pub struct OnsetBasis {
+    n: usize,
+    k: usize,
+    /// `n x k` column-major circulations.
+    gamma: Vec<f64>,
+    /// `k` blocks of `n x 3` local velocities.
+    velocity: Vec<f64>,
+}
+
+impl OnsetBasis {
+    /// Number of unit onsets.
+    pub fn len(&self) -> usize {
+        self.k
+    }
+
+    /// Whether the basis has no units.
+    pub fn is_empty(&self) -> bool {
+        self.k == 0
+    }
+}
+
 impl SteadySolver {
     /// Assemble and factor. Fails if the system is singular.
     ///
@@ -442,6 +467,107 @@ impl SteadySolver {
             onset[3 * i + 2] = -(v[2] + w[0] * x[1] - w[1] * x[0]);
         }
         self.panel_forces(&onset, &induced, density, out);
+        Ok(())
+    }
+
+    /// Solutions for `k` unit onsets, for superposition: `onset_collocation`
+    /// and `onset_force` are `k` blocks of `n x 3` (unit after unit). Any
+    /// onset that is a linear combination of them is then solved in O(n k)
+    /// by [`Self::solve_basis`], without touching the n x n system (the
+    /// six rigid-body motions and the morphing velocity of each joint, for a
+    /// shape that stays put).
+    pub fn basis(&self, onset_collocation: &[f64], onset_force: &[f64], k: usize) -> CoreResult<OnsetBasis> {
+        let lat = &self.lattice;
+        let n = lat.len();
+        check_len("onset_collocation", onset_collocation, k * n, 3)?;
+        check_len("onset_force", onset_force, k * n, 3)?;
+        check_finite("onset_collocation", onset_collocation)?;
+        check_finite("onset_force", onset_force)?;
+        let mut gamma = vec![0.0; n * k];
+        for u in 0..k {
+            for i in 0..n {
+                let o = &onset_collocation[(u * n + i) * 3..(u * n + i) * 3 + 3];
+                gamma[u * n + i] =
+                    -(o[0] * lat.normal[0][i] + o[1] * lat.normal[1][i] + o[2] * lat.normal[2][i]);
+            }
+        }
+        self.system.solve_in_place(&mut gamma, k);
+        let induced = self.induced_at_force_points(&gamma, k);
+        // local velocity per unit: onset + induced, stored n x 3 per unit
+        let mut velocity = vec![0.0; 3 * n * k];
+        for u in 0..k {
+            for i in 0..n {
+                for d in 0..3 {
+                    velocity[(u * n + i) * 3 + d] =
+                        onset_force[(u * n + i) * 3 + d] + induced[u * 3 * n + d * n + i];
+                }
+            }
+        }
+        Ok(OnsetBasis {
+            n,
+            k,
+            gamma,
+            velocity,
+        })
+    }
+
+    /// Solve the onset `sum_u coefficients[u] * unit_u` of a basis made by
+    /// [`Self::basis`] on this solver, and evaluate the panel forces.
+    pub fn solve_basis(
+        &self,
+        basis: &OnsetBasis,
+        coefficients: &[f64],
+        density: f64,
+        out: &mut Solution,
+    ) -> CoreResult<()> {
+        let n = self.lattice.len();
+        if basis.n != n {
+            return Err(CoreError::Shape {
+                name: "basis",
+                expected: format!("a basis of this lattice ({n} panels)"),
+                got: format!("{} panels", basis.n),
+            });
+        }
+        check_len("coefficients", coefficients, basis.k, 1)?;
+        check_finite("coefficients", coefficients)?;
+        check_density(density)?;
+        out.gamma.clear();
+        out.gamma.resize(n, 0.0);
+        out.velocity.clear();
+        out.velocity.resize(3 * n, 0.0);
+        for (u, &c) in coefficients.iter().enumerate() {
+            if c == 0.0 {
+                continue;
+            }
+            for (g, b) in out.gamma.iter_mut().zip(&basis.gamma[u * n..(u + 1) * n]) {
+                *g += c * b;
+            }
+            for (v, b) in out
+                .velocity
+                .iter_mut()
+                .zip(&basis.velocity[u * 3 * n..(u + 1) * 3 * n])
+            {
+                *v += c * b;
+            }
+        }
+        let lat = &self.lattice;
+        out.force.resize(3 * n, 0.0);
+        for i in 0..n {
+            let v = [
+                out.velocity[3 * i],
+                out.velocity[3 * i + 1],
+                out.velocity[3 * i + 2],
+            ];
+            let l = [
+                lat.bound_b[0][i] - lat.bound_a[0][i],
+                lat.bound_b[1][i] - lat.bound_a[1][i],
+                lat.bound_b[2][i] - lat.bound_a[2][i],
+            ];
+            let g = density * out.gamma[i];
+            out.force[3 * i] = g * (v[1] * l[2] - v[2] * l[1]);
+            out.force[3 * i + 1] = g * (v[2] * l[0] - v[0] * l[2]);
+            out.force[3 * i + 2] = g * (v[0] * l[1] - v[1] * l[0]);
+        }
         Ok(())
     }
 
