@@ -25,6 +25,7 @@ from .loads import JointLoads, joint_loads
 from .maneuver import Command, Maneuver, Phase, TrimSpec, load_maneuver, parse_maneuver, shipped_maneuvers
 from .result import SimulationResult, load_result
 from .simulation import simulate
+from .sweep import SweepResult, sweep
 from .trim import TrimResult, trim
 
 __all__ = [
@@ -57,6 +58,7 @@ __all__ = [
     "Step",
     "Surface",
     "SurfaceMesh",
+    "SweepResult",
     "Table",
     "Thrust",
     "TrimError",
@@ -75,5 +77,6 @@ __all__ = [
     "parse_maneuver",
     "shipped_maneuvers",
     "simulate",
+    "sweep",
     "trim",
 ]

@@ -3,6 +3,8 @@
 - ``morphwing run MANEUVER|FILE.toml [--aircraft FILE] [--out DIR]`` flies a
   maneuver (default aircraft: the paper's gull-wing) and writes the result
   (NetCDF and CSV), a summary and the figures.
+- ``morphwing sweep MANEUVER --set KEY=VALUES ...`` runs a parameter sweep
+  (local processes or ``--dask ADDRESS``) and writes one table.
 - ``morphwing plot RESULT`` redraws the figures of a saved result.
 - ``morphwing aero AIRCRAFT.toml --speed V --alpha-deg A`` runs a steady
   vortex-lattice analysis and prints the coefficients (``--json`` for a JSON
@@ -354,6 +356,105 @@ def _run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _sweep_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "sweep",
+        help="run a maneuver over a grid of parameter values, in parallel",
+        description=(
+            "Run a maneuver for every combination of the --set values (any numeric key of the "
+            "aircraft or maneuver file: maneuver.actuators.omega_scale, maneuver.trim.speed, "
+            "aircraft.drag.cd0, aircraft.body[1].mass, aircraft.actuator[*].omega, ...) on local "
+            "processes or a Dask cluster, writing each finished case to OUT/cases/ (an interrupted "
+            "sweep resumes), the table to OUT/sweep.csv and, for one swept key, the peak power per "
+            "joint against it with linear fits (OUT/peak_power.png, OUT/fit.json; the paper's Fig. 11)."
+        ),
+    )
+    p.add_argument("maneuver", help="a shipped maneuver name or a maneuver TOML file")
+    p.add_argument(
+        "--set",
+        action="append",
+        required=True,
+        metavar="KEY=VALUES",
+        help="a key and its values: start:stop:count or a comma list (repeat for a grid)",
+    )
+    p.add_argument("--aircraft", type=Path, help="aircraft TOML file (default: the paper's gull-wing)")
+    p.add_argument("--out", type=Path, help="output folder (default: results/sweep-<maneuver>)")
+    p.add_argument("--workers", type=int, help="local worker processes (default: one per core)")
+    p.add_argument("--dask", metavar="ADDRESS", help="run on the Dask scheduler at ADDRESS instead")
+    p.add_argument("--dt", type=float, help="RK4 step, s (default: the maneuver's)")
+    p.add_argument("--t-end", type=float, help="duration, s (default: the maneuver's)")
+    p.add_argument("--aero", choices=("quasi-steady", "quasi-unsteady", "none"), help="aerodynamic model")
+    p.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    import matplotlib.pyplot as plt
+
+    from .config import gull_wing
+    from .maneuver import load_maneuver
+    from .plotting import plot_peak_power_vs_bandwidth
+    from .sweep import linear_fit, parse_values, sweep
+
+    params = {}
+    for item in args.set:
+        key, sep, values = item.partition("=")
+        if not sep:
+            raise InputError(f"--set {item!r} is invalid: write KEY=VALUES")
+        params[key.strip()] = parse_values(values)
+    aircraft = load_aircraft(args.aircraft) if args.aircraft else gull_wing()
+    maneuver = load_maneuver(args.maneuver)
+    out = args.out or Path("results") / f"sweep-{maneuver.name}"
+    options = {
+        k: v for k, v in (("dt", args.dt), ("t_end", args.t_end), ("aero", args.aero)) if v is not None
+    }
+    executor = None
+    client = None
+    if args.dask:
+        from distributed import Client
+
+        client = Client(args.dask)
+        executor = client.get_executor()
+    try:
+        res = sweep(
+            maneuver,
+            params,
+            aircraft=aircraft,
+            out=out,
+            executor=executor,
+            max_workers=args.workers,
+            progress=False if args.no_progress else None,
+            **options,
+        )
+    finally:
+        if client is not None:
+            client.close()
+    table = res.table
+    print(f"{len(table)} cases ({res.ran} run, {res.reused} reused) -> {out}/sweep.csv")
+    if len(params) == 1:
+        key = next(iter(params))
+        x = table[key].to_numpy()
+        cols = [c for c in table.columns if c.startswith("peak_power[")]
+        names = [c[len("peak_power[") : -1] for c in cols]
+        peak = table[cols].to_numpy()
+        fit = {}
+        for n, c in zip(names, cols, strict=True):
+            if len(x) >= 2 and table[c].abs().max() > 0:
+                fit[n] = linear_fit(x, table[c].to_numpy())
+        (out / "fit.json").write_text(
+            json.dumps(
+                {n: {"slope": a, "intercept": b, "r2": r2} for n, (a, b, r2) in fit.items()}, indent=1
+            ),
+            encoding="utf-8",
+        )
+        fig = plot_peak_power_vs_bandwidth(x, peak, names, fit)
+        fig.axes[0].set_xlabel(key)
+        fig.savefig(out / "peak_power.png", dpi=130)
+        plt.close(fig)
+        for n, (a, b, r2) in fit.items():
+            print(f"  peak power {n:<16s} = {a:10.3f} x + {b:10.3f}   R^2 = {r2:.5f}")
+    return 0
+
+
 def _plot_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "plot",
@@ -383,6 +484,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     _run_parser(sub)
+    _sweep_parser(sub)
     _plot_parser(sub)
     _aero_parser(sub)
     _plot_aircraft_parser(sub)
@@ -392,7 +494,13 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
-        commands = {"run": _run, "plot": _plot, "aero": _aero, "plot-aircraft": _plot_aircraft}
+        commands = {
+            "run": _run,
+            "sweep": _sweep,
+            "plot": _plot,
+            "aero": _aero,
+            "plot-aircraft": _plot_aircraft,
+        }
         return commands[args.command](args)
     except MorphwingError as e:
         print(f"morphwing {args.command}: error: {e}", file=sys.stderr)
