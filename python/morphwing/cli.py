@@ -304,13 +304,13 @@ def _summary_text(s: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _write_figures(result, out: Path) -> list[Path]:
+def _write_figures(result, out: Path, aircraft=None) -> list[Path]:
     import matplotlib.pyplot as plt
 
     from .plotting import result_figures
 
     paths = []
-    for stem, fig in result_figures(result).items():
+    for stem, fig in result_figures(result, aircraft).items():
         path = out / f"{stem}.png"
         fig.savefig(path, dpi=130)
         plt.close(fig)
@@ -347,7 +347,7 @@ def _run(args: argparse.Namespace) -> int:
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
     text = _summary_text(summary)
     (out / "summary.txt").write_text(text, encoding="utf-8")
-    figures = _write_figures(result, out)
+    figures = _write_figures(result, out, aircraft)
     print(text, end="")
     print(f"wrote {out}/result.nc, result.csv, summary.json, summary.txt and {len(figures)} figures")
     if failed is not None:
@@ -464,15 +464,31 @@ def _plot_parser(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("result", type=Path, help="result.nc or result.csv")
     p.add_argument("--out", type=Path, help="folder for the PNGs (default: beside the result)")
+    p.add_argument(
+        "--aircraft",
+        type=Path,
+        help="aircraft file, for the snapshots along the trajectory (default: the gull-wing "
+        "if the result is of it, else none)",
+    )
 
 
 def _plot(args: argparse.Namespace) -> int:
+    from .config import gull_wing
     from .result import load_result
 
     result = load_result(args.result)
     out = args.out or args.result.parent
     out.mkdir(parents=True, exist_ok=True)
-    figures = _write_figures(result, out)
+    if args.aircraft:
+        aircraft = load_aircraft(args.aircraft)
+    else:
+        aircraft = gull_wing() if result.attrs.get("aircraft") == "gull-wing" else None
+    if aircraft is not None and len(aircraft.joint_names) != len(result.joint_names):
+        raise InputError(
+            f"--aircraft: {aircraft.name!r} has {len(aircraft.joint_names)} joints, the result "
+            f"{len(result.joint_names)}"
+        )
+    figures = _write_figures(result, out, aircraft)
     print(f"wrote {len(figures)} figures to {out}")
     return 0
 

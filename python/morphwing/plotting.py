@@ -174,16 +174,57 @@ def plot_morphing_moments(result, t_range: tuple[float, float] | None = None) ->
     return fig
 
 
-def plot_trajectory(result) -> Figure:
-    """3D flight path (north, east, altitude) (the paper's Figs. 4, 14)."""
-    fig = plt.figure(figsize=(8.0, 6.0), constrained_layout=True)
+def plot_trajectory(result, aircraft=None, snapshots: int = 7) -> Figure:
+    """3D flight path (north, east, altitude) with aircraft snapshots drawn
+    at their attitude and shape (the paper's Figs. 4, 14). The axes are
+    scaled separately (altitude changes are small beside the distance flown)
+    and each snapshot is drawn undistorted at a readable size, not to the
+    trajectory's scale."""
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    from .flight import quaternion_to_matrix
+
+    fig = plt.figure(figsize=(10.0, 6.5), constrained_layout=True)
     ax = fig.add_subplot(projection="3d")
     p = result.position_ned
-    ax.plot(p[:, 0], p[:, 1], -p[:, 2], color="C0")
+    north, east, up = p[:, 0], p[:, 1], -p[:, 2]
+    rn = max(float(np.ptp(north)), 1.0)
+    half_e = max(0.5 * float(np.ptp(east)), 0.1 * rn)
+    mid_e = 0.5 * (east.max() + east.min())
+    half_u = max(0.5 * float(np.ptp(up)), 1.0) * 1.3
+    mid_u = 0.5 * (up.max() + up.min())
+    box = (1.0, 0.45, 0.35)
+    limits = [
+        (north.min() - 0.05 * rn, north.max() + 0.05 * rn),
+        (mid_e - half_e, mid_e + half_e),
+        (mid_u - half_u, mid_u + half_u),
+    ]
+    ax.plot(north, east, up, color="C0", lw=1.2)
+    if aircraft is not None and aircraft.bodies and snapshots > 0:
+        per_box = np.array([(hi - lo) / b for (lo, hi), b in zip(limits, box, strict=True)])
+        size = 0.06 / aircraft.reference.span  # a span is 6 % of the box's length
+        ks = np.linspace(0, len(result) - 1, snapshots).round().astype(int)
+        phases = [pp for pp in result.attrs.get("phases", []) or [] if pp and pp[0] != "trimmed"]
+        if phases:  # one snapshot inside the first morphing phase
+            t_m = float(phases[0][1]) + 0.5
+            ks = np.unique(np.append(ks, int(np.argmin(np.abs(result.time - t_m)))))
+        flip = np.array([1.0, 1.0, -1.0])  # NED down -> altitude up
+        for k in ks:
+            corners = aircraft.panel_corners(result.q[k])[:, [0, 1, 3, 2], :]  # le_a, le_b, te_b, te_a
+            ned = corners @ quaternion_to_matrix(result.attitude[k]).T
+            origin = np.array([north[k], east[k], up[k]])
+            polys = origin + size * (ned * flip) * per_box
+            ax.add_collection3d(Poly3DCollection(polys, facecolor="0.6", edgecolor="0.2", linewidths=0.2))
+    ax.set_xlim(*limits[0])
+    ax.set_ylim(*limits[1])
+    ax.set_zlim(*limits[2])
+    ax.set_box_aspect(box)
     ax.set_xlabel("north, m")
     ax.set_ylabel("east, m")
     ax.set_zlabel("altitude, m")
-    ax.set_title(f"{result.attrs.get('maneuver', '')}: trajectory")
+    ax.set_title(
+        f"{result.attrs.get('maneuver', '')}: trajectory (axes scaled apart; aircraft enlarged, not to scale)"
+    )
     return fig
 
 
@@ -286,13 +327,14 @@ def plot_peak_power_vs_bandwidth(omega_scale, peak_power, joint_names, fit=None)
     return fig
 
 
-def result_figures(result) -> dict[str, Figure]:
-    """Every figure of a simulation result, by file stem."""
+def result_figures(result, aircraft=None) -> dict[str, Figure]:
+    """Every figure of a simulation result, by file stem (``aircraft``: for
+    the snapshots along the trajectory)."""
     figs = {
         "joint_angles": plot_joint_angles(result),
         "state": plot_state(result),
         "morphing_moments": plot_morphing_moments(result),
-        "trajectory": plot_trajectory(result),
+        "trajectory": plot_trajectory(result, aircraft),
     }
     if "joint_moment" in result.data:
         figs["joint_moments"] = plot_joint_moments(result, "exact")
