@@ -93,16 +93,34 @@ def body_accelerations(
     f_ext = vector3("force_body", force_body)
     m_ext = vector3("moment_body", moment_body)
     g = vector3("gravity_body", gravity_body)
+    if not float(sums["mass"]) > 0.0:
+        raise InputError(f"sums['mass'] = {sums['mass']!r} is invalid: the aircraft needs a positive mass")
+    if load_matrix is not None:
+        load_matrix = np.asarray(load_matrix, dtype=float)
+        if load_matrix.shape != (6, 6) or not np.all(np.isfinite(load_matrix)):
+            raise InputError(f"load_matrix: expected a finite (6, 6) array, got shape {load_matrix.shape}")
+    return solve_accelerations(sums, v, w, f_ext, m_ext, g, load_matrix)
+
+
+def solve_accelerations(
+    sums: dict[str, Any],
+    v: NDArray[np.float64],
+    w: NDArray[np.float64],
+    f_ext: NDArray[np.float64],
+    m_ext: NDArray[np.float64],
+    g: NDArray[np.float64],
+    load_matrix: NDArray[np.float64] | None = None,
+) -> BodyAccelerations:
+    """:func:`body_accelerations` without the argument checks (the
+    per-evaluation path of the flight model, whose inputs are its own)."""
     m = float(sums["mass"])
-    if not m > 0.0:
-        raise InputError(f"sums['mass'] = {m!r} is invalid: the aircraft needs a positive mass")
-    md = np.asarray(sums["first_moment"], dtype=float)  # m dr_cm
-    md_rate = np.asarray(sums["first_moment_rate"], dtype=float)  # m dr_cm'
-    md_accel = np.asarray(sums["first_moment_accel"], dtype=float)  # m dr_cm''
-    j = np.asarray(sums["inertia"], dtype=float)
-    j_rate = np.asarray(sums["inertia_rate"], dtype=float)
-    h_rel = np.asarray(sums["relative_angular_momentum"], dtype=float)
-    h_rel_rate = np.asarray(sums["relative_angular_momentum_rate"], dtype=float)
+    md = sums["first_moment"]  # m dr_cm
+    md_rate = sums["first_moment_rate"]  # m dr_cm'
+    md_accel = sums["first_moment_accel"]  # m dr_cm''
+    j = sums["inertia"]
+    j_rate = sums["inertia_rate"]
+    h_rel = sums["relative_angular_momentum"]
+    h_rel_rate = sums["relative_angular_momentum_rate"]
 
     f1 = -md_accel
     f2 = -2.0 * cross(w, md_rate)
@@ -123,9 +141,7 @@ def body_accelerations(
     spatial_inertia[3:, :3] = dx
     spatial_inertia[3:, 3:] = j
     if load_matrix is not None:
-        b = np.asarray(load_matrix, dtype=float)
-        if b.shape != (6, 6) or not np.all(np.isfinite(b)):
-            raise InputError(f"load_matrix: expected a finite (6, 6) array, got shape {b.shape}")
+        b = load_matrix
         # loads = L0 + B_V Vdot + B_w omegadot with Vdot = a_O - omega x V
         rhs = rhs - b[:, :3] @ cross(w, v)
         spatial_inertia = spatial_inertia - b

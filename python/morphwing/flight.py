@@ -38,7 +38,7 @@ from ._validate import cross
 from .aeroloads import AeroEvaluation, LatticeLoads
 from .aircraft import Aircraft
 from .atmosphere import isa
-from .dynamics import BodyAccelerations, body_accelerations
+from .dynamics import BodyAccelerations, solve_accelerations
 from .errors import ConfigError, InputError
 
 #: Standard gravity, m/s^2 (SPEC.md section 1).
@@ -308,7 +308,7 @@ class FlightModel:
             f_ext += fu
             m_ext += mu
         sums = self.model.mass_sums(np.ascontiguousarray(q), np.ascontiguousarray(qd), qdd)
-        acc = body_accelerations(sums, v, w, f_ext, m_ext, g_b, load_matrix=load_matrix)
+        acc = solve_accelerations(sums, v, w, f_ext, m_ext, g_b, load_matrix)
         af = aero_ev.force if aero_ev is not None else zero
         am = aero_ev.moment if aero_ev is not None else zero
         if load_matrix is not None:
