@@ -384,3 +384,25 @@ def test_gull_wing_flattening_loads_match_the_papers_findings(gull):
     peak = np.abs(r.joint_moment).max()
     assert np.abs(r.joint_moment_paper_panel_rate).max() < 0.05 * peak
     assert r.joint_power.min() < 0.0 < r.joint_power.max()
+
+
+def test_slower_actuators_need_proportionally_less_peak_power(gull):
+    """SPEC.md section 7 (the paper's Figs. 10-11): with the bandwidth halved
+    the peak actuator power nearly halves (aerodynamic loads dominate and do
+    not depend on the bandwidth), while the energy of the flattening hardly
+    changes (the same work against the same loads, done more slowly)."""
+    runs = {}
+    for scale in (1.0, 0.5):
+        man = mw.Maneuver(
+            "f",
+            2.5,
+            (mw.Command(("left_wing", "right_wing", "left_winglet", "right_winglet"), "step", 0.1, 0.0),),
+            mw.TrimSpec(70.0, 1000.0),
+            omega_scale=scale,
+        )
+        runs[scale] = mw.simulate(gull, man, dt=0.005, progress=False)
+    k = gull.joint_names.index("left_wing")
+    ratio = runs[0.5].joint_power[:, k].max() / runs[1.0].joint_power[:, k].max()
+    assert 0.4 < ratio < 0.6
+    energy = runs[0.5].joint_energy_drawn[-1, k] / runs[1.0].joint_energy_drawn[-1, k]
+    assert 0.8 < energy < 1.25
