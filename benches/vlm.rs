@@ -117,6 +117,23 @@ fn bench_vlm(c: &mut Criterion) {
         g.bench_with_input(BenchmarkId::new("new_onset", n), &n, |b, _| {
             b.iter(|| black_box(s.solve(black_box(&uc), &uf, 1.225).expect("solves")))
         });
+        // 12 unit onsets (6 rigid + 6 joint rates, as for the gull-wing): a
+        // new state of a shape that stays put is their superposition.
+        let k = 12;
+        let (mut bc, mut bf) = (Vec::with_capacity(3 * n * k), Vec::with_capacity(3 * n * k));
+        for u in 0..k {
+            let a = 0.01 * (u as f64 + 1.0);
+            bc.extend(onset(&s.lattice().collocation_points(), a));
+            bf.extend(onset(&fp, a));
+        }
+        let basis = s.basis(&bc, &bf, k).expect("basis");
+        let coefficients: Vec<f64> = (0..k).map(|u| 1.0 / (u as f64 + 1.0)).collect();
+        g.bench_with_input(BenchmarkId::new("superposed_onset_12", n), &n, |b, _| {
+            b.iter(|| {
+                s.solve_basis(&basis, black_box(&coefficients), 1.225, &mut out)
+                    .expect("solves")
+            })
+        });
     }
     g.finish();
 }

@@ -99,9 +99,12 @@ class LatticeLoads:
     Args:
         aircraft: the aircraft (with bodies; a rigid one needs no joints).
         mode: ``"quasi-steady"`` or ``"quasi-unsteady"``.
+        reuse: keep the factored lattice while the shape stays put and
+            superpose unit solutions (default); False rebuilds and refactors
+            the lattice at every evaluation (the baseline of the benchmarks).
     """
 
-    def __init__(self, aircraft: Aircraft, mode: str = "quasi-steady") -> None:
+    def __init__(self, aircraft: Aircraft, mode: str = "quasi-steady", reuse: bool = True) -> None:
         from .aero import AeroModel
 
         if mode not in ("quasi-steady", "quasi-unsteady"):
@@ -110,6 +113,7 @@ class LatticeLoads:
             )
         self.aircraft = aircraft
         self.mode = mode
+        self.reuse = bool(reuse)
         self.model = aircraft.compile()
         nj = len(aircraft.joint_names)
         flat = AeroModel(aircraft, q=np.zeros(nj))  # the panels in F at q = 0
@@ -166,7 +170,7 @@ class LatticeLoads:
         q = np.ascontiguousarray(q, dtype=float)
         qd = np.ascontiguousarray(qdot, dtype=float)
         still = not np.any(qd) and (qddot is None or not np.any(qddot))
-        if self.mode == "quasi-steady" or still:
+        if self.reuse and (self.mode == "quasi-steady" or still):
             cached = self._shape_cache(q)
             if cached is not None:
                 return self._same_shape(cached, v, w, qd, density)

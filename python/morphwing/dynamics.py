@@ -20,9 +20,9 @@ system whose matrix [[m 1, -m [dr_cm x]], [m [dr_cm x], J]] is the spatial
 inertia at O; it is solved every evaluation (nothing is lagged). Every vector
 is in body axes F; forces in N, moments in N m about O.
 
-Time integration, actuators, trim and the aerodynamic coupling are the
-flight-dynamics work still to come; this module is the instantaneous core
-they will call.
+The flight model (:mod:`morphwing.flight`) calls it at every evaluation
+through :func:`solve_accelerations` (the same solve without the argument
+checks), with the lattice's apparent-mass matrix in quasi-unsteady mode.
 """
 
 from __future__ import annotations

@@ -43,6 +43,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ._validate import cross
+from .aeroloads import LatticeLoads
 from .aircraft import Aircraft
 from .commands import JointCommands
 from .errors import InputError, MorphwingError, SimulationError
@@ -235,7 +236,7 @@ def simulate(
     *,
     t_end: float | None = None,
     dt: float | None = None,
-    aero: str | None = None,
+    aero: str | LatticeLoads | None = None,
     gravity: bool = True,
     thrust: bool | float | Callable[[float], float] = True,
     trim: Any = None,
@@ -258,7 +259,8 @@ def simulate(
             None (hold the joints; pass ``commands`` for other schedules).
         t_end: duration, s (default: the maneuver's).
         dt: RK4 step, s (default: the maneuver's, else 0.005).
-        aero: ``"quasi-steady"`` (default), ``"quasi-unsteady"`` or ``"none"``.
+        aero: ``"quasi-steady"`` (default), ``"quasi-unsteady"``, ``"none"``, or
+            a :class:`~morphwing.aeroloads.LatticeLoads` of this aircraft.
         gravity: include gravity.
         thrust: True: the trim thrust (0 without trim); False: none; a number
             (N) or a callable of t.
@@ -292,7 +294,10 @@ def simulate(
     if not (math.isfinite(dt) and 0 < dt <= t_end):
         raise InputError(f"dt = {dt!r} is invalid: it must be > 0 s and <= t_end = {t_end:g} s")
     aero = aero if aero is not None else (man.aero if man is not None and man.aero else "quasi-steady")
-    if aero not in AERO_CHOICES:
+    if isinstance(aero, LatticeLoads):
+        if aero.aircraft is not aircraft:
+            raise InputError("aero: this LatticeLoads was built for another aircraft")
+    elif aero not in AERO_CHOICES:
         raise InputError(f"aero = {aero!r} is invalid: choose one of {', '.join(AERO_CHOICES)}")
     if initial is not None:
         unknown = sorted(set(initial) - set(_INITIAL_KEYS))
@@ -373,7 +378,7 @@ def simulate(
     attrs: dict[str, Any] = {
         "aircraft": aircraft.name,
         "maneuver": man.name if man is not None else "",
-        "aero": aero,
+        "aero": aero if isinstance(aero, str) else aero.mode,
         "method": method,
         "dt": dt,
         "t_end": t_end,
@@ -385,7 +390,7 @@ def simulate(
     }
     if trimmed is not None:
         attrs["trim"] = trimmed.to_dict()
-    if aero == "none":
+    if isinstance(aero, str) and aero == "none":
         alpha_limit_deg = math.inf  # no lattice, no range of validity in alpha
     if method == "rk4":
         result = _run_rk4(flight, x0, t_end, dt, output_dt, alpha_limit_deg, v0, progress, attrs)

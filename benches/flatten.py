@@ -1,0 +1,47 @@
+"""The paper's flattening, with morphwing's reuse of the factored lattice
+against a baseline that rebuilds and refactors it at every evaluation, in one
+process.
+
+    python benches/flatten.py [--t-end 60] [--dt 0.005]
+
+Both runs fly the same maneuver (trim, RK4, quasi-steady lattice, loads at
+every step); the baseline is `LatticeLoads(..., reuse=False)`. Prints the wall
+times, their ratio, the flight time per wall second, and the largest
+difference of the joint moments relative to their peak.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+import morphwing as mw
+from morphwing.aeroloads import LatticeLoads
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--t-end", type=float, default=60.0)
+    ap.add_argument("--dt", type=float, default=0.005)
+    args = ap.parse_args()
+    ac = mw.gull_wing()
+    runs, times = {}, {}
+    for name, reuse in (("morphwing", True), ("baseline", False)):
+        t0 = time.perf_counter()
+        runs[name] = mw.simulate(
+            ac, "flatten", t_end=args.t_end, dt=args.dt, aero=LatticeLoads(ac, reuse=reuse), progress=False
+        )
+        times[name] = time.perf_counter() - t0
+        print(f"{name:<10s} {times[name]:8.2f} s wall for {args.t_end:g} s of flight ({ac.n_panels} panels)")
+    a, b = runs["morphwing"].joint_moment, runs["baseline"].joint_moment
+    diff = np.abs(a - b).max() / np.abs(b).max()
+    print(f"baseline / morphwing: {times['baseline'] / times['morphwing']:.2f}x")
+    print(f"flight seconds per wall second: {args.t_end / times['morphwing']:.2f}")
+    print(f"joint moments: largest difference {diff:.2e} of the peak")
+    return 0 if diff < 1e-8 else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
