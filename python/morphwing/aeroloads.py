@@ -30,6 +30,7 @@ Kutta-Joukowski panel forces with the local velocity. Two modes:
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -102,9 +103,19 @@ class LatticeLoads:
         reuse: keep the factored lattice while the shape stays put and
             superpose unit solutions (default); False rebuilds and refactors
             the lattice at every evaluation (the baseline of the benchmarks).
+        shape_tolerance: joint motion (rad, or m for prismatic joints) below
+            which the shape counts as unchanged. The default 1e-12 moves the
+            panels by about 1e-12 m, a relative change of the loads far below
+            1e-10; 0 reuses the lattice only for a bitwise-equal q.
     """
 
-    def __init__(self, aircraft: Aircraft, mode: str = "quasi-steady", reuse: bool = True) -> None:
+    def __init__(
+        self,
+        aircraft: Aircraft,
+        mode: str = "quasi-steady",
+        reuse: bool = True,
+        shape_tolerance: float = 1e-12,
+    ) -> None:
         from .aero import AeroModel
 
         if mode not in ("quasi-steady", "quasi-unsteady"):
@@ -114,6 +125,11 @@ class LatticeLoads:
         self.aircraft = aircraft
         self.mode = mode
         self.reuse = bool(reuse)
+        if not (math.isfinite(shape_tolerance) and shape_tolerance >= 0.0):
+            raise InputError(
+                f"shape_tolerance = {shape_tolerance!r} is invalid: it must be a finite number >= 0"
+            )
+        self.shape_tolerance = float(shape_tolerance)
         self.model = aircraft.compile()
         nj = len(aircraft.joint_names)
         flat = AeroModel(aircraft, q=np.zeros(nj))  # the panels in F at q = 0
@@ -258,10 +274,17 @@ class LatticeLoads:
         )
 
     def _shape_cache(self, q: Vector) -> dict | None:
-        """The cached lattice of the last shape if ``q`` is bitwise the same
-        (the panels have not moved in body axes), else None."""
+        """The cached lattice of the last shape if ``q`` is within
+        ``shape_tolerance`` of it (the panels have not moved in body axes by
+        more than that times their distance from the joints), else None."""
         c = self._cache
-        return c if c is not None and c["key"] == q.tobytes() else None
+        if c is None:
+            return None
+        if c["key"] == q.tobytes():
+            return c
+        if self.shape_tolerance > 0.0 and float(np.abs(q - c["q"]).max(initial=0.0)) <= self.shape_tolerance:
+            return c
+        return None
 
     def _same_shape(self, c: dict, v: Vector, w: Vector, qd: Vector, density: float) -> AeroEvaluation:
         """The shape has not moved since the last evaluation: the factored
