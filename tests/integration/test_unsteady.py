@@ -127,3 +127,22 @@ def test_unchanged_shape_superposition_equals_the_full_solve():
         assert np.abs(a.panel_force - b.panel_force).max() < 1e-12 * scale
         assert np.abs(a.gamma - b.gamma).max() < 1e-12 * np.abs(b.gamma).max()
         np.testing.assert_allclose(a.moment, b.moment, rtol=1e-11, atol=1e-11 * scale)
+
+
+def test_shape_tolerance_reuses_the_lattice_within_1e_10():
+    """A joint motion below shape_tolerance (1e-12 rad) moves the panels by
+    ~1e-12 m: reusing the cached lattice changes the loads by far less than
+    1e-10 relative (SPEC.md section 5's solve is smooth in the geometry), and
+    a motion above it rebuilds the lattice."""
+    ac = mw.gull_wing()
+    loads = LatticeLoads(ac)
+    q = ac.q0.copy()
+    v, w, qd = np.array([60.0, 1.0, 3.0]), np.array([0.1, 0.2, 0.0]), np.full(6, 0.3)
+    loads.evaluate(v, w, q, qd)
+    cached = loads._cache
+    near = loads.evaluate(v, w, q + 5e-13, qd)
+    assert loads._cache is cached  # reused
+    exact = LatticeLoads(ac, reuse=False).evaluate(v, w, q + 5e-13, qd)
+    assert np.abs(near.panel_force - exact.panel_force).max() < 1e-10 * np.abs(exact.panel_force).max()
+    loads.evaluate(v, w, q + 1e-9, qd)
+    assert loads._cache is not cached  # rebuilt
