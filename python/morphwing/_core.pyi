@@ -110,7 +110,11 @@ class MultibodyModel:
     @property
     def mass(self) -> float: ...
     def mass_sums(
-        self, q: NDArray[np.float64], qdot: NDArray[np.float64], qddot: NDArray[np.float64]
+        self,
+        q: NDArray[np.float64],
+        qdot: NDArray[np.float64],
+        qddot: NDArray[np.float64],
+        hessian: bool = True,
     ) -> dict[str, Any]: ...
     def point_kinematics(
         self,

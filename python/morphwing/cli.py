@@ -410,8 +410,12 @@ def _sweep(args: argparse.Namespace) -> int:
     executor = None
     client = None
     if args.dask:
-        from distributed import Client
-
+        try:
+            from distributed import Client
+        except ImportError:
+            raise InputError(
+                "--dask needs the Dask distributed package: pip install 'morphwing[dask]'"
+            ) from None
         client = Client(args.dask)
         executor = client.get_executor()
     try:

@@ -153,6 +153,9 @@ class FlightModel:
             moment about O N m), body axes.
         omega_scale: multiplies every actuator's natural frequency (the
             bandwidth studies of the paper's Figs. 10-11).
+        hessian: False drops the second-order geometric terms of the element
+            accelerations v'dot (so of F1 and M4), the paper's first-order
+            approximation (its Eq. 34); the default keeps them (exact).
     """
 
     def __init__(
@@ -166,8 +169,10 @@ class FlightModel:
         density: float | None = None,
         loads: LoadsFn | None = None,
         omega_scale: float = 1.0,
+        hessian: bool = True,
     ) -> None:
         self.aircraft = aircraft
+        self.hessian = bool(hessian)
         self.model = aircraft.compile()
         names = aircraft.joint_names
         act = {a.joint: a for a in aircraft.actuators}
@@ -307,7 +312,7 @@ class FlightModel:
             fu, mu = self.loads(t, x, q, qd)
             f_ext += fu
             m_ext += mu
-        sums = self.model.mass_sums(np.ascontiguousarray(q), np.ascontiguousarray(qd), qdd)
+        sums = self.model.mass_sums(np.ascontiguousarray(q), np.ascontiguousarray(qd), qdd, self.hessian)
         acc = solve_accelerations(sums, v, w, f_ext, m_ext, g_b, load_matrix)
         af = aero_ev.force if aero_ev is not None else zero
         am = aero_ev.moment if aero_ev is not None else zero

@@ -279,8 +279,10 @@ def simulate(
         progress: show a progress bar (default: on a terminal).
         raise_on_failure: raise SimulationError on failure (else return the
             partial result with status "failed").
-        hessian: False drops the second-order geometric terms from the
-            joint loads (the paper's Eq. 34; the flight itself stays exact).
+        hessian: False drops the second-order geometric terms everywhere:
+            in the element accelerations of the equations of motion (F1, M4)
+            and in the joint loads (the paper's Eq. 34), so that the cost of
+            the approximation can be seen against an exact run.
     """
     man = as_maneuver(maneuver) if maneuver is not None and not callable(maneuver) else None
     if maneuver is not None and callable(maneuver) and not isinstance(maneuver, Maneuver):
@@ -370,6 +372,7 @@ def simulate(
         gravity=gravity,
         thrust=thrust_value,
         omega_scale=man.omega_scale if man is not None else 1.0,
+        hessian=hessian,
     )
     x0 = flight.initial_state(
         **{k: state[k] for k in ("velocity_body", "omega_body", "attitude", "position_ned", "q", "qdot")}

@@ -406,3 +406,24 @@ def test_slower_actuators_need_proportionally_less_peak_power(gull):
     assert 0.4 < ratio < 0.6
     energy = runs[0.5].joint_energy_drawn[-1, k] / runs[1.0].joint_energy_drawn[-1, k]
     assert 0.8 < energy < 1.25
+
+
+def test_first_order_flight_drops_the_hessian_everywhere(gull):
+    """simulate(hessian=False), the paper's Eq. 34: the element accelerations
+    keep only sum_k r_k qddot_k, so M4 = -sum m r x (sum_k r_k qddot_k) (from
+    the explicit Jacobians) and the loads carry no morph_hessian term; the
+    exact run differs while the joints move."""
+    man = mw.Maneuver(
+        "f", 0.5, (mw.Command(("left_wing", "right_wing"), "step", 0.1, 0.0),), mw.TrimSpec(70.0, 1000.0)
+    )
+    first = mw.simulate(gull, man, dt=0.005, hessian=False, progress=False)
+    exact = mw.simulate(gull, man, dt=0.005, progress=False)
+    assert np.all(first.joint_moment_morph_hessian == 0.0)
+    assert np.abs(exact.joint_moment_morph_hessian).max() > 0.0
+    k = int(np.argmax(np.abs(first.qdot[:, 0])))
+    m = element_masses(gull)
+    pos, jac, _, _, _ = gull.compile().element_kinematics(first.q[k], first.qdot[k], first.qddot[k])
+    acc = np.einsum("ejc,j->ec", jac, first.qddot[k])
+    m4 = -np.sum(m[:, None] * np.cross(pos, acc), axis=0)
+    np.testing.assert_allclose(first.morphing_moment_m4[k], m4, rtol=1e-10, atol=1e-10)
+    assert np.abs(first.morphing_moment_m4[k] - exact.morphing_moment_m4[k]).max() > 1e-6

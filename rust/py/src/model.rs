@@ -125,12 +125,16 @@ impl MultibodyModel {
     /// kg m^2 about O, `inertia_rate` (3, 3), `relative_angular_momentum`
     /// (3,) (sum m r x v'), `relative_angular_momentum_rate` (3,)
     /// (sum m r x v'dot), `cm_jacobian` (3, n_joints) m/rad.
+    /// `hessian=False` drops the second-order geometric terms of v'dot (the
+    /// paper's Eq. 34).
+    #[pyo3(signature = (q, qdot, qddot, hessian = true))]
     fn mass_sums<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qdot: &Bound<'py, PyAny>,
         qddot: &Bound<'py, PyAny>,
+        hessian: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
         let nj = Some(self.inner.n_joints());
         let (q, qd, qdd) = (
@@ -144,7 +148,7 @@ impl MultibodyModel {
             qddot: slice(&qdd, "qddot")?,
         };
         let s = py
-            .detach(|| self.inner.mass_sums(&c))
+            .detach(|| self.inner.mass_sums_with(&c, hessian))
             .map_err(PyCoreError::from)?;
         sums_dict(py, std::slice::from_ref(&s), self.inner.n_joints(), &[])
     }

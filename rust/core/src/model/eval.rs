@@ -95,6 +95,9 @@ pub struct Workspace {
     pub velocity: Vec<V3>,
     /// Element body-frame accelerations v'dot_e, m/s^2.
     pub acceleration: Vec<V3>,
+    /// Include the second-order geometric (Hessian) terms in v'dot_e (default
+    /// true); false is the paper's first-order approximation (its Eq. 34).
+    pub hessian: bool,
     suffix: Vec<V3>,
     sums: MassSums,
 }
@@ -217,6 +220,7 @@ impl Model {
             jacobian: vec![[0.0; 3]; ne * nj],
             velocity: vec![[0.0; 3]; ne],
             acceleration: vec![[0.0; 3]; ne],
+            hessian: true,
             suffix: vec![[0.0; 3]; nj],
             sums: MassSums {
                 cm_jacobian: vec![[0.0; 3]; nj],
@@ -237,7 +241,9 @@ impl Model {
         self.check_configuration(c)?;
         let nj = self.n_joints();
         if ws.jacobian.len() != self.n_elements() * nj || ws.suffix.len() != nj {
+            let hessian = ws.hessian;
             *ws = self.workspace();
+            ws.hessian = hessian;
         }
         self.poses_into(c.q, &mut ws.poses)?;
         let s = &mut ws.sums;
@@ -285,7 +291,7 @@ impl Model {
                 ws.suffix[j] = w;
             }
             for &j in path {
-                if self.joints[j].kind == JointKind::Revolute {
+                if ws.hessian && self.joints[j].kind == JointKind::Revolute {
                     let qd = c.qdot[j];
                     let wj = ws.suffix[j];
                     let h = cross(
@@ -470,7 +476,14 @@ impl Model {
     /// The mass sums of SPEC.md section 2 at a configuration (allocates a
     /// workspace; use [`Self::evaluate`] in loops).
     pub fn mass_sums(&self, c: &Configuration<'_>) -> CoreResult<MassSums> {
+        self.mass_sums_with(c, true)
+    }
+
+    /// [`Self::mass_sums`], with (`hessian = true`) or without the
+    /// second-order geometric terms of v'dot (the paper's Eq. 34).
+    pub fn mass_sums_with(&self, c: &Configuration<'_>, hessian: bool) -> CoreResult<MassSums> {
         let mut ws = self.workspace();
+        ws.hessian = hessian;
         Ok(self.evaluate(c, &mut ws)?.clone())
     }
 }

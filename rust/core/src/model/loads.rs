@@ -126,7 +126,8 @@ impl Model {
     /// `hessian = false` drops every second-order geometric term (the
     /// paper's first-order Taylor approximation, its Eq. 34): the
     /// `morph_hessian` term and Q_Panel-Rate are zero and v'dot keeps only
-    /// its Jacobian part. Evaluates the model into `ws` first.
+    /// its Jacobian part. Evaluates the model into `ws` first (setting
+    /// `ws.hessian`).
     pub fn generalized_forces(
         &self,
         c: &Configuration<'_>,
@@ -163,6 +164,7 @@ impl Model {
             check_finite("points", &forces.point0[i])?;
             check_finite("forces", &forces.force[i])?;
         }
+        ws.hessian = hessian;
         self.evaluate(c, ws)?;
         let nj = self.n_joints();
         let mut g = GeneralizedForces::zeros(nj);
