@@ -220,8 +220,10 @@ class SimulationResult:
             if k.sum() < 2:
                 continue
             t = self.time[k]
-            pos = np.trapezoid(np.maximum(p[k], 0.0), t, axis=0)
-            neg = np.trapezoid(np.minimum(p[k], 0.0), t, axis=0)
+            dt = np.diff(t)[:, None]
+            up, down = np.maximum(p[k], 0.0), np.minimum(p[k], 0.0)
+            pos = np.sum(0.5 * (up[1:] + up[:-1]) * dt, axis=0)  # trapezoid rule
+            neg = np.sum(0.5 * (down[1:] + down[:-1]) * dt, axis=0)
             out.append(
                 {
                     "phase": name,
