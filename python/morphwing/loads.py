@@ -38,7 +38,8 @@ PAPER_TERMS = ("paper_cm", "paper_panel", "paper_panel_rate", "paper_mixed", "pa
 
 @dataclass(frozen=True)
 class JointLoads:
-    """Generalized actuator forces at one instant, ordered as ``joint_names``.
+    """Generalized actuator forces at one instant, ordered as ``joint_names``,
+    N m for revolute joints (N for prismatic ones), body-frame quantities.
 
     ``total`` and one array per term of :data:`EXACT_TERMS` and
     :data:`PAPER_TERMS`, plus ``paper_total`` and ``paper_minus_exact``.
@@ -72,23 +73,13 @@ def _from_core(names: tuple[str, ...], g: dict[str, Any]) -> JointLoads:
     paper_total = (
         g["cm"] + g["paper_panel"] + g["paper_panel_rate"] + g["paper_mixed"] + g["aero"] + g["gravity"]
     )
+    core_keys = ("total", *EXACT_TERMS, *(t for t in PAPER_TERMS if t != "paper_cm"))
     return JointLoads(
         joint_names=names,
-        total=g["total"],
-        cm=g["cm"],
-        rotation=g["rotation"],
-        coriolis=g["coriolis"],
-        morph_accel=g["morph_accel"],
-        morph_hessian=g["morph_hessian"],
-        aero=g["aero"],
-        gravity=g["gravity"],
         paper_cm=g["cm"],
-        paper_panel=g["paper_panel"],
-        paper_panel_rate=g["paper_panel_rate"],
-        paper_mixed=g["paper_mixed"],
-        paper_mixed_literal=g["paper_mixed_literal"],
         paper_total=paper_total,
         paper_minus_exact=paper_total - g["total"],
+        **{k: g[k] for k in core_keys},
     )
 
 

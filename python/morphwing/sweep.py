@@ -9,8 +9,10 @@ Cartesian product of the values given per key; each case is validated as a
 file would be (a bad value is a ConfigError naming the key).
 
 Each finished case is written at once to ``out/cases/<id>.json`` (its
-parameters and metrics: per joint peak |Q|, peak power, energy drawn and
-returned; status and wall time), so an interrupted sweep resumes without
+parameters and metrics: per joint ``peak_moment[joint]`` (peak |Q_j|, N m),
+``peak_power[joint]`` (W), ``energy_drawn[joint]`` and
+``energy_returned[joint]`` (J); ``altitude_gain`` (m), ``peak_pitch_rate``
+(rad/s), ``status`` and ``wall_time`` (s)), so an interrupted sweep resumes without
 redoing finished cases; the table of all cases goes to ``out/sweep.csv``.
 """
 

@@ -376,6 +376,14 @@ def test_gull_wing_flattening_loads_match_the_papers_findings(gull):
     )
     assert inertial < 1e-9
     assert np.abs(r.joint_power[before]).max() < 1e-12
+    # per-phase energy (the whole run as one phase) = the recorded running integral
+    whole = r.energy_by_phase()[0]
+    assert whole["phase"] == "all"
+    for j, n in enumerate(gull.joint_names):
+        assert whole["energy_drawn_J"][n] == pytest.approx(r.joint_energy_drawn[-1, j], rel=1e-12, abs=1e-12)
+        assert whole["energy_returned_J"][n] == pytest.approx(
+            r.joint_energy_returned[-1, j], rel=1e-12, abs=1e-12
+        )
     names = gull.joint_names
     wing = names.index("left_wing")
     aero_peak = np.abs(r.joint_moment_aero[:, wing]).max()

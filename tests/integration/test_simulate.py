@@ -345,3 +345,19 @@ def test_cli_run_writes_result_summary_and_figures_that_load_back(tmp_path):
     assert main(["plot", str(out / "result.csv"), "--out", str(tmp_path / "again")]) == 0
     assert (tmp_path / "again" / "joint_angles.png").exists()
     assert main(["run", str(tmp_path / "missing.toml"), "--out", str(out)]) == 2
+
+
+def test_recorded_coefficients_equal_the_steady_analysis_in_trim(gull):
+    """In trimmed flight the recorded CL, CY, Cl, Cm, Cn are the steady
+    lattice analysis of the trimmed aircraft at the trim point (same onset,
+    same lattice), and CD adds the declared non-lifting drag to it:
+    CD = CD_i + cd0 + fuselage_area / S (SPEC.md section 5)."""
+    tr = mw.trim(gull, 70.0, 1000.0)
+    r = mw.simulate(gull, None, t_end=0.1, dt=0.01, trim=tr, progress=False)
+    op = mw.OperatingPoint(speed=70.0, alpha_deg=tr.alpha_deg, density=tr.density)
+    steady = mw.AeroModel(gull, q=tr.q).analyze(op)
+    for c in ("CL", "CY", "Cl", "Cm", "Cn"):
+        assert getattr(r, c)[0] == pytest.approx(getattr(steady, c), rel=1e-10, abs=1e-12), c
+    cd_extra = gull.drag.cd0 + gull.drag.fuselage_area / gull.reference.area
+    assert r.CD[0] == pytest.approx(steady.CD_i + cd_extra, rel=1e-10)
+    assert r.unit("CL") == "1" and r.unit("aero_force_body") == "N"

@@ -7,7 +7,7 @@ use crate::error::{check_finite, check_len, CoreResult};
 type V3 = [f64; 3];
 
 #[inline]
-fn cross(a: V3, b: V3) -> V3 {
+pub(super) fn cross(a: V3, b: V3) -> V3 {
     [
         a[1] * b[2] - a[2] * b[1],
         a[2] * b[0] - a[0] * b[2],
@@ -16,7 +16,7 @@ fn cross(a: V3, b: V3) -> V3 {
 }
 
 #[inline]
-fn dot(a: V3, b: V3) -> f64 {
+pub(super) fn dot(a: V3, b: V3) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
@@ -206,6 +206,20 @@ impl Model {
         Ok(())
     }
 
+    /// dr/dq_j of a point at `r` (in F) moved by joint `j` at `poses`:
+    /// `s_j x (r - c_j)` for a revolute joint, `s_j` for a prismatic one
+    /// (SPEC.md section 2).
+    #[inline]
+    pub(super) fn joint_jacobian(&self, poses: &Poses, j: usize, r: V3) -> V3 {
+        match self.joints[j].kind {
+            JointKind::Revolute => {
+                let o = poses.origin[j];
+                cross(poses.axis[j], [r[0] - o[0], r[1] - o[1], r[2] - o[2]])
+            }
+            JointKind::Prismatic => poses.axis[j],
+        }
+    }
+
     /// A workspace sized for this model, for [`Self::evaluate`].
     pub fn workspace(&self) -> Workspace {
         let (nb, nj, ne) = (self.n_bodies(), self.n_joints(), self.n_elements());
@@ -269,13 +283,7 @@ impl Model {
             let mut v = [0.0; 3];
             let mut a = [0.0; 3];
             for &j in path {
-                let jv = match self.joints[j].kind {
-                    JointKind::Revolute => {
-                        let o = poses.origin[j];
-                        cross(poses.axis[j], [r[0] - o[0], r[1] - o[1], r[2] - o[2]])
-                    }
-                    JointKind::Prismatic => poses.axis[j],
-                };
+                let jv = self.joint_jacobian(poses, j, r);
                 jac[j] = jv;
                 for k in 0..3 {
                     v[k] += jv[k] * c.qdot[j];
@@ -361,13 +369,7 @@ impl Model {
         let mut jac = vec![[0.0; 3]; nj];
         let path = &self.path[body];
         for &j in path {
-            jac[j] = match self.joints[j].kind {
-                JointKind::Revolute => {
-                    let c = poses.origin[j];
-                    cross(poses.axis[j], [r[0] - c[0], r[1] - c[1], r[2] - c[2]])
-                }
-                JointKind::Prismatic => poses.axis[j],
-            };
+            jac[j] = self.joint_jacobian(poses, j, r);
         }
         let mut hess = Vec::new();
         if with_hessian {

@@ -10,25 +10,11 @@
 //! One pass over the elements serves every joint: each element contributes
 //! to the joints on its body's path only.
 
-use super::eval::{Configuration, Workspace};
+use super::eval::{cross, dot, Configuration, Workspace};
 use super::{JointKind, Model};
 use crate::error::{check_finite, CoreError, CoreResult};
 
 type V3 = [f64; 3];
-
-#[inline]
-fn cross(a: V3, b: V3) -> V3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-#[inline]
-fn dot(a: V3, b: V3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
 
 #[inline]
 fn add(a: V3, b: V3) -> V3 {
@@ -111,16 +97,6 @@ impl GeneralizedForces {
 }
 
 impl Model {
-    fn joint_jacobian(&self, ws: &Workspace, j: usize, r: V3) -> V3 {
-        match self.joints[j].kind {
-            JointKind::Revolute => {
-                let o = ws.poses.origin[j];
-                cross(ws.poses.axis[j], [r[0] - o[0], r[1] - o[1], r[2] - o[2]])
-            }
-            JointKind::Prismatic => ws.poses.axis[j],
-        }
-    }
-
     /// The generalized actuator forces at one instant (SPEC.md section 6).
     ///
     /// `hessian = false` drops every second-order geometric term (the
@@ -258,7 +234,7 @@ impl Model {
             let x = add(rb, ws.poses.trans[b]);
             let f = forces.force[i];
             for &j in &self.path[b] {
-                g.aero[j] -= dot(f, self.joint_jacobian(ws, j, x));
+                g.aero[j] -= dot(f, self.joint_jacobian(&ws.poses, j, x));
             }
         }
         for j in 0..nj {

@@ -348,15 +348,27 @@ impl SteadySolver {
     /// Kutta-Joukowski forces on the bound legs from the onset and induced
     /// velocities at the force points (`induced` in x, y, z blocks of n).
     fn panel_forces(&self, onset_force: &[f64], induced: &[f64], density: f64, out: &mut Solution) {
+        let n = self.lattice.len();
+        out.velocity.resize(3 * n, 0.0);
+        for i in 0..n {
+            out.velocity[3 * i] = onset_force[3 * i] + induced[i];
+            out.velocity[3 * i + 1] = onset_force[3 * i + 1] + induced[n + i];
+            out.velocity[3 * i + 2] = onset_force[3 * i + 2] + induced[2 * n + i];
+        }
+        self.kutta_joukowski(density, out);
+    }
+
+    /// Forces on the bound legs, `rho Gamma_i (V_local,i x l_i)`, from
+    /// `out.gamma` and the local velocities `out.velocity`.
+    fn kutta_joukowski(&self, density: f64, out: &mut Solution) {
         let lat = &self.lattice;
         let n = lat.len();
         out.force.resize(3 * n, 0.0);
-        out.velocity.resize(3 * n, 0.0);
         for i in 0..n {
             let v = [
-                onset_force[3 * i] + induced[i],
-                onset_force[3 * i + 1] + induced[n + i],
-                onset_force[3 * i + 2] + induced[2 * n + i],
+                out.velocity[3 * i],
+                out.velocity[3 * i + 1],
+                out.velocity[3 * i + 2],
             ];
             let l = [
                 lat.bound_b[0][i] - lat.bound_a[0][i],
@@ -367,7 +379,6 @@ impl SteadySolver {
             out.force[3 * i] = g * (v[1] * l[2] - v[2] * l[1]);
             out.force[3 * i + 1] = g * (v[2] * l[0] - v[0] * l[2]);
             out.force[3 * i + 2] = g * (v[0] * l[1] - v[1] * l[0]);
-            out.velocity[3 * i..3 * i + 3].copy_from_slice(&v);
         }
     }
 
@@ -550,24 +561,7 @@ impl SteadySolver {
                 *v += c * b;
             }
         }
-        let lat = &self.lattice;
-        out.force.resize(3 * n, 0.0);
-        for i in 0..n {
-            let v = [
-                out.velocity[3 * i],
-                out.velocity[3 * i + 1],
-                out.velocity[3 * i + 2],
-            ];
-            let l = [
-                lat.bound_b[0][i] - lat.bound_a[0][i],
-                lat.bound_b[1][i] - lat.bound_a[1][i],
-                lat.bound_b[2][i] - lat.bound_a[2][i],
-            ];
-            let g = density * out.gamma[i];
-            out.force[3 * i] = g * (v[1] * l[2] - v[2] * l[1]);
-            out.force[3 * i + 1] = g * (v[2] * l[0] - v[0] * l[2]);
-            out.force[3 * i + 2] = g * (v[0] * l[1] - v[1] * l[0]);
-        }
+        self.kutta_joukowski(density, out);
         Ok(())
     }
 
