@@ -177,8 +177,8 @@ def build(p) -> dict:
                     {"le": _r(le(Y_HINGE)), "chord": 0.56, "twist_deg": -bw},
                     {"le": _r(le(yk)), "chord": 0.47, "twist_deg": -bl},
                 ],
-                "chordwise": 6,
-                "spanwise": 10,
+                "chordwise": 8,
+                "spanwise": 14,
                 "spacing": "cosine",
             }
         )
@@ -190,8 +190,8 @@ def build(p) -> dict:
                     {"le": _r(le(yk)), "chord": 0.47, "twist_deg": -bl},
                     {"le": _r(le(1.0)), "chord": 0.30, "twist_deg": -bl},
                 ],
-                "chordwise": 6,
-                "spanwise": 8,
+                "chordwise": 8,
+                "spanwise": 12,
                 "spacing": "cosine",
             }
         )
@@ -204,8 +204,8 @@ def build(p) -> dict:
                     {"le": _r(root_le), "chord": 0.28},
                     {"le": _r(root_le + TAIL_SPAN * span_dir + [-0.06, 0, 0]), "chord": 0.2},
                 ],
-                "chordwise": 4,
-                "spanwise": 5,
+                "chordwise": 5,
+                "spanwise": 6,
                 "spacing": "uniform",
             }
         )
@@ -220,7 +220,7 @@ def build(p) -> dict:
                 {"le": [0.04 - 0.08 * Y_HINGE, -Y_HINGE, 0.0], "chord": 0.56, "twist_deg": -bw},
                 {"le": [0.04 - 0.08 * Y_HINGE, Y_HINGE, 0.0], "chord": 0.56, "twist_deg": -bw},
             ],
-            "chordwise": 6,
+            "chordwise": 8,
             "spanwise": 4,
             "spacing": "uniform",
         },

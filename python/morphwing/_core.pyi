@@ -1,5 +1,6 @@
 """Type stubs of the Rust extension ``morphwing._core``."""
 
+from collections.abc import Sequence
 from typing import Any, final
 
 import numpy as np
@@ -7,6 +8,7 @@ from numpy.typing import NDArray
 
 __all__ = [
     "ConfigError",
+    "FlightKernel",
     "GeometryError",
     "InputError",
     "LatticeBasis",
@@ -162,3 +164,53 @@ def induced_velocity(
     gamma: NDArray[np.float64],
     trailing: tuple[float, float, float] | list[float] | NDArray[np.float64] = ...,
 ) -> NDArray[np.float64]: ...
+
+@final
+class FlightKernel:
+    def __new__(
+        cls,
+        model: MultibodyModel,
+        corners: NDArray[np.float64] | None = None,
+        strips: NDArray[np.int64] | None = None,
+        panel_body: NDArray[np.int64] | None = None,
+        *,
+        trailing: Sequence[float] = ...,
+        gravity: bool = True,
+        hessian: bool = True,
+        drag_area: float = 0.0,
+        reference_point: Sequence[float] = ...,
+        thrust_point: Sequence[float] = ...,
+        thrust_direction: Sequence[float] = ...,
+        reuse: bool = True,
+        shape_tolerance: float = 1e-12,
+    ) -> FlightKernel: ...
+    @property
+    def n_joints(self) -> int: ...
+    @property
+    def state_len(self) -> int: ...
+    @property
+    def n_panels(self) -> int: ...
+    def derivative(
+        self,
+        x: NDArray[np.float64],
+        qddot: NDArray[np.float64],
+        density: float,
+        thrust: float = 0.0,
+        extra_force: Sequence[float] | NDArray[np.float64] | None = None,
+        extra_moment: Sequence[float] | NDArray[np.float64] | None = None,
+    ) -> NDArray[np.float64]: ...
+    def evaluate(
+        self,
+        x: NDArray[np.float64],
+        qddot: NDArray[np.float64],
+        density: float,
+        thrust: float = 0.0,
+        extra_force: Sequence[float] | NDArray[np.float64] | None = None,
+        extra_moment: Sequence[float] | NDArray[np.float64] | None = None,
+        joint_loads: bool = False,
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
+    def panel_forces(self) -> NDArray[np.float64]: ...
+    def circulation(self) -> NDArray[np.float64]: ...
+    def stats(self) -> dict[str, int]: ...
+    @staticmethod
+    def record_fields(n_joints: int, joint_loads: bool = False) -> list[tuple[str, int]]: ...

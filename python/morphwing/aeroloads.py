@@ -105,8 +105,10 @@ class LatticeLoads:
             the lattice at every evaluation (the baseline of the benchmarks).
         shape_tolerance: joint motion (rad, or m for prismatic joints) below
             which the shape counts as unchanged. The default 1e-12 moves the
-            panels by about 1e-12 m, a relative change of the loads far below
-            1e-10; 0 reuses the lattice only for a bitwise-equal q.
+            panels by about 1e-12 m; on the gull-wing (508 panels) the panel
+            forces change smoothly, by ~1e-12 of the largest per 1e-12 rad of
+            any joint, far below 1e-10; 0 reuses the lattice only for a
+            bitwise-equal q.
     """
 
     def __init__(

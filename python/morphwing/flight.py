@@ -34,6 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from . import _core
 from ._validate import cross
 from .aeroloads import AeroEvaluation, LatticeLoads
 from .aircraft import Aircraft
@@ -229,6 +230,41 @@ class FlightModel:
         self.density = density
         self.loads = loads
         self.gravity = gravity
+        self._acc_damping = -2.0 * self.zeta * self.omega_n
+        self._acc_stiffness = -(self.omega_n**2)
+        self._limited = bool(
+            np.isfinite(self.q_min).any() or np.isfinite(self.q_max).any() or np.isfinite(self.rate_max).any()
+        )
+        #: The Rust state derivative (``_core.FlightKernel``) for the vacuum and
+        #: the quasi-steady lattice; None for the quasi-unsteady lattice, which
+        #: runs the Python path of :meth:`evaluate`.
+        self.kernel = self._make_kernel()
+
+    def _make_kernel(self):
+        lat = self.lattice
+        if lat is not None and lat.mode != "quasi-steady":
+            return None
+        ac = self.aircraft
+        kw: dict = {}
+        if lat is not None:
+            kw = {
+                "corners": np.ascontiguousarray(lat._corners0),
+                "strips": np.ascontiguousarray(lat._strips, dtype=np.int64),
+                "panel_body": np.ascontiguousarray(lat._body, dtype=np.int64),
+                "reuse": lat.reuse,
+                "shape_tolerance": lat.shape_tolerance,
+                "drag_area": ac.drag.cd0 * ac.reference.area + ac.drag.fuselage_area,
+            }
+        if ac.thrust is not None:
+            kw["thrust_point"] = [float(v) for v in ac.thrust.point]
+            kw["thrust_direction"] = [float(v) for v in ac.thrust.direction]
+        return _core.FlightKernel(
+            self.model,
+            gravity=bool(self.gravity),
+            hessian=self.hessian,
+            reference_point=[float(v) for v in ac.reference.point],
+            **kw,
+        )
 
     def command(self, t: float, x: Vector) -> Vector:
         """The joint command q_c at (t, x), clipped to the angle limits."""
@@ -245,12 +281,27 @@ class FlightModel:
         """qddot = -2 zeta w qdot - w^2 (q - q_c(t)) (SPEC.md section 4), with
         the angle and rate limits enforced."""
         qc = self.command(t, x) if self._commands_take_state else self.command(t, None)  # type: ignore[arg-type]
-        qdd = -2.0 * self.zeta * self.omega_n * qdot - self.omega_n**2 * (q - qc)
+        return self.actuator_accelerations(q, qdot, qc)
+
+    def actuator_accelerations(self, q: Vector, qdot: Vector, qc: Vector) -> Vector:
+        """The actuator law at command ``qc`` (clipped to the angle limits):
+        no acceleration beyond the rate limit or outward at an angle limit."""
+        qdd = self._acc_damping * qdot + self._acc_stiffness * (q - qc)
+        if not self._limited:
+            return qdd
         stop = ((qdot >= self.rate_max) & (qdd > 0.0)) | ((qdot <= -self.rate_max) & (qdd < 0.0))
         stop |= ((q >= self.q_max) & (qdot >= 0.0) & (qdd > 0.0)) | (
             (q <= self.q_min) & (qdot <= 0.0) & (qdd < 0.0)
         )
         return np.where(stop, 0.0, qdd)
+
+    def _limit(self, q: Vector, qd: Vector) -> tuple[Vector, Vector]:
+        """(q, qdot) inside the joint limits, as :meth:`project`."""
+        if not self._limited:
+            return q, qd
+        qd = np.clip(qd, -self.rate_max, self.rate_max)
+        qd = np.where(((q >= self.q_max) & (qd > 0.0)) | ((q <= self.q_min) & (qd < 0.0)), 0.0, qd)
+        return np.clip(q, self.q_min, self.q_max), qd
 
     def project(self, x: Vector) -> Vector:
         """Keep a state inside the joint limits (after an integration step):
@@ -269,13 +320,15 @@ class FlightModel:
             return self.density
         return isa(-float(x[self.layout.position_ned][2])).density
 
-    def evaluate(self, t: float, x: Vector) -> tuple[Vector, Evaluation]:
-        """The state derivative and everything computed with it at (t, x)."""
+    def evaluate(self, t: float, x: Vector, qddot: Vector | None = None) -> tuple[Vector, Evaluation]:
+        """The state derivative and everything computed with it at (t, x)
+        (joint accelerations from the actuators unless ``qddot`` is given),
+        computed in Python around the Rust calls."""
         lay = self.layout
         quat = x[lay.attitude]
         v, w = x[lay.velocity_body], x[lay.omega_body]
         q, qd = x[lay.q], x[lay.qdot]
-        qdd = self.joint_accelerations(t, q, qd, x)
+        qdd = self.joint_accelerations(t, q, qd, x) if qddot is None else qddot
         c = quaternion_to_matrix(quat / np.linalg.norm(quat))
         g_b = c.T @ np.array([0.0, 0.0, G0]) if self.gravity else np.zeros(3)
         zero = np.zeros(3)
@@ -330,7 +383,36 @@ class FlightModel:
 
     def derivative(self, t: float, x: Vector) -> Vector:
         """The state derivative alone (for ODE solvers)."""
-        return self.evaluate(t, x)[0]
+        lay = self.layout
+        return self.derivative_at(t, x, self.joint_accelerations(t, x[lay.q], x[lay.qdot], x))
+
+    def _external(self, t: float, x: Vector) -> tuple[float, float, Vector | None, Vector | None]:
+        """Density, thrust and the further loads at (t, x), for the kernel."""
+        needs_air = self.lattice is not None or self.aircraft.drag.cd0 or self.aircraft.drag.fuselage_area
+        rho = self.air_density(x) if needs_air else 0.0
+        thrust = float(self.thrust_fn(t)) if self.has_thrust else 0.0
+        if self.loads is None:
+            return rho, thrust, None, None
+        lay = self.layout
+        fu, mu = self.loads(t, x, x[lay.q], x[lay.qdot])
+        return rho, thrust, np.asarray(fu, dtype=float), np.asarray(mu, dtype=float)
+
+    def derivative_at(self, t: float, x: Vector, qddot: Vector) -> Vector:
+        """The state derivative at (t, x) with the joint accelerations given
+        (the Rust kernel where there is one, else :meth:`evaluate`)."""
+        if self.kernel is None:
+            return self.evaluate(t, x, qddot)[0]
+        rho, thrust, fu, mu = self._external(t, x)
+        return self.kernel.derivative(x, qddot, rho, thrust, fu, mu)
+
+    def record(self, t: float, x: Vector, qddot: Vector) -> tuple[Vector, Vector, float]:
+        """``(dx, record, density)`` from the kernel, the record holding the
+        accelerations, F1..F4, M1..M4, the external loads and the
+        generalized actuator forces (``_core.FlightKernel.record_fields``)."""
+        assert self.kernel is not None
+        rho, thrust, fu, mu = self._external(t, x)
+        dx, rec = self.kernel.evaluate(x, qddot, rho, thrust, fu, mu, joint_loads=True)
+        return dx, rec, rho
 
     def initial_state(
         self,
@@ -354,14 +436,65 @@ class FlightModel:
 
     def rk4_step(self, t: float, x: Vector, dt: float, k1: Vector | None = None) -> Vector:
         """One classical fourth-order Runge-Kutta step; the quaternion is
-        renormalized and the joint limits applied after it."""
+        renormalized and the joint limits applied after it.
+
+        With commands of time alone the actuators do not depend on the
+        flight, so the step is partitioned: the joints take their own RK4
+        step first (the same stages as the coupled step), and the flight's
+        stages at t + dt/2 both see the joints' cubic-Hermite midpoint,
+        which is fourth-order accurate like the stages themselves. The
+        shape then changes twice per step (at t + dt/2 and t + dt) instead
+        of four times, and each shape serves two evaluations of the lattice.
+        ``k1``, if given, must be the derivative at (t, x).
+        """
+        if self._commands_take_state:
+            return self._rk4_coupled(t, x, dt, k1)
+        lay = self.layout
+        q, qd = x[lay.q], x[lay.qdot]
+        tm, te = t + dt / 2, t + dt * (1.0 - 1e-9)
+        # The last stage takes the command's left limit at t + dt, so a step
+        # command at a grid time acts from the next step on and RK4 keeps its
+        # fourth order across it.
+        qc0, qcm, qce = self.command(t, x), self.command(tm, x), self.command(te, x)
+        acc = self.actuator_accelerations
+        h2 = dt / 2
+        a1 = acc(q, qd, qc0)
+        q2, qd2 = q + h2 * qd, qd + h2 * a1
+        a2 = acc(q2, qd2, qcm)
+        q3, qd3 = q + h2 * qd2, qd + h2 * a2
+        a3 = acc(q3, qd3, qcm)
+        q4, qd4 = q + dt * qd3, qd + dt * a3
+        a4 = acc(q4, qd4, qce)
+        qn, qdn = self._limit(
+            q + dt / 6 * (qd + 2 * qd2 + 2 * qd3 + qd4), qd + dt / 6 * (a1 + 2 * a2 + 2 * a3 + a4)
+        )
+        an = acc(qn, qdn, qce)
+        qm, qdm = self._limit(0.5 * (q + qn) + dt / 8 * (qd - qdn), 0.5 * (qd + qdn) + dt / 8 * (a1 - an))
+        am = acc(qm, qdm, qcm)
+        if k1 is None:
+            k1 = self.derivative_at(t, x, a1)
+        sq, sd = lay.q, lay.qdot
+        xs = x + h2 * k1
+        xs[sq], xs[sd] = qm, qdm
+        k2 = self.derivative_at(tm, xs, am)
+        xs = x + h2 * k2
+        xs[sq], xs[sd] = qm, qdm
+        k3 = self.derivative_at(tm, xs, am)
+        xs = x + dt * k3
+        xs[sq], xs[sd] = qn, qdn
+        k4 = self.derivative_at(te, xs, an)
+        xn = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        xn[sq], xn[sd] = qn, qdn
+        att = lay.attitude
+        xn[att] /= np.linalg.norm(xn[att])
+        return xn
+
+    def _rk4_coupled(self, t: float, x: Vector, dt: float, k1: Vector | None = None) -> Vector:
+        """RK4 on the whole state (commands that read the state)."""
         if k1 is None:
             k1 = self.derivative(t, x)
         k2 = self.derivative(t + dt / 2, x + dt / 2 * k1)
         k3 = self.derivative(t + dt / 2, x + dt / 2 * k2)
-        # The last stage takes the command's left limit at t + dt, so a step
-        # command at a grid time acts from the next step on and RK4 keeps its
-        # fourth order across it.
         k4 = self.derivative(t + dt * (1.0 - 1e-9), x + dt * k3)
         x = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
         att = self.layout.attitude

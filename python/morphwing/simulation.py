@@ -42,7 +42,6 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ._validate import cross
 from .aeroloads import LatticeLoads
 from .aircraft import Aircraft
 from .commands import JointCommands
@@ -59,16 +58,11 @@ Vector = NDArray[np.float64]
 _INITIAL_KEYS = ("attitude", "velocity_body", "omega_body", "q", "qdot", "position_ned", "altitude")
 
 
-def _euler(quat: Vector) -> Vector:
-    w, x, y, z = quat
-    roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
-    pitch = math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
-    yaw = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
-    return np.array([roll, pitch, yaw])
-
-
 class _Recorder:
-    """Preallocated time histories, filled one output time at a time."""
+    """Preallocated time histories, filled one output time at a time; the
+    quantities derived from the recorded ones (airspeed, angles, Euler
+    angles, coefficients, the paper's total, power, energy) are computed
+    for all times at once in :meth:`result`."""
 
     def __init__(self, flight: FlightModel, n: int, hessian: bool = True) -> None:
         self.flight = flight
@@ -82,20 +76,21 @@ class _Recorder:
                 self.data[name] = np.empty((n, nj))
             else:
                 self.data[name] = np.empty((n, len(comps))) if comps else np.empty(n)
+        self.drag_moment = np.empty((n, 3))
+        self.states = np.empty((n, flight.layout.size))
+        self._fields: list[tuple[str, slice]] = []
+        if flight.kernel is not None:
+            start = 0
+            for name, size in flight.kernel.record_fields(nj, True):
+                self._fields.append((name, slice(start, start + size)))
+                start += size
+            self.raw = np.empty((n, start))
 
     def add(self, t: float, x: Vector, ev: Evaluation) -> None:
-        fl, lay, k = self.flight, self.flight.layout, self.n
-        d = self.data
+        """Record the state and a Python-path evaluation at t."""
+        k, d = self.n, self.data
         acc = ev.accelerations
-        v = x[lay.velocity_body]
-        d["position_ned"][k] = x[lay.position_ned]
-        d["attitude"][k] = x[lay.attitude]
-        d["velocity_body"][k] = v
-        d["omega_body"][k] = x[lay.omega_body]
-        d["q"][k] = x[lay.q]
-        d["qdot"][k] = x[lay.qdot]
-        d["qddot"][k] = ev.qddot
-        d["q_command"][k] = fl.command(t, x)
+        self._state(t, x, ev.qddot, ev.density)
         d["velocity_dot_body"][k] = acc.velocity_dot_body
         d["omega_dot_body"][k] = acc.omega_dot_body
         for i in range(1, 5):
@@ -104,34 +99,24 @@ class _Recorder:
         d["aero_force_body"][k] = ev.aero_force
         d["aero_moment_body"][k] = ev.aero_moment
         d["drag_force_body"][k] = ev.drag_force
+        self.drag_moment[k] = ev.drag_moment
         d["thrust_force_body"][k] = ev.thrust_force
-        d["density"][k] = ev.density
-        speed = float(np.linalg.norm(v))
-        alpha = math.atan2(v[2], v[0])
-        beta = math.asin(v[1] / speed) if speed > 0 else 0.0
-        d["airspeed"][k] = speed
-        d["alpha"][k] = alpha
-        d["beta"][k] = beta
-        d["euler_angles"][k] = _euler(x[lay.attitude])
-        d["altitude"][k] = -x[lay.position_ned][2]
-        ref = fl.aircraft.reference
-        qs = 0.5 * ev.density * speed * speed * ref.area
-        force = ev.aero_force + ev.drag_force
-        moment = ev.aero_moment + ev.drag_moment - cross(np.asarray(ref.point), force)
-        if qs > 0.0:
-            lift_dir = np.array([math.sin(alpha), 0.0, -math.cos(alpha)])
-            d["CL"][k] = force @ lift_dir / qs
-            d["CD"][k] = -force @ (v / speed) / qs
-            d["CY"][k] = force[1] / qs
-            d["Cl"][k] = moment[0] / (qs * ref.span)
-            d["Cm"][k] = moment[1] / (qs * ref.chord)
-            d["Cn"][k] = moment[2] / (qs * ref.span)
-        else:
-            for c in ("CL", "CD", "CY", "Cl", "Cm", "Cn"):
-                d[c][k] = math.nan
         self._loads(k, x, ev)
-        self.time[k] = t
         self.n += 1
+
+    def add_record(self, t: float, x: Vector, qddot: Vector, record: Vector, density: float) -> None:
+        """Record the state and a kernel record (``FlightModel.record``) at t."""
+        self._state(t, x, qddot, density)
+        self.raw[self.n] = record
+        self.n += 1
+
+    def _state(self, t: float, x: Vector, qddot: Vector, density: float) -> None:
+        k, d = self.n, self.data
+        self.time[k] = t
+        self.states[k] = x
+        d["qddot"][k] = qddot
+        d["q_command"][k] = self.flight.command(t, x)
+        d["density"][k] = density
 
     def _loads(self, k: int, x: Vector, ev: Evaluation) -> None:
         """The generalized actuator forces at this record (SPEC.md section 6)."""
@@ -161,26 +146,84 @@ class _Recorder:
         d["joint_moment"][k] = jl.total
         for term in EXACT_TERMS:
             d[f"joint_moment_{term}"][k] = getattr(jl, term)
-        d["joint_moment_paper"][k] = jl.paper_total
         for term in ("panel", "panel_rate", "mixed", "mixed_literal"):
             d[f"joint_moment_paper_{term}"][k] = getattr(jl, f"paper_{term}")
-        d["joint_power"][k] = jl.total * x[lay.qdot]
 
     def result(self, attrs: dict[str, Any]) -> SimulationResult:
-        n = self.n
-        t, p = self.time[:n], self.data["joint_power"][:n]
+        n, d, lay = self.n, self.data, self.flight.layout
+        if self._fields:
+            for name, sl in self._fields:
+                if name == "joint_moment_total":
+                    d["joint_moment"][:n] = self.raw[:n, sl]
+                elif name == "drag_moment_body":
+                    self.drag_moment[:n] = self.raw[:n, sl]
+                elif name in d:
+                    d[name][:n] = self.raw[:n, sl]
+        xs = self.states[:n]
+        for name, part in (
+            ("position_ned", lay.position_ned),
+            ("attitude", lay.attitude),
+            ("velocity_body", lay.velocity_body),
+            ("omega_body", lay.omega_body),
+            ("q", lay.q),
+            ("qdot", lay.qdot),
+        ):
+            d[name][:n] = xs[:, part]
+        v = xs[:, lay.velocity_body]
+        speed = np.linalg.norm(v, axis=1)
+        alpha = np.arctan2(v[:, 2], v[:, 0])
+        with np.errstate(invalid="ignore", divide="ignore"):
+            beta = np.where(
+                speed > 0, np.arcsin(np.clip(v[:, 1] / np.where(speed > 0, speed, 1.0), -1, 1)), 0.0
+            )
+        d["airspeed"][:n] = speed
+        d["alpha"][:n] = alpha
+        d["beta"][:n] = beta
+        w, qx, qy, qz = xs[:, 3], xs[:, 4], xs[:, 5], xs[:, 6]
+        d["euler_angles"][:n] = np.column_stack(
+            [
+                np.arctan2(2 * (w * qx + qy * qz), 1 - 2 * (qx * qx + qy * qy)),
+                np.arcsin(np.clip(2 * (w * qy - qz * qx), -1.0, 1.0)),
+                np.arctan2(2 * (w * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz)),
+            ]
+        )
+        d["altitude"][:n] = -xs[:, 2]
+        ref = self.flight.aircraft.reference
+        qs = 0.5 * d["density"][:n] * speed * speed * ref.area
+        force = d["aero_force_body"][:n] + d["drag_force_body"][:n]
+        moment = d["aero_moment_body"][:n] + self.drag_moment[:n] - np.cross(np.asarray(ref.point), force)
+        lift_dir = np.column_stack([np.sin(alpha), np.zeros(n), -np.cos(alpha)])
+        with np.errstate(invalid="ignore", divide="ignore"):
+            inv = np.where(qs > 0.0, 1.0 / np.where(qs > 0.0, qs, 1.0), np.nan)
+            unit_v = v / np.where(speed > 0, speed, 1.0)[:, None]
+        d["CL"][:n] = np.einsum("ij,ij->i", force, lift_dir) * inv
+        d["CD"][:n] = -np.einsum("ij,ij->i", force, unit_v) * inv
+        d["CY"][:n] = force[:, 1] * inv
+        d["Cl"][:n] = moment[:, 0] * inv / ref.span
+        d["Cm"][:n] = moment[:, 1] * inv / ref.chord
+        d["Cn"][:n] = moment[:, 2] * inv / ref.span
+        d["joint_moment_paper"][:n] = (
+            d["joint_moment_cm"][:n]
+            + d["joint_moment_paper_panel"][:n]
+            + d["joint_moment_paper_panel_rate"][:n]
+            + d["joint_moment_paper_mixed"][:n]
+            + d["joint_moment_aero"][:n]
+            + d["joint_moment_gravity"][:n]
+        )
+        d["joint_power"][:n] = d["joint_moment"][:n] * d["qdot"][:n]
+        t, p = self.time[:n], d["joint_power"][:n]
         for name, part in (
             ("joint_energy", p),
             ("joint_energy_drawn", np.maximum(p, 0.0)),
             ("joint_energy_returned", np.minimum(p, 0.0)),
         ):
-            e = self.data[name][:n]
+            e = d[name][:n]
             if n:
                 e[0] = 0.0
                 e[1:] = np.cumsum(0.5 * (part[1:] + part[:-1]) * np.diff(t)[:, None], axis=0)
         return SimulationResult(
             self.time[:n].copy(),
-            {k: v[:n].copy() for k, v in self.data.items()},
+            {k: v[:n].copy() for k, v in d.items()},
             self.flight.aircraft.joint_names,
             attrs,
         )
@@ -434,6 +477,8 @@ def _run_rk4(flight, x0, t_end, dt, output_dt, alpha_limit, v0, progress, attrs)
             f"output_dt = {output_dt!r} is invalid: for RK4 it must be a multiple of dt = {dt:g} s"
         )
     rec = _Recorder(flight, n // every + 2, bool(attrs["hessian"]))
+    fast = flight.kernel is not None
+    lay = flight.layout
     x = x0.copy()
     reason = None
     t = 0.0
@@ -442,12 +487,20 @@ def _run_rk4(flight, x0, t_end, dt, output_dt, alpha_limit, v0, progress, attrs)
         for k in range(n + 1):
             t = round(k * dt, 12)  # grid times exact to 1e-12 s, so commands at them line up
             try:
-                k1, ev = flight.evaluate(t, x)
+                if fast:
+                    qdd = flight.joint_accelerations(t, x[lay.q], x[lay.qdot], x)
+                    if k % every == 0 or k == n:
+                        k1, record, rho = flight.record(t, x, qdd)
+                        rec.add_record(t, x, qdd, record, rho)
+                    else:
+                        k1 = flight.derivative_at(t, x, qdd)
+                else:
+                    k1, ev = flight.evaluate(t, x)
+                    if k % every == 0 or k == n:
+                        rec.add(t, x, ev)
             except MorphwingError as e:
                 reason = f"{type(e).__name__}: {e}"
                 break
-            if k % every == 0 or k == n:
-                rec.add(t, x, ev)
             if k == n:
                 break
             try:
@@ -467,6 +520,8 @@ def _run_rk4(flight, x0, t_end, dt, output_dt, alpha_limit, v0, progress, attrs)
                 bar.refresh()
     finally:
         bar.close()
+    if fast:
+        attrs["lattice_stats"] = dict(flight.kernel.stats())
     result = rec.result(attrs)
     if reason is not None:
         result.status, result.failure_time, result.failure_reason = "failed", t, reason

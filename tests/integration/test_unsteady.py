@@ -131,9 +131,10 @@ def test_unchanged_shape_superposition_equals_the_full_solve():
 
 def test_shape_tolerance_reuses_the_lattice_within_1e_10():
     """A joint motion below shape_tolerance (1e-12 rad) moves the panels by
-    ~1e-12 m: reusing the cached lattice changes the loads by far less than
-    1e-10 relative (SPEC.md section 5's solve is smooth in the geometry), and
-    a motion above it rebuilds the lattice."""
+    ~1e-12 m: reusing the cached lattice changes every panel force by less
+    than 1e-10 of the largest (SPEC.md section 5's solve is smooth in the
+    geometry: ~1e-12 per 1e-12 rad on this mesh), and a motion above it
+    rebuilds the lattice."""
     ac = mw.gull_wing()
     loads = LatticeLoads(ac)
     q = ac.q0.copy()
@@ -144,5 +145,5 @@ def test_shape_tolerance_reuses_the_lattice_within_1e_10():
     assert loads._cache is cached  # reused
     exact = LatticeLoads(ac, reuse=False).evaluate(v, w, q + 5e-13, qd)
     assert np.abs(near.panel_force - exact.panel_force).max() < 1e-10 * np.abs(exact.panel_force).max()
-    loads.evaluate(v, w, q + 1e-9, qd)
+    loads.evaluate(v, w, q + 2e-12, qd)
     assert loads._cache is not cached  # rebuilt

@@ -7,9 +7,14 @@
 //! * [`vlm`]: the vortex-lattice method of SPEC.md section 5: Biot-Savart
 //!   kernels, the frozen [`vlm::Lattice`], and the factor-once
 //!   [`vlm::SteadySolver`].
+//! * [`model`]: the tree of bodies with its mass elements: mass sums,
+//!   point kinematics, generalized actuator forces.
+//! * [`flight`]: the state derivative in flight in one call, with the
+//!   lattice reused while the shape stays put and refitted when it moves.
 #![deny(unsafe_code)]
 
 pub mod error;
+pub mod flight;
 pub mod model;
 mod simd;
 pub mod vlm;

@@ -5,6 +5,7 @@
 
 mod arrays;
 mod errors;
+mod flight;
 mod model;
 mod vlm;
 
@@ -23,6 +24,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<vlm::LatticeBasis>()?;
     m.add_function(wrap_pyfunction!(vlm::induced_velocity, m)?)?;
     m.add_class::<model::MultibodyModel>()?;
+    m.add_class::<flight::FlightKernel>()?;
     m.add_function(wrap_pyfunction!(model::point_masses_from_inertia, m)?)?;
     Ok(())
 }

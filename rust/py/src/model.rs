@@ -30,7 +30,7 @@ fn mat<'py>(py: Python<'py>, flat: Vec<f64>, shape: &[usize]) -> PyResult<Bound<
 #[derive(Debug)]
 #[pyclass(frozen, module = "morphwing._core")]
 pub struct MultibodyModel {
-    inner: Arc<Model>,
+    pub(crate) inner: Arc<Model>,
 }
 
 #[pymethods]

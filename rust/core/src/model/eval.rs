@@ -210,7 +210,7 @@ impl Model {
     /// `s_j x (r - c_j)` for a revolute joint, `s_j` for a prismatic one
     /// (SPEC.md section 2).
     #[inline]
-    pub(super) fn joint_jacobian(&self, poses: &Poses, j: usize, r: V3) -> V3 {
+    pub fn joint_jacobian(&self, poses: &Poses, j: usize, r: V3) -> V3 {
         match self.joints[j].kind {
             JointKind::Revolute => {
                 let o = poses.origin[j];

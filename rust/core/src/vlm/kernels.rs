@@ -16,6 +16,21 @@
 //! v = gamma / (4 pi) * (d x r1) / |d x r1|^2 * (1 + d . r1 / |r1|)
 //! ```
 //!
+//! Both are evaluated in the equivalent forms
+//!
+//! ```text
+//! v = gamma / (4 pi) * (r1 x r2) (|r1| + |r2|) / (|r1| |r2| (|r1| |r2| + r1 . r2))
+//! v = gamma / (4 pi) * (d x r1) / (|r1| (|r1| - d . r1))
+//! ```
+//!
+//! (using `|r1 x r2|^2 = (|r1||r2| - r1.r2)(|r1||r2| + r1.r2)` and
+//! `|d x r|^2 = (|r| - d.r)(|r| + d.r)`) where `r1 . r2 >= 0` and
+//! `d . r1 <= 0`: beside the extension of a filament beyond its ends (where
+//! the panels of one row see their neighbours' bound legs) the first forms
+//! take the difference of nearly equal cosines and lose digits as the point
+//! nears the line; the second do not. Elsewhere (beside the filament itself)
+//! the first forms are the accurate ones and are kept.
+//!
 //! A horseshoe vortex is the sum of the leg from infinity (far along `d`) to
 //! `a`, the bound leg `a -> b`, and the leg from `b` to infinity along `d`.
 //!
@@ -71,7 +86,7 @@ pub fn semi_infinite(p: [f64; 3], a: [f64; 3], d: [f64; 3], core: f64) -> [f64; 
 ///
 /// The same sum as [`segment`] `(a, b)` plus the two [`semi_infinite`] legs,
 /// arranged for speed: the three legs share `r1 = p - a`, `r2 = p - b` and
-/// their norms, and the five reciprocals the legs need come from a single
+/// their norms, and the three reciprocals the legs need come from a single
 /// division (the hot loop is bound by division and square-root throughput).
 #[inline(always)]
 pub fn horseshoe(p: [f64; 3], a: [f64; 3], b: [f64; 3], d: [f64; 3], core: f64) -> [f64; 3] {
@@ -94,35 +109,35 @@ pub fn horseshoe(p: [f64; 3], a: [f64; 3], b: [f64; 3], d: [f64; 3], core: f64) 
     let in_b = cb2 <= core2 * dot(r0, r0) || s1 == 0.0 || s2 == 0.0;
     let in_a = ca2 <= core2 || s1 == 0.0;
     let in_c = cc2 <= core2 || s2 == 0.0;
-    // Guarded denominators (1 where a leg is cut off or a norm vanishes).
-    let gn1 = if s1 == 0.0 { 1.0 } else { n1 };
-    let gn2 = if s2 == 0.0 { 1.0 } else { n2 };
-    let gb = if in_b { 1.0 } else { cb2 };
-    let ga = if in_a { 1.0 } else { ca2 };
-    let gc = if in_c { 1.0 } else { cc2 };
-    let n12 = gn1 * gn2;
-    let ac = ga * gc;
-    let q = 1.0 / (n12 * gb * ac);
-    let inv_n1 = q * gn2 * gb * ac;
-    let inv_n2 = q * gn1 * gb * ac;
-    let inv_b = q * n12 * ac;
-    let inv_a = q * n12 * gb * gc;
-    let inv_c = q * n12 * gb * ga;
-    let kb = if in_b {
-        0.0
+    // Numerators and denominators, in the form free of cancellation on each
+    // side (module docs), guarded (1 where a leg is cut off).
+    let n12 = n1 * n2;
+    let c12 = dot(r1, r2);
+    let (num_b, den_b) = if c12 >= 0.0 {
+        (n1 + n2, n12 * (n12 + c12))
     } else {
-        INV_4PI * (dot(r0, r1) * inv_n1 - dot(r0, r2) * inv_n2) * inv_b
+        ((n1 + n2) * (n12 - c12), n12 * cb2)
     };
-    let ka = if in_a {
-        0.0
+    let e1 = dot(d, r1);
+    let (num_a, den_a) = if e1 <= 0.0 {
+        (1.0, n1 * (n1 - e1))
     } else {
-        -INV_4PI * (1.0 + dot(d, r1) * inv_n1) * inv_a
+        (n1 + e1, n1 * ca2)
     };
-    let kc = if in_c {
-        0.0
+    let e2 = dot(d, r2);
+    let (num_c, den_c) = if e2 <= 0.0 {
+        (1.0, n2 * (n2 - e2))
     } else {
-        INV_4PI * (1.0 + dot(d, r2) * inv_n2) * inv_c
+        (n2 + e2, n2 * cc2)
     };
+    let gb = if in_b { 1.0 } else { den_b };
+    let ga = if in_a { 1.0 } else { den_a };
+    let gc = if in_c { 1.0 } else { den_c };
+    let q = 1.0 / (gb * ga * gc);
+    let kb = if in_b { 0.0 } else { INV_4PI * num_b * q * ga * gc };
+    // Leg a comes in from infinity (circulation about -d), leg b goes out.
+    let ka = if in_a { 0.0 } else { -INV_4PI * num_a * q * gb * gc };
+    let kc = if in_c { 0.0 } else { INV_4PI * num_c * q * gb * ga };
     [
         kb * cb[0] + ka * ca[0] + kc * cc[0],
         kb * cb[1] + ka * ca[1] + kc * cc[1],
@@ -139,10 +154,14 @@ fn segment_from(r1: [f64; 3], r2: [f64; 3], n1: f64, n2: f64, core: f64) -> [f64
     let l2 = dot(r0, r0);
     // Distance to the line is |c| / |r0|: inside the core, no velocity.
     let inside = c2 <= core * core * l2 || n1 == 0.0 || n2 == 0.0;
+    let n12 = n1 * n2;
+    let c12 = dot(r1, r2);
     let scale = if inside {
         0.0
+    } else if c12 >= 0.0 {
+        INV_4PI * (n1 + n2) / (n12 * (n12 + c12))
     } else {
-        INV_4PI * (dot(r0, r1) / n1 - dot(r0, r2) / n2) / c2
+        INV_4PI * (n1 + n2) * (n12 - c12) / (n12 * c2)
     };
     [c[0] * scale, c[1] * scale, c[2] * scale]
 }
@@ -153,10 +172,13 @@ fn semi_from(r: [f64; 3], n: f64, d: [f64; 3], core: f64) -> [f64; 3] {
     let c = cross(d, r);
     let c2 = dot(c, c);
     let inside = c2 <= core * core || n == 0.0;
+    let e = dot(d, r);
     let scale = if inside {
         0.0
+    } else if e <= 0.0 {
+        INV_4PI / (n * (n - e))
     } else {
-        INV_4PI * (1.0 + dot(d, r) / n) / c2
+        INV_4PI * (n + e) / (n * c2)
     };
     [c[0] * scale, c[1] * scale, c[2] * scale]
 }
@@ -219,6 +241,27 @@ mod tests {
         for i in 0..3 {
             assert!((v[i] - q[i]).abs() < 1e-9, "{v:?} vs {q:?}");
         }
+    }
+
+    /// Beside the extension of a segment, at distance h from its line and
+    /// s1 < s2 from its ends, |v| = (cos t1 - cos t2) / (4 pi h) =
+    /// h (1/s1^2 - 1/s2^2) / (8 pi) (1 + O(h^2/s^2)) (Katz and Plotkin 2001,
+    /// Eq. 2.68 expanded): the stable forms keep full precision where the
+    /// difference of cosines would lose (s/h)^2 eps, here 1e-5 relative.
+    #[test]
+    fn segment_is_accurate_beside_its_extension() {
+        let (s1, s2, h) = (0.05, 0.1, 1e-7);
+        let a = [0.3, -s1, 0.2];
+        let b = [0.3, -s2, 0.2];
+        let p = [0.3, 0.0, 0.2 + h];
+        let expected = h * (1.0 / (s1 * s1) - 1.0 / (s2 * s2)) / (8.0 * PI);
+        let v = segment(p, a, b, 1e-9);
+        assert!((norm(v) - expected).abs() < 1e-10 * expected, "{v:?} {expected}");
+        let d = [0.0, 1.0, 0.0];
+        let v = semi_infinite([0.3, -0.05, 0.2 + h], [0.3, 0.0, 0.2], d, 1e-9);
+        // beside the ray's backward extension: |v| = (1 - cos t) / (4 pi h) = h / (8 pi s^2)
+        let e = h / (8.0 * PI * 0.05 * 0.05);
+        assert!((norm(v) - e).abs() < 1e-10 * e, "{v:?} {e}");
     }
 
     /// Reversing a filament reverses its velocity (antisymmetry of

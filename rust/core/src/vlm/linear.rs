@@ -19,13 +19,22 @@
 //! system is too badly conditioned for single precision) the solve falls
 //! back to an f64 LU factorization, made once and used from then on, so the
 //! answer is always the double-precision one.
+//!
+//! The same refinement solves a *nearby* matrix with factors it borrows
+//! ([`MixedLu::refit`]): the lattice of a shape that moved a little since
+//! the last factorization. The iteration is then preconditioned by the old
+//! LU and converges as long as `|I - A_new LU_old^-1|` is well below one,
+//! to the same backward error as a fresh factorization; when it stops
+//! converging fast (more than [`BORROWED_MAX_REFINEMENTS`] steps, or a step
+//! that does not halve the error) the new matrix is factored after all.
 
-use crate::error::{CoreError, CoreResult};
+use crate::error::{check_finite, CoreError, CoreResult};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::lu::partial_pivoting::{factor, solve};
 use faer::perm::PermRef;
 use faer::{Accum, Conj, MatMut, MatRef, Par};
-use std::sync::OnceLock;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, OnceLock};
 
 /// Factorizations whose ratio of smallest to largest pivot magnitude is
 /// below this are refused as singular or too badly conditioned to trust.
@@ -41,6 +50,12 @@ const STAGNATION_ACCEPT: f64 = 16.0;
 
 /// Refinement steps before falling back to the f64 factorization.
 const MAX_REFINEMENTS: usize = 10;
+
+/// Refinement steps allowed with borrowed factors (a nearby matrix's)
+/// before the matrix is factored itself: a fresh f32 factorization needs
+/// two or three, and at a few hundred panels the factorization costs as
+/// much as some twenty steps of one right-hand side.
+pub const BORROWED_MAX_REFINEMENTS: usize = 8;
 
 /// LU factors with their row permutation, column-major.
 #[derive(Debug)]
@@ -89,6 +104,15 @@ impl<T: faer::traits::ComplexField + Copy> Factors<T> {
     }
 }
 
+/// f32 LU factors that several systems can share ([`MixedLu::into_parts`],
+/// [`MixedLu::refit`]).
+#[derive(Debug, Clone)]
+pub struct SharedFactors {
+    n: usize,
+    factors: Arc<Factors<f32>>,
+    pivot_ratio: f64,
+}
+
 /// A square system `A x = b` factored once, solved to f64 accuracy.
 #[derive(Debug)]
 pub struct MixedLu {
@@ -96,25 +120,40 @@ pub struct MixedLu {
     /// The matrix itself, f64, column-major (for the residuals).
     a: Vec<f64>,
     a_norm_inf: f64,
-    single: Factors<f32>,
+    /// f32 factors: of `a` itself, or (`borrowed`) of a nearby matrix.
+    single: Arc<Factors<f32>>,
+    borrowed: bool,
+    /// `a`'s own f32 factors, made when borrowed ones stop converging.
+    own: OnceLock<Arc<Factors<f32>>>,
     double: OnceLock<Factors<f64>>,
     pivot_ratio: f64,
+    /// Refinement steps taken by the last solve.
+    last_steps: AtomicUsize,
+}
+
+fn norm_inf(a: &[f64], n: usize) -> f64 {
+    let mut row_sums = vec![0.0f64; n];
+    for j in 0..n {
+        for i in 0..n {
+            row_sums[i] += a[i + n * j].abs();
+        }
+    }
+    row_sums.iter().fold(0.0f64, |m, s| m.max(*s))
 }
 
 impl MixedLu {
     /// Factor the column-major `n x n` matrix `a`. Fails if it is singular.
     pub fn new(a: Vec<f64>, n: usize) -> CoreResult<Self> {
-        let mut a_norm_inf = 0.0f64;
-        let mut row_sums = vec![0.0f64; n];
-        for j in 0..n {
-            for i in 0..n {
-                row_sums[i] += a[i + n * j].abs();
-            }
-        }
-        for s in &row_sums {
-            a_norm_inf = a_norm_inf.max(*s);
-        }
-        let single = factor(a.iter().map(|&x| x as f32).collect(), n);
+        Self::new_in(a, n, Vec::new())
+    }
+
+    /// [`Self::new`] with `buffer` (any length) as the storage of the f32
+    /// factors, so a rebuilt system need not fault in fresh pages.
+    pub fn new_in(a: Vec<f64>, n: usize, mut buffer: Vec<f32>) -> CoreResult<Self> {
+        let a_norm_inf = norm_inf(&a, n);
+        buffer.clear();
+        buffer.extend(a.iter().map(|&x| x as f32));
+        let single = factor(buffer, n);
         let mut pivot_ratio = pivot_ratio_of(&single.lu, n, |x| f64::from(*x));
         let double = OnceLock::new();
         if pivot_ratio.is_nan() || pivot_ratio < SINGLE_PIVOT_RATIO_MIN {
@@ -132,10 +171,81 @@ impl MixedLu {
             n,
             a,
             a_norm_inf,
-            single,
+            single: Arc::new(single),
+            borrowed: false,
+            own: OnceLock::new(),
             double,
             pivot_ratio,
+            last_steps: AtomicUsize::new(0),
         })
+    }
+
+    /// Take the system apart for the next matrix of the same order: its f64
+    /// matrix storage, and the f32 factors in use (to borrow, see
+    /// [`Self::refit`]).
+    pub fn into_parts(self) -> (Vec<f64>, SharedFactors) {
+        let f = self.own.into_inner().unwrap_or(self.single);
+        (
+            self.a,
+            SharedFactors {
+                n: self.n,
+                factors: f,
+                pivot_ratio: self.pivot_ratio,
+            },
+        )
+    }
+
+    /// The system of the nearby matrix `a` (column-major, the order of
+    /// `factors`), solved with `factors` as the preconditioner of the
+    /// refinement: no factorization now; `a` is factored on the first solve
+    /// the borrowed factors cannot carry. Fails if `a` has another order or
+    /// is not finite.
+    pub fn refit(a: Vec<f64>, factors: SharedFactors) -> CoreResult<Self> {
+        let n = factors.n;
+        if a.len() != n * n {
+            return Err(CoreError::Shape {
+                name: "matrix",
+                expected: format!("{n} x {n} (the order of the borrowed factors)"),
+                got: format!("{} entries", a.len()),
+            });
+        }
+        check_finite("matrix", &a)?;
+        let a_norm_inf = norm_inf(&a, n);
+        Ok(Self {
+            n,
+            a,
+            a_norm_inf,
+            single: factors.factors,
+            borrowed: true,
+            own: OnceLock::new(),
+            double: OnceLock::new(),
+            pivot_ratio: factors.pivot_ratio,
+            last_steps: AtomicUsize::new(0),
+        })
+    }
+
+    /// Take the system apart to be factored again: its f64 matrix storage
+    /// and, if no other system borrows them, the storage of its f32 factors.
+    pub fn into_buffers(self) -> (Vec<f64>, Vec<f32>) {
+        let f = self.own.into_inner().unwrap_or(self.single);
+        let buf = Arc::try_unwrap(f).map(|f| f.lu).unwrap_or_default();
+        (self.a, buf)
+    }
+
+    /// Whether the f32 factors in use are another matrix's ([`Self::refit`])
+    /// and have served every solve so far.
+    pub fn borrows_factors(&self) -> bool {
+        self.borrowed && self.own.get().is_none() && self.double.get().is_none()
+    }
+
+    /// Whether this system was made by [`Self::refit`].
+    pub fn is_refit(&self) -> bool {
+        self.borrowed
+    }
+
+    /// Refinement steps of the last solve (0 before any, or in f64).
+    pub fn last_refinements(&self) -> usize {
+        self.last_steps.load(Ordering::Relaxed)
     }
 
     /// Order of the system.
@@ -173,6 +283,34 @@ impl MixedLu {
             double.solve_in_place(rhs, n, k);
             return;
         }
+        if let Some(own) = self.own.get() {
+            if self.refine(own, rhs, k, MAX_REFINEMENTS) {
+                return;
+            }
+        } else if self.borrowed {
+            if self.refine(&self.single, rhs, k, BORROWED_MAX_REFINEMENTS) {
+                return;
+            }
+            // The borrowed factors stopped paying: factor this matrix.
+            let own = Arc::new(factor(self.a.iter().map(|&x| x as f32).collect(), n));
+            let ratio = pivot_ratio_of(&own.lu, n, |x| f64::from(*x));
+            let own = self.own.get_or_init(|| own);
+            if ratio >= SINGLE_PIVOT_RATIO_MIN && self.refine(own, rhs, k, MAX_REFINEMENTS) {
+                return;
+            }
+        } else if self.refine(&self.single, rhs, k, MAX_REFINEMENTS) {
+            return;
+        }
+        let double = self.double.get_or_init(|| factor(self.a.clone(), n));
+        double.solve_in_place(rhs, n, k);
+        self.last_steps.store(0, Ordering::Relaxed);
+    }
+
+    /// Iterative refinement of `A X = rhs` with the f32 factors `f`, at most
+    /// `max_steps` steps; on convergence `rhs` holds the solution and the
+    /// result is true, otherwise `rhs` is left as it was.
+    fn refine(&self, f: &Factors<f32>, rhs: &mut [f64], k: usize, max_steps: usize) -> bool {
+        let n = self.n;
         let b = rhs.to_vec();
         let tol = (n as f64).sqrt() * f64::EPSILON;
         let b_norm = col_norms(&b, n, k);
@@ -181,11 +319,13 @@ impl MixedLu {
         let mut r32 = vec![0.0f32; n * k];
         let mut prev = f64::INFINITY;
         let mut converged = false;
-        for _ in 0..MAX_REFINEMENTS {
+        let mut steps = 0;
+        for _ in 0..max_steps {
+            steps += 1;
             for (s, v) in r32.iter_mut().zip(&r) {
                 *s = *v as f32;
             }
-            self.single.solve_in_place(&mut r32, n, k);
+            f.solve_in_place(&mut r32, n, k);
             for (xv, d) in x.iter_mut().zip(&r32) {
                 *xv += f64::from(*d);
             }
@@ -213,18 +353,17 @@ impl MixedLu {
             }
             if err > 0.5 * prev {
                 // Stagnation: accept at the residual's own round-off floor,
-                // otherwise single precision cannot resolve this system.
+                // otherwise these factors cannot resolve this system.
                 converged = err <= STAGNATION_ACCEPT * n as f64 * f64::EPSILON;
                 break;
             }
             prev = err;
         }
+        self.last_steps.store(steps, Ordering::Relaxed);
         if converged {
             rhs.copy_from_slice(&x);
-        } else {
-            let double = self.double.get_or_init(|| factor(self.a.clone(), n));
-            double.solve_in_place(rhs, n, k);
         }
+        converged
     }
 }
 

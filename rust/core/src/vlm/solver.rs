@@ -94,6 +94,19 @@ pub fn assemble_velocity(lat: &Lattice, points: [&[f64]; 3], out: &mut [f64]) {
         });
 }
 
+/// The velocity influence of the lattice at its own force points
+/// (`3n x n`, column-major; resized to fit).
+fn assemble_force_wash(lat: &Lattice, out: &mut Vec<f64>) {
+    let n = lat.len();
+    out.resize(3 * n * n, 0.0);
+    let fp = [
+        &lat.force_point[0][..],
+        &lat.force_point[1][..],
+        &lat.force_point[2][..],
+    ];
+    assemble_velocity(lat, fp, out);
+}
+
 /// Velocity induced at `points` (`m x 3`, row-major) by the lattice carrying
 /// circulations `gamma`, summed without forming a matrix.
 pub fn induced_velocity(lat: &Lattice, points: &[f64], gamma: &[f64]) -> CoreResult<Vec<f64>> {
@@ -251,12 +264,7 @@ impl SteadySolver {
             || MixedLu::new(a, n),
             || {
                 let mut w = vec![0.0; 3 * n * n];
-                let fp = [
-                    &lattice.force_point[0][..],
-                    &lattice.force_point[1][..],
-                    &lattice.force_point[2][..],
-                ];
-                assemble_velocity(&lattice, fp, &mut w);
+                assemble_force_wash(&lattice, &mut w);
                 w
             },
         );
@@ -267,6 +275,67 @@ impl SteadySolver {
             rigid: OnceLock::new(),
             rigid_calls: AtomicUsize::new(0),
         })
+    }
+
+    /// The lattice of a nearby shape (the same panels, moved a little), with
+    /// this solver's factorization as the preconditioner of its solves
+    /// ([`MixedLu::refit`]): both influence matrices are assembled anew into
+    /// this solver's storage, the factorization is borrowed, and the new
+    /// matrix is factored only if the refinement with the borrowed factors
+    /// stops converging fast. Results are the new lattice's to f64 round-off
+    /// either way.
+    pub fn refit(self, lattice: Lattice) -> CoreResult<Self> {
+        self.check_same_size(&lattice)?;
+        let (mut a, factors) = self.system.into_parts();
+        let mut w = self.wash_force;
+        assemble_normalwash(&lattice, &mut a);
+        assemble_force_wash(&lattice, &mut w);
+        Ok(Self {
+            system: MixedLu::refit(a, factors)?,
+            lattice,
+            wash_force: w,
+            rigid: OnceLock::new(),
+            rigid_calls: AtomicUsize::new(0),
+        })
+    }
+
+    /// [`Self::new`] for a lattice of the same size, assembled and factored
+    /// from scratch into this solver's storage (no page faults on fresh
+    /// memory: the from-scratch baseline at the cost of its arithmetic).
+    pub fn rebuild(self, lattice: Lattice) -> CoreResult<Self> {
+        self.check_same_size(&lattice)?;
+        let n = lattice.len();
+        let (mut a, buf) = self.system.into_buffers();
+        let mut w = self.wash_force;
+        assemble_normalwash(&lattice, &mut a);
+        let (system, ()) = rayon::join(
+            || MixedLu::new_in(a, n, buf),
+            || assemble_force_wash(&lattice, &mut w),
+        );
+        Ok(Self {
+            system: system?,
+            lattice,
+            wash_force: w,
+            rigid: OnceLock::new(),
+            rigid_calls: AtomicUsize::new(0),
+        })
+    }
+
+    fn check_same_size(&self, lattice: &Lattice) -> CoreResult<()> {
+        let n = lattice.len();
+        if n != self.lattice.len() {
+            return Err(CoreError::Shape {
+                name: "lattice",
+                expected: format!("{} panels (the lattice it replaces)", self.lattice.len()),
+                got: format!("{n} panels"),
+            });
+        }
+        Ok(())
+    }
+
+    /// The normal-wash system and its factorization.
+    pub fn system(&self) -> &MixedLu {
+        &self.system
     }
 
     /// Velocity induced at the force points by `k` circulation columns

@@ -1,0 +1,676 @@
+//! The state derivative of a morphing aircraft in flight, in one call
+//! (SPEC.md sections 3 to 6): the per-evaluation path of the integrators.
+//!
+//! [`Flight`] holds the compiled [`Model`], the panels of the vortex lattice
+//! in F at q = 0, and the per-step workspace: the mass-sum workspace, and the
+//! lattice of the current shape with its factorization and unit solutions.
+//! [`Flight::evaluate`] takes the state vector and the joint accelerations
+//! (the actuator model and the commands stay with the caller) and returns
+//! the state derivative, the morphing forces and moments F1..F4 and M1..M4,
+//! and the external loads; with `joint_loads` it also returns the exact
+//! generalized actuator forces of SPEC.md section 6 at that instant.
+//!
+//! State layout (as `morphwing.flight.StateLayout`): NED position (3),
+//! attitude quaternion scalar first (4), V_f (3), omega (3), q (nj),
+//! qdot (nj).
+//!
+//! The lattice (quasi-steady, SPEC.md section 5) is reused three ways:
+//!
+//! * while the shape stays put (q within `shape_tolerance` of the cached
+//!   shape), the onset `-(V_f + omega x x + sum_j x_j qdot_j)` is linear in
+//!   the 6 + nj coefficients (V_f, omega, qdot): from the third evaluation at
+//!   a shape on, each evaluation superposes 6 + nj unit solutions (O(n k), no
+//!   n x n work);
+//! * the first two evaluations at a new shape solve their onset directly;
+//! * a new shape assembles both influence matrices and solves with the last
+//!   factorization as the preconditioner of the refinement
+//!   ([`SteadySolver::refit`]), factoring anew only when that stops
+//!   converging fast.
+//!
+//! With `reuse = false` every evaluation poses, assembles, factors and
+//! solves from scratch (the baseline of the benchmarks).
+
+use crate::error::{check_finite, check_len, CoreError, CoreResult};
+use crate::model::{BodyMotion, Configuration, GeneralizedForces, Model, PointForces, Poses, Workspace};
+use crate::vlm::{Lattice, OnsetBasis, Solution, SteadySolver};
+use nalgebra::{Matrix6, Vector6};
+
+type V3 = [f64; 3];
+
+/// Standard gravity, m/s^2 (SPEC.md section 1).
+pub const G0: f64 = 9.80665;
+
+/// Entries of the state vector before the joint coordinates.
+pub const RIGID_STATE: usize = 13;
+
+/// Evaluations at one shape solved directly before its unit solutions are
+/// made (a shape met by two Runge-Kutta stages costs two single solves, one
+/// held longer pays for 6 + nj unit solutions once).
+const DIRECT_USES: usize = 2;
+
+#[inline]
+fn cross(a: V3, b: V3) -> V3 {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+#[inline]
+fn add(a: V3, b: V3) -> V3 {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+#[inline]
+fn scale(s: f64, a: V3) -> V3 {
+    [s * a[0], s * a[1], s * a[2]]
+}
+
+fn mat_vec(m: &[[f64; 3]; 3], v: V3) -> V3 {
+    [
+        m[0][0] * v[0] + m[0][1] * v[1] + m[0][2] * v[2],
+        m[1][0] * v[0] + m[1][1] * v[1] + m[1][2] * v[2],
+        m[2][0] * v[0] + m[2][1] * v[1] + m[2][2] * v[2],
+    ]
+}
+
+/// Panels of the vortex lattice, fixed to the bodies of the model.
+#[derive(Debug, Clone)]
+pub struct Panels {
+    /// `n x 4 x 3` corners `[le_a, le_b, te_a, te_b]` in F at q = 0, m.
+    pub corners0: Vec<f64>,
+    /// Strip of each panel (as [`Lattice::new`]).
+    pub strips: Vec<usize>,
+    /// Body of each panel.
+    pub body: Vec<usize>,
+    /// Direction of the trailing legs, body axes.
+    pub trailing: V3,
+}
+
+/// Everything of the aircraft besides the model and the panels.
+#[derive(Debug, Clone, Copy)]
+pub struct FlightOptions {
+    /// Include gravity (m g_b at the CM).
+    pub gravity: bool,
+    /// Keep the second-order geometric terms of v'dot (false: the paper's
+    /// first-order approximation, its Eq. 34).
+    pub hessian: bool,
+    /// Non-lifting drag area CD0 S + fuselage drag area, m^2 (acts at
+    /// `reference_point`, only with a lattice, as the Python model).
+    pub drag_area: f64,
+    pub reference_point: V3,
+    /// Thrust line: point and unit direction, body axes.
+    pub thrust_point: V3,
+    pub thrust_direction: V3,
+    /// Reuse the lattice while the shape stays put and refit it when it
+    /// moves (false: the from-scratch baseline).
+    pub reuse: bool,
+    /// Joint motion (rad or m) below which the shape counts as unchanged.
+    pub shape_tolerance: f64,
+}
+
+/// A force (N) and its moment about O (N m), body axes.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Loads {
+    pub force: V3,
+    pub moment: V3,
+}
+
+/// What acts on the aircraft besides the lattice, gravity and its own
+/// motion, at one instant.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Surroundings {
+    /// Air density, kg/m^3 (the caller's atmosphere).
+    pub density: f64,
+    /// Thrust magnitude along the thrust line, N.
+    pub thrust: f64,
+    /// Further external loads (body axes, moment about O).
+    pub extra: Loads,
+}
+
+/// One evaluation of the state derivative.
+#[derive(Debug, Clone, Default)]
+pub struct FlightEvaluation {
+    /// The state derivative (the q and qdot entries are qdot and qddot).
+    pub dx: Vec<f64>,
+    /// Vdot_f (body-axis derivative), m/s^2, and omegadot, rad/s^2.
+    pub velocity_dot: V3,
+    pub omega_dot: V3,
+    /// F1..F4 (N) and M1..M4 (N m about O), SPEC.md section 3.
+    pub morphing_force: [V3; 4],
+    pub morphing_moment: [V3; 4],
+    /// Lattice, non-lifting drag and thrust loads.
+    pub aero: Loads,
+    pub drag: Loads,
+    pub thrust: Loads,
+    /// g_b = C^T g, m/s^2.
+    pub gravity: V3,
+    /// The generalized actuator forces, if asked for.
+    pub joint_loads: Option<GeneralizedForces>,
+}
+
+/// What the lattice did, counted since the kernel was made.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct LatticeStats {
+    /// Lattices assembled and factored from scratch.
+    pub factorizations: usize,
+    /// Lattices assembled and solved with borrowed factors.
+    pub refits: usize,
+    /// Refitted lattices whose borrowed factors stopped converging fast, so
+    /// the lattice was factored after all.
+    pub refactored: usize,
+    /// Onsets solved directly (a refined solve and a velocity product).
+    pub direct_solves: usize,
+    /// Unit-solution sets made (6 + nj refined solves at once).
+    pub bases: usize,
+    /// Evaluations by superposition of unit solutions.
+    pub superposed: usize,
+}
+
+/// The lattice of one shape.
+#[derive(Debug)]
+struct Shape {
+    q: Vec<f64>,
+    solver: SteadySolver,
+    /// Joint Jacobians at the collocation and force points, `[i * nj + j]`.
+    jac_c: Vec<V3>,
+    jac_f: Vec<V3>,
+    basis: Option<OnsetBasis>,
+    uses: usize,
+}
+
+/// Whether a refitted shape's borrowed factors stopped converging fast, so
+/// that its own matrix was factored.
+fn refactored(s: &Shape) -> bool {
+    let sys = s.solver.system();
+    sys.is_refit() && !sys.borrows_factors()
+}
+
+/// The compiled flight model with its per-step workspace.
+#[derive(Debug)]
+pub struct Flight {
+    model: Model,
+    panels: Option<Panels>,
+    /// Force points in F at q = 0 (the points of the panel forces).
+    force_points0: Vec<V3>,
+    opts: FlightOptions,
+    ws: Workspace,
+    poses: Poses,
+    shape: Option<Shape>,
+    solution: Solution,
+    onset_c: Vec<f64>,
+    onset_f: Vec<f64>,
+    stats: LatticeStats,
+}
+
+impl Flight {
+    /// Build the kernel. Fails on panels that do not fit the model (a body
+    /// index out of range, a length mismatch) or do not form a lattice.
+    pub fn new(model: Model, panels: Option<Panels>, opts: FlightOptions) -> CoreResult<Self> {
+        for (name, v) in [
+            ("reference_point", &opts.reference_point),
+            ("thrust_point", &opts.thrust_point),
+            ("thrust_direction", &opts.thrust_direction),
+        ] {
+            check_finite(name, v)?;
+        }
+        if !(opts.drag_area.is_finite() && opts.drag_area >= 0.0) {
+            return Err(CoreError::InvalidArgument {
+                name: "drag_area",
+                value: opts.drag_area,
+                rule: "the drag area must be finite and >= 0 m^2",
+            });
+        }
+        if !(opts.shape_tolerance.is_finite() && opts.shape_tolerance >= 0.0) {
+            return Err(CoreError::InvalidArgument {
+                name: "shape_tolerance",
+                value: opts.shape_tolerance,
+                rule: "the shape tolerance must be finite and >= 0",
+            });
+        }
+        if model.mass() <= 0.0 {
+            return Err(CoreError::InvalidArgument {
+                name: "mass",
+                value: model.mass(),
+                rule: "the aircraft needs a positive mass to fly",
+            });
+        }
+        let mut force_points0 = Vec::new();
+        if let Some(p) = &panels {
+            let n = p.strips.len();
+            check_len("corners0", &p.corners0, n, 12)?;
+            if p.body.len() != n {
+                return Err(CoreError::Shape {
+                    name: "panel body",
+                    expected: format!("{n} bodies (one per panel)"),
+                    got: format!("{}", p.body.len()),
+                });
+            }
+            if let Some(&b) = p.body.iter().find(|&&b| b >= model.n_bodies()) {
+                return Err(CoreError::InvalidArgument {
+                    name: "panel body",
+                    value: b as f64,
+                    rule: "every panel must belong to a body of the model",
+                });
+            }
+            let lat = Lattice::new(&p.corners0, &p.strips, p.trailing)?;
+            force_points0 = (0..n)
+                .map(|i| {
+                    [
+                        lat.force_point[0][i],
+                        lat.force_point[1][i],
+                        lat.force_point[2][i],
+                    ]
+                })
+                .collect();
+        }
+        let mut ws = model.workspace();
+        ws.hessian = opts.hessian;
+        let poses = model.poses(&vec![0.0; model.n_joints()])?;
+        Ok(Self {
+            model,
+            panels,
+            force_points0,
+            opts,
+            ws,
+            poses,
+            shape: None,
+            solution: Solution::default(),
+            onset_c: Vec::new(),
+            onset_f: Vec::new(),
+            stats: LatticeStats::default(),
+        })
+    }
+
+    /// Length of the state vector.
+    pub fn state_len(&self) -> usize {
+        RIGID_STATE + 2 * self.model.n_joints()
+    }
+
+    /// The model flown.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// Number of panels (0 without a lattice).
+    pub fn n_panels(&self) -> usize {
+        self.panels.as_ref().map_or(0, |p| p.strips.len())
+    }
+
+    /// What the lattice has done so far.
+    pub fn stats(&self) -> LatticeStats {
+        let mut s = self.stats;
+        if self.shape.as_ref().is_some_and(refactored) {
+            s.refactored += 1;
+        }
+        s
+    }
+
+    /// The panel forces of the last evaluation (`n x 3`, N, at the force
+    /// points of the current shape), empty without a lattice.
+    pub fn panel_forces(&self) -> &[f64] {
+        &self.solution.force
+    }
+
+    /// The circulations of the last evaluation, m^2/s.
+    pub fn circulation(&self) -> &[f64] {
+        &self.solution.gamma
+    }
+
+    /// The state derivative at state `x` with joint accelerations `qddot`
+    /// in `surroundings`; with `joint_loads`, also the generalized actuator
+    /// forces.
+    pub fn evaluate(
+        &mut self,
+        x: &[f64],
+        qddot: &[f64],
+        surroundings: &Surroundings,
+        joint_loads: bool,
+        out: &mut FlightEvaluation,
+    ) -> CoreResult<()> {
+        let Surroundings {
+            density,
+            thrust,
+            extra,
+        } = *surroundings;
+        let nj = self.model.n_joints();
+        check_len("state", x, self.state_len(), 1)?;
+        check_len("qddot", qddot, nj, 1)?;
+        check_finite("state", x)?;
+        check_finite("qddot", qddot)?;
+        check_finite("extra force", &extra.force)?;
+        check_finite("extra moment", &extra.moment)?;
+        for (name, value) in [("density", density), ("thrust", thrust)] {
+            if !value.is_finite() || (name == "density" && value < 0.0) {
+                return Err(CoreError::InvalidArgument {
+                    name,
+                    value,
+                    rule: "density must be finite and >= 0 kg/m^3, thrust finite (N)",
+                });
+            }
+        }
+        let quat = [x[3], x[4], x[5], x[6]];
+        let qn = (quat.iter().map(|v| v * v).sum::<f64>()).sqrt();
+        if qn < 1e-12 {
+            return Err(CoreError::InvalidArgument {
+                name: "attitude quaternion norm",
+                value: qn,
+                rule: "the attitude quaternion must be non-zero",
+            });
+        }
+        let [qw, qx, qy, qz] = quat.map(|v| v / qn);
+        let c = [
+            [
+                1.0 - 2.0 * (qy * qy + qz * qz),
+                2.0 * (qx * qy - qw * qz),
+                2.0 * (qx * qz + qw * qy),
+            ],
+            [
+                2.0 * (qx * qy + qw * qz),
+                1.0 - 2.0 * (qx * qx + qz * qz),
+                2.0 * (qy * qz - qw * qx),
+            ],
+            [
+                2.0 * (qx * qz - qw * qy),
+                2.0 * (qy * qz + qw * qx),
+                1.0 - 2.0 * (qx * qx + qy * qy),
+            ],
+        ];
+        let g_b = if self.opts.gravity {
+            [c[2][0] * G0, c[2][1] * G0, c[2][2] * G0]
+        } else {
+            [0.0; 3]
+        };
+        let v = [x[7], x[8], x[9]];
+        let w = [x[10], x[11], x[12]];
+        let q = &x[RIGID_STATE..RIGID_STATE + nj];
+        let qd = &x[RIGID_STATE + nj..RIGID_STATE + 2 * nj];
+
+        let mut aero = Loads::default();
+        let mut drag = Loads::default();
+        if self.panels.is_some() {
+            aero = self.lattice_loads(q, qd, v, w, density)?;
+            if self.opts.drag_area > 0.0 {
+                let u = scale(-1.0, v);
+                let speed = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt();
+                let f = scale(0.5 * density * speed * self.opts.drag_area, u);
+                drag = Loads {
+                    force: f,
+                    moment: cross(self.opts.reference_point, f),
+                };
+            }
+        } else {
+            self.solution = Solution::default();
+        }
+        let tf = scale(thrust, self.opts.thrust_direction);
+        let thr = Loads {
+            force: tf,
+            moment: cross(self.opts.thrust_point, tf),
+        };
+        let f_ext = add(add(aero.force, drag.force), add(thr.force, extra.force));
+        let m_ext = add(add(aero.moment, drag.moment), add(thr.moment, extra.moment));
+
+        let cfg = Configuration { q, qdot: qd, qddot };
+        self.ws.hessian = self.opts.hessian;
+        let s = self.model.evaluate(&cfg, &mut self.ws)?;
+        let m = s.mass;
+        let md = s.first_moment;
+        let f1 = scale(-1.0, s.first_moment_accel);
+        let f2 = scale(-2.0, cross(w, s.first_moment_rate));
+        let f4 = scale(-1.0, cross(w, cross(w, md)));
+        let m1 = scale(-1.0, mat_vec(&s.inertia_rate, w));
+        let m3 = scale(-1.0, cross(w, s.relative_angular_momentum));
+        let m4 = scale(-1.0, s.relative_angular_momentum_rate);
+        let jw = mat_vec(&s.inertia, w);
+        let rhs_f = add(add(f_ext, scale(m, g_b)), add(add(f1, f2), f4));
+        let rhs_m = add(
+            add(m_ext, cross(md, g_b)),
+            add(add(scale(-1.0, cross(w, jw)), m1), add(m3, m4)),
+        );
+        // Spatial inertia at O: [[m 1, -[md x]], [[md x], J]] (SPEC.md section 3).
+        let mut a = Matrix6::<f64>::zeros();
+        let dx = [[0.0, -md[2], md[1]], [md[2], 0.0, -md[0]], [-md[1], md[0], 0.0]];
+        for i in 0..3 {
+            a[(i, i)] = m;
+            for k in 0..3 {
+                a[(i, 3 + k)] = -dx[i][k];
+                a[(3 + i, k)] = dx[i][k];
+                a[(3 + i, 3 + k)] = s.inertia[i][k];
+            }
+        }
+        let b = Vector6::new(rhs_f[0], rhs_f[1], rhs_f[2], rhs_m[0], rhs_m[1], rhs_m[2]);
+        let sol = a.lu().solve(&b).ok_or(CoreError::InvalidArgument {
+            name: "spatial inertia determinant",
+            value: 0.0,
+            rule: "the spatial inertia at O must be invertible (mass and inertia positive)",
+        })?;
+        let a_o = [sol[0], sol[1], sol[2]];
+        let w_dot = [sol[3], sol[4], sol[5]];
+        let v_dot = add(a_o, scale(-1.0, cross(w, v)));
+        check_finite(
+            "accelerations",
+            &[v_dot[0], v_dot[1], v_dot[2], w_dot[0], w_dot[1], w_dot[2]],
+        )?;
+
+        out.dx.clear();
+        out.dx.resize(self.state_len(), 0.0);
+        let pos_rate = mat_vec(&c, v);
+        out.dx[..3].copy_from_slice(&pos_rate);
+        let [ow, ox, oy, oz] = quat;
+        let [p, qq, r] = w;
+        out.dx[3] = 0.5 * (-ox * p - oy * qq - oz * r);
+        out.dx[4] = 0.5 * (ow * p + oy * r - oz * qq);
+        out.dx[5] = 0.5 * (ow * qq + oz * p - ox * r);
+        out.dx[6] = 0.5 * (ow * r + ox * qq - oy * p);
+        out.dx[7..10].copy_from_slice(&v_dot);
+        out.dx[10..13].copy_from_slice(&w_dot);
+        out.dx[RIGID_STATE..RIGID_STATE + nj].copy_from_slice(qd);
+        out.dx[RIGID_STATE + nj..].copy_from_slice(qddot);
+        out.velocity_dot = v_dot;
+        out.omega_dot = w_dot;
+        out.morphing_force = [f1, f2, scale(-1.0, cross(w_dot, md)), f4];
+        out.morphing_moment = [m1, scale(-1.0, cross(md, a_o)), m3, m4];
+        out.aero = aero;
+        out.drag = drag;
+        out.thrust = thr;
+        out.gravity = g_b;
+        out.joint_loads = None;
+        if joint_loads {
+            let motion = BodyMotion {
+                velocity: v,
+                omega: w,
+                velocity_dot: v_dot,
+                omega_dot: w_dot,
+                gravity: g_b,
+            };
+            let n = self.solution.force.len() / 3;
+            let force: Vec<V3> = self
+                .solution
+                .force
+                .chunks_exact(3)
+                .map(|f| [f[0], f[1], f[2]])
+                .collect();
+            let empty: [usize; 0] = [];
+            let bodies = self.panels.as_ref().map_or(&empty[..], |p| &p.body[..n]);
+            let pf = PointForces {
+                body: bodies,
+                point0: &self.force_points0[..n],
+                force: &force,
+            };
+            out.joint_loads =
+                Some(
+                    self.model
+                        .generalized_forces(&cfg, &motion, &pf, self.opts.hessian, &mut self.ws)?,
+                );
+        }
+        Ok(())
+    }
+
+    /// Lattice loads at (q, qdot, V_f, omega), about O; the panel forces are
+    /// left in `self.solution`.
+    fn lattice_loads(&mut self, q: &[f64], qd: &[f64], v: V3, w: V3, density: f64) -> CoreResult<Loads> {
+        let same = match &self.shape {
+            Some(s) if self.opts.reuse => {
+                s.q == q
+                    || (self.opts.shape_tolerance > 0.0
+                        && s.q
+                            .iter()
+                            .zip(q)
+                            .all(|(a, b)| (a - b).abs() <= self.opts.shape_tolerance))
+            }
+            _ => false,
+        };
+        if !same {
+            self.new_shape(q)?;
+        }
+        let nj = self.model.n_joints();
+        let Some(shape) = self.shape.as_mut() else {
+            return Ok(Loads::default());
+        };
+        shape.uses += 1;
+        let n = shape.solver.lattice().len();
+        if shape.basis.is_none() && shape.uses > DIRECT_USES && self.opts.reuse {
+            // Unit onsets: V_f = e_k -> -e_k; omega = e_k -> -(e_k x x);
+            // qdot_j = 1 -> -x_j.
+            let k = 6 + nj;
+            let lat = shape.solver.lattice();
+            let mut uc = vec![0.0; k * n * 3];
+            let mut uf = vec![0.0; k * n * 3];
+            for (pts, jac, out) in [
+                (&lat.collocation, &shape.jac_c, &mut uc),
+                (&lat.force_point, &shape.jac_f, &mut uf),
+            ] {
+                for i in 0..n {
+                    let x = [pts[0][i], pts[1][i], pts[2][i]];
+                    for d in 0..3 {
+                        let mut e = [0.0; 3];
+                        e[d] = 1.0;
+                        out[(d * n + i) * 3 + d] = -1.0;
+                        let ex = cross(e, x);
+                        for c in 0..3 {
+                            out[((3 + d) * n + i) * 3 + c] = -ex[c];
+                        }
+                    }
+                    for j in 0..nj {
+                        let jv = jac[i * nj + j];
+                        for c in 0..3 {
+                            out[((6 + j) * n + i) * 3 + c] = -jv[c];
+                        }
+                    }
+                }
+            }
+            shape.basis = Some(shape.solver.basis(&uc, &uf, k)?);
+            self.stats.bases += 1;
+        }
+        if let Some(basis) = &shape.basis {
+            let mut coef = Vec::with_capacity(6 + nj);
+            coef.extend_from_slice(&v);
+            coef.extend_from_slice(&w);
+            coef.extend_from_slice(qd);
+            shape
+                .solver
+                .solve_basis(basis, &coef, density, &mut self.solution)?;
+            self.stats.superposed += 1;
+        } else {
+            let lat = shape.solver.lattice();
+            self.onset_c.resize(3 * n, 0.0);
+            self.onset_f.resize(3 * n, 0.0);
+            for (pts, jac, out) in [
+                (&lat.collocation, &shape.jac_c, &mut self.onset_c),
+                (&lat.force_point, &shape.jac_f, &mut self.onset_f),
+            ] {
+                for i in 0..n {
+                    let x = [pts[0][i], pts[1][i], pts[2][i]];
+                    let mut u = add(v, cross(w, x));
+                    for j in 0..nj {
+                        u = add(u, scale(qd[j], jac[i * nj + j]));
+                    }
+                    out[3 * i..3 * i + 3].copy_from_slice(&scale(-1.0, u));
+                }
+            }
+            shape
+                .solver
+                .solve_into(&self.onset_c, &self.onset_f, density, &mut self.solution)?;
+            self.stats.direct_solves += 1;
+        }
+        let lat = shape.solver.lattice();
+        let mut loads = Loads::default();
+        for i in 0..n {
+            let f = [
+                self.solution.force[3 * i],
+                self.solution.force[3 * i + 1],
+                self.solution.force[3 * i + 2],
+            ];
+            let xf = [
+                lat.force_point[0][i],
+                lat.force_point[1][i],
+                lat.force_point[2][i],
+            ];
+            loads.force = add(loads.force, f);
+            loads.moment = add(loads.moment, cross(xf, f));
+        }
+        Ok(loads)
+    }
+
+    /// Pose the panels at `q` and make their lattice the current shape.
+    fn new_shape(&mut self, q: &[f64]) -> CoreResult<()> {
+        let Some(p) = &self.panels else {
+            return Ok(());
+        };
+        let nj = self.model.n_joints();
+        self.model.poses_into(q, &mut self.poses)?;
+        let n = p.strips.len();
+        let mut corners = vec![0.0; 12 * n];
+        for i in 0..n {
+            let b = p.body[i];
+            let (r, t) = (&self.poses.rot[b], self.poses.trans[b]);
+            for k in 0..4 {
+                let o = 12 * i + 3 * k;
+                let x0 = [p.corners0[o], p.corners0[o + 1], p.corners0[o + 2]];
+                let x = add(mat_vec(r, x0), t);
+                corners[o..o + 3].copy_from_slice(&x);
+            }
+        }
+        let lattice = Lattice::new(&corners, &p.strips, p.trailing)?;
+        let solver = match self.shape.take() {
+            Some(prev) if self.opts.reuse => {
+                if refactored(&prev) {
+                    self.stats.refactored += 1;
+                }
+                self.stats.refits += 1;
+                prev.solver.refit(lattice)?
+            }
+            Some(prev) => {
+                self.stats.factorizations += 1;
+                prev.solver.rebuild(lattice)?
+            }
+            None => {
+                self.stats.factorizations += 1;
+                SteadySolver::new(lattice)?
+            }
+        };
+        let jacobians = |pts: &[Vec<f64>; 3]| -> Vec<V3> {
+            let mut out = vec![[0.0; 3]; n * nj];
+            for i in 0..n {
+                let x = [pts[0][i], pts[1][i], pts[2][i]];
+                for &j in self.model.path(p.body[i]) {
+                    out[i * nj + j] = self.model.joint_jacobian(&self.poses, j, x);
+                }
+            }
+            out
+        };
+        let lat = solver.lattice();
+        let jac_c = jacobians(&lat.collocation);
+        let jac_f = jacobians(&lat.force_point);
+        self.shape = Some(Shape {
+            q: q.to_vec(),
+            solver,
+            jac_c,
+            jac_f,
+            basis: None,
+            uses: 0,
+        });
+        Ok(())
+    }
+}

@@ -1,0 +1,335 @@
+//! Bindings of the flight kernel: the state derivative in one call.
+
+use std::sync::Mutex;
+
+use morphwing_core::flight::{Flight, FlightEvaluation, FlightOptions, Loads, Panels, Surroundings};
+use numpy::{PyArray1, PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::arrays::{slice, view_f64, view_i64};
+use crate::errors::{InputError, PyCoreError};
+use crate::model::MultibodyModel;
+
+/// Names and sizes of the entries of an evaluation record, in order (before
+/// the joint loads).
+const RECORD: [(&str, usize); 17] = [
+    ("velocity_dot_body", 3),
+    ("omega_dot_body", 3),
+    ("morphing_force_f1", 3),
+    ("morphing_force_f2", 3),
+    ("morphing_force_f3", 3),
+    ("morphing_force_f4", 3),
+    ("morphing_moment_m1", 3),
+    ("morphing_moment_m2", 3),
+    ("morphing_moment_m3", 3),
+    ("morphing_moment_m4", 3),
+    ("aero_force_body", 3),
+    ("aero_moment_body", 3),
+    ("drag_force_body", 3),
+    ("drag_moment_body", 3),
+    ("thrust_force_body", 3),
+    ("thrust_moment_body", 3),
+    ("gravity_body", 3),
+];
+
+/// Two float64 arrays.
+type Pair<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
+
+/// Generalized-force terms appended to a record with `joint_loads=True`,
+/// n_joints entries each.
+const JOINT_TERMS: [&str; 12] = [
+    "total",
+    "cm",
+    "rotation",
+    "coriolis",
+    "morph_accel",
+    "morph_hessian",
+    "aero",
+    "gravity",
+    "paper_panel",
+    "paper_panel_rate",
+    "paper_mixed",
+    "paper_mixed_literal",
+];
+
+fn record(ev: &FlightEvaluation, nj: usize) -> Vec<f64> {
+    let mut r = Vec::with_capacity(51 + 12 * nj);
+    for v in [ev.velocity_dot, ev.omega_dot]
+        .iter()
+        .chain(&ev.morphing_force)
+        .chain(&ev.morphing_moment)
+        .chain(&[
+            ev.aero.force,
+            ev.aero.moment,
+            ev.drag.force,
+            ev.drag.moment,
+            ev.thrust.force,
+            ev.thrust.moment,
+            ev.gravity,
+        ])
+    {
+        r.extend_from_slice(v);
+    }
+    if let Some(g) = &ev.joint_loads {
+        for t in [
+            &g.total,
+            &g.cm,
+            &g.rotation,
+            &g.coriolis,
+            &g.morph_accel,
+            &g.morph_hessian,
+            &g.aero,
+            &g.gravity,
+            &g.paper_panel,
+            &g.paper_panel_rate,
+            &g.paper_mixed,
+            &g.paper_mixed_literal,
+        ] {
+            r.extend_from_slice(t);
+        }
+    }
+    r
+}
+
+/// The state derivative of an aircraft in flight in one call (SPEC.md
+/// sections 3 to 6), with the quasi-steady lattice reused while the shape
+/// stays put and refitted when it moves (`morphwing_core::flight`).
+///
+/// `corners` (n, 4, 3) float64 in F at q = 0, `strips` (n,) int64 and
+/// `panel_body` (n,) int64 give the lattice (all three or none: no lattice,
+/// vacuum). The state layout is `morphwing.flight.StateLayout`.
+#[derive(Debug)]
+#[pyclass(frozen, module = "morphwing._core")]
+pub struct FlightKernel {
+    inner: Mutex<Flight>,
+    n_joints: usize,
+    state_len: usize,
+}
+
+impl FlightKernel {
+    fn run<T>(&self, f: impl FnOnce(&mut Flight) -> PyResult<T>) -> PyResult<T> {
+        let mut k = self
+            .inner
+            .lock()
+            .map_err(|_| InputError::new_err("the flight kernel was poisoned by an earlier panic"))?;
+        f(&mut k)
+    }
+}
+
+fn surroundings(
+    density: f64,
+    thrust: f64,
+    force: Option<[f64; 3]>,
+    moment: Option<[f64; 3]>,
+) -> Surroundings {
+    Surroundings {
+        density,
+        thrust,
+        extra: Loads {
+            force: force.unwrap_or([0.0; 3]),
+            moment: moment.unwrap_or([0.0; 3]),
+        },
+    }
+}
+
+#[pymethods]
+impl FlightKernel {
+    #[new]
+    #[pyo3(signature = (
+        model, corners = None, strips = None, panel_body = None, *,
+        trailing = [-1.0, 0.0, 0.0], gravity = true, hessian = true, drag_area = 0.0,
+        reference_point = [0.0; 3], thrust_point = [0.0; 3], thrust_direction = [1.0, 0.0, 0.0],
+        reuse = true, shape_tolerance = 1e-12,
+    ))]
+    #[allow(clippy::too_many_arguments)] // one keyword per option of the kernel
+    fn new(
+        py: Python<'_>,
+        model: &MultibodyModel,
+        corners: Option<&Bound<'_, PyAny>>,
+        strips: Option<&Bound<'_, PyAny>>,
+        panel_body: Option<&Bound<'_, PyAny>>,
+        trailing: [f64; 3],
+        gravity: bool,
+        hessian: bool,
+        drag_area: f64,
+        reference_point: [f64; 3],
+        thrust_point: [f64; 3],
+        thrust_direction: [f64; 3],
+        reuse: bool,
+        shape_tolerance: f64,
+    ) -> PyResult<Self> {
+        let panels = match (corners, strips, panel_body) {
+            (None, None, None) => None,
+            (Some(c), Some(s), Some(b)) => {
+                let s = view_i64(s, "strips", None)?;
+                let n = s.shape()[0];
+                let b = view_i64(b, "panel_body", Some(n))?;
+                let c = view_f64(c, "corners", &[Some(n), Some(4), Some(3)])?;
+                let to_usize = |v: &[i64], name: &str| -> PyResult<Vec<usize>> {
+                    v.iter()
+                        .enumerate()
+                        .map(|(i, &x)| {
+                            usize::try_from(x)
+                                .map_err(|_| InputError::new_err(format!("{name}[{i}] = {x} must be >= 0")))
+                        })
+                        .collect()
+                };
+                Some(Panels {
+                    corners0: slice(&c, "corners")?.to_vec(),
+                    strips: to_usize(slice(&s, "strips")?, "strips")?,
+                    body: to_usize(slice(&b, "panel_body")?, "panel_body")?,
+                    trailing,
+                })
+            }
+            _ => {
+                return Err(InputError::new_err(
+                    "corners, strips and panel_body: give all three (a lattice) or none (vacuum)",
+                ))
+            }
+        };
+        let opts = FlightOptions {
+            gravity,
+            hessian,
+            drag_area,
+            reference_point,
+            thrust_point,
+            thrust_direction,
+            reuse,
+            shape_tolerance,
+        };
+        let m = (*model.inner).clone();
+        let flight = py
+            .detach(|| Flight::new(m, panels, opts))
+            .map_err(PyCoreError::from)?;
+        let (n_joints, state_len) = (flight.model().n_joints(), flight.state_len());
+        Ok(Self {
+            inner: Mutex::new(flight),
+            n_joints,
+            state_len,
+        })
+    }
+
+    /// Number of joints.
+    #[getter]
+    fn n_joints(&self) -> usize {
+        self.n_joints
+    }
+
+    /// Length of the state vector (13 + 2 n_joints).
+    #[getter]
+    fn state_len(&self) -> usize {
+        self.state_len
+    }
+
+    /// Number of panels (0 without a lattice).
+    #[getter]
+    fn n_panels(&self) -> PyResult<usize> {
+        self.run(|k| Ok(k.n_panels()))
+    }
+
+    /// The state derivative (state_len,) at state `x` with joint
+    /// accelerations `qddot` (n_joints,), air density (kg/m^3), thrust (N)
+    /// and further loads (body axes, moment about O).
+    #[pyo3(signature = (x, qddot, density, thrust = 0.0, extra_force = None, extra_moment = None))]
+    #[allow(clippy::too_many_arguments)] // the state, the joints and the surroundings
+    fn derivative<'py>(
+        &self,
+        py: Python<'py>,
+        x: &Bound<'py, PyAny>,
+        qddot: &Bound<'py, PyAny>,
+        density: f64,
+        thrust: f64,
+        extra_force: Option<[f64; 3]>,
+        extra_moment: Option<[f64; 3]>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let xv = view_f64(x, "x", &[Some(self.state_len)])?;
+        let qv = view_f64(qddot, "qddot", &[Some(self.n_joints)])?;
+        let (xs, qs) = (slice(&xv, "x")?, slice(&qv, "qddot")?);
+        let e = surroundings(density, thrust, extra_force, extra_moment);
+        let dx = self.run(|k| {
+            let mut ev = FlightEvaluation::default();
+            k.evaluate(xs, qs, &e, false, &mut ev)
+                .map_err(PyCoreError::from)?;
+            Ok(ev.dx)
+        })?;
+        Ok(PyArray1::from_vec(py, dx))
+    }
+
+    /// `(dx, record)`: the state derivative and the evaluation record
+    /// (float64, laid out by `record_fields(joint_loads)`: accelerations,
+    /// F1..F4, M1..M4, the lattice, drag and thrust loads, g_b, and with
+    /// `joint_loads` the generalized actuator forces by term).
+    #[pyo3(signature = (x, qddot, density, thrust = 0.0, extra_force = None, extra_moment = None, joint_loads = false))]
+    #[allow(clippy::too_many_arguments)] // the derivative's arguments and one flag
+    fn evaluate<'py>(
+        &self,
+        py: Python<'py>,
+        x: &Bound<'py, PyAny>,
+        qddot: &Bound<'py, PyAny>,
+        density: f64,
+        thrust: f64,
+        extra_force: Option<[f64; 3]>,
+        extra_moment: Option<[f64; 3]>,
+        joint_loads: bool,
+    ) -> PyResult<Pair<'py>> {
+        let xv = view_f64(x, "x", &[Some(self.state_len)])?;
+        let qv = view_f64(qddot, "qddot", &[Some(self.n_joints)])?;
+        let (xs, qs) = (slice(&xv, "x")?, slice(&qv, "qddot")?);
+        let e = surroundings(density, thrust, extra_force, extra_moment);
+        let nj = self.n_joints;
+        let (dx, rec) = self.run(|k| {
+            let mut ev = FlightEvaluation::default();
+            k.evaluate(xs, qs, &e, joint_loads, &mut ev)
+                .map_err(PyCoreError::from)?;
+            let rec = record(&ev, nj);
+            Ok((ev.dx, rec))
+        })?;
+        Ok((PyArray1::from_vec(py, dx), PyArray1::from_vec(py, rec)))
+    }
+
+    /// Panel forces of the last evaluation (n, 3), N, at the force points of
+    /// the shape evaluated.
+    fn panel_forces<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let f = self.run(|k| Ok(k.panel_forces().to_vec()))?;
+        let n = f.len() / 3;
+        Ok(PyArray1::from_vec(py, f).reshape([n, 3])?.into_any())
+    }
+
+    /// Circulations of the last evaluation (n,), m^2/s.
+    fn circulation<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let g = self.run(|k| Ok(k.circulation().to_vec()))?;
+        Ok(PyArray1::from_vec(py, g))
+    }
+
+    /// What the lattice has done so far: `factorizations`, `refits`,
+    /// `refactored`, `direct_solves`, `bases`, `superposed`.
+    fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let s = self.run(|k| Ok(k.stats()))?;
+        let d = PyDict::new(py);
+        d.set_item("factorizations", s.factorizations)?;
+        d.set_item("refits", s.refits)?;
+        d.set_item("refactored", s.refactored)?;
+        d.set_item("direct_solves", s.direct_solves)?;
+        d.set_item("bases", s.bases)?;
+        d.set_item("superposed", s.superposed)?;
+        Ok(d)
+    }
+
+    /// `[(name, size), ...]` of an evaluation record, in order; with
+    /// `joint_loads`, the twelve generalized-force terms follow
+    /// (`joint_moment_<term>`, n_joints each).
+    #[staticmethod]
+    #[pyo3(signature = (n_joints, joint_loads = false))]
+    fn record_fields(n_joints: usize, joint_loads: bool) -> Vec<(String, usize)> {
+        let mut v: Vec<(String, usize)> = RECORD.iter().map(|(n, s)| (n.to_string(), *s)).collect();
+        if joint_loads {
+            v.extend(
+                JOINT_TERMS
+                    .iter()
+                    .map(|t| (format!("joint_moment_{t}"), n_joints)),
+            );
+        }
+        v
+    }
+}
