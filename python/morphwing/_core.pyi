@@ -7,6 +7,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 __all__ = [
+    "Actuators",
     "ConfigError",
     "FlightKernel",
     "GeometryError",
@@ -214,3 +215,20 @@ class FlightKernel:
     def stats(self) -> dict[str, int]: ...
     @staticmethod
     def record_fields(n_joints: int, joint_loads: bool = False) -> list[tuple[str, int]]: ...
+
+@final
+class Actuators:
+    def __new__(
+        cls,
+        omega: NDArray[np.float64],
+        zeta: NDArray[np.float64],
+        q_min: NDArray[np.float64],
+        q_max: NDArray[np.float64],
+        rate_max: NDArray[np.float64],
+    ) -> Actuators: ...
+    def accelerations(
+        self, q: NDArray[np.float64], qdot: NDArray[np.float64], qc: NDArray[np.float64]
+    ) -> NDArray[np.float64]: ...
+    def limit(
+        self, q: NDArray[np.float64], qdot: NDArray[np.float64]
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...

@@ -53,6 +53,23 @@ def isa(altitude: float) -> Atmosphere:
     return Atmosphere(h, t, p, p / (R_AIR * t), math.sqrt(GAMMA_AIR * R_AIR * t))
 
 
+_P11 = P0 * ((T0 + LAPSE * H_TROPOPAUSE) / T0) ** (-G0 / (LAPSE * R_AIR))
+_EXPONENT = -G0 / (LAPSE * R_AIR) - 1.0
+
+
+def isa_density(altitude: float) -> float:
+    """:func:`density` without building an :class:`Atmosphere` (the
+    per-evaluation path of the flight model): the same formulas."""
+    h = altitude
+    if not (H_MIN <= h <= H_MAX):
+        return isa(h).density  # raises the error that names the range
+    if h <= H_TROPOPAUSE:
+        t = T0 + LAPSE * h
+        return P0 / (R_AIR * T0) * (t / T0) ** _EXPONENT
+    t = T0 + LAPSE * H_TROPOPAUSE
+    return _P11 * math.exp(-G0 * (h - H_TROPOPAUSE) / (R_AIR * t)) / (R_AIR * t)
+
+
 def density(altitude: float) -> float:
     """ISA air density at ``altitude`` (m), kg/m^3."""
     return isa(altitude).density

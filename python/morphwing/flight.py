@@ -38,7 +38,7 @@ from . import _core
 from ._validate import cross
 from .aeroloads import AeroEvaluation, LatticeLoads
 from .aircraft import Aircraft
-from .atmosphere import isa
+from .atmosphere import isa_density
 from .dynamics import BodyAccelerations, solve_accelerations
 from .errors import ConfigError, InputError
 
@@ -230,10 +230,19 @@ class FlightModel:
         self.density = density
         self.loads = loads
         self.gravity = gravity
-        self._acc_damping = -2.0 * self.zeta * self.omega_n
-        self._acc_stiffness = -(self.omega_n**2)
+        self.actuators = _core.Actuators(
+            np.ascontiguousarray(self.omega_n, dtype=float),
+            np.ascontiguousarray(self.zeta, dtype=float),
+            np.ascontiguousarray(self.q_min, dtype=float),
+            np.ascontiguousarray(self.q_max, dtype=float),
+            np.ascontiguousarray(self.rate_max, dtype=float),
+        )
         self._limited = bool(
             np.isfinite(self.q_min).any() or np.isfinite(self.q_max).any() or np.isfinite(self.rate_max).any()
+        )
+        self._last_command: tuple[CommandFn, float, Vector] | None = None
+        self._needs_air = bool(
+            self.lattice is not None or self.aircraft.drag.cd0 or self.aircraft.drag.fuselage_area
         )
         #: The Rust state derivative (``_core.FlightKernel``) for the vacuum and
         #: the quasi-steady lattice; None for the quasi-unsteady lattice, which
@@ -267,7 +276,12 @@ class FlightModel:
         )
 
     def command(self, t: float, x: Vector) -> Vector:
-        """The joint command q_c at (t, x), clipped to the angle limits."""
+        """The joint command q_c at (t, x), clipped to the angle limits (a
+        command of time alone is evaluated once per distinct t in a row)."""
+        if not self._commands_take_state:
+            last = self._last_command
+            if last is not None and last[0] is self.commands and last[1] == t:
+                return last[2]
         qc = self.commands(t, x) if self._commands_take_state else self.commands(t)
         qc = np.asarray(qc, dtype=float)
         if qc.shape != (self.layout.n_joints,):
@@ -275,7 +289,11 @@ class FlightModel:
                 f"commands returned shape {qc.shape} at t = {t:g} s; expected one value per joint "
                 f"({', '.join(self.aircraft.joint_names)})"
             )
-        return np.clip(qc, self.q_min, self.q_max)
+        if self._limited:
+            qc = np.minimum(np.maximum(qc, self.q_min), self.q_max)
+        if not self._commands_take_state:
+            self._last_command = (self.commands, t, qc)
+        return qc
 
     def joint_accelerations(self, t: float, q: Vector, qdot: Vector, x: Vector | None = None) -> Vector:
         """qddot = -2 zeta w qdot - w^2 (q - q_c(t)) (SPEC.md section 4), with
@@ -285,23 +303,15 @@ class FlightModel:
 
     def actuator_accelerations(self, q: Vector, qdot: Vector, qc: Vector) -> Vector:
         """The actuator law at command ``qc`` (clipped to the angle limits):
-        no acceleration beyond the rate limit or outward at an angle limit."""
-        qdd = self._acc_damping * qdot + self._acc_stiffness * (q - qc)
-        if not self._limited:
-            return qdd
-        stop = ((qdot >= self.rate_max) & (qdd > 0.0)) | ((qdot <= -self.rate_max) & (qdd < 0.0))
-        stop |= ((q >= self.q_max) & (qdot >= 0.0) & (qdd > 0.0)) | (
-            (q <= self.q_min) & (qdot <= 0.0) & (qdd < 0.0)
-        )
-        return np.where(stop, 0.0, qdd)
+        no acceleration beyond the rate limit or outward at an angle limit
+        (``_core.Actuators``)."""
+        return self.actuators.accelerations(q, qdot, qc)
 
     def _limit(self, q: Vector, qd: Vector) -> tuple[Vector, Vector]:
         """(q, qdot) inside the joint limits, as :meth:`project`."""
         if not self._limited:
             return q, qd
-        qd = np.clip(qd, -self.rate_max, self.rate_max)
-        qd = np.where(((q >= self.q_max) & (qd > 0.0)) | ((q <= self.q_min) & (qd < 0.0)), 0.0, qd)
-        return np.clip(q, self.q_min, self.q_max), qd
+        return self.actuators.limit(q, qd)
 
     def project(self, x: Vector) -> Vector:
         """Keep a state inside the joint limits (after an integration step):
@@ -318,7 +328,7 @@ class FlightModel:
         """Density at the state's altitude (ISA), or the constant given."""
         if self.density is not None:
             return self.density
-        return isa(-float(x[self.layout.position_ned][2])).density
+        return isa_density(-float(x[2]))
 
     def evaluate(self, t: float, x: Vector, qddot: Vector | None = None) -> tuple[Vector, Evaluation]:
         """The state derivative and everything computed with it at (t, x)
@@ -388,8 +398,7 @@ class FlightModel:
 
     def _external(self, t: float, x: Vector) -> tuple[float, float, Vector | None, Vector | None]:
         """Density, thrust and the further loads at (t, x), for the kernel."""
-        needs_air = self.lattice is not None or self.aircraft.drag.cd0 or self.aircraft.drag.fuselage_area
-        rho = self.air_density(x) if needs_air else 0.0
+        rho = self.air_density(x) if self._needs_air else 0.0
         thrust = float(self.thrust_fn(t)) if self.has_thrust else 0.0
         if self.loads is None:
             return rho, thrust, None, None

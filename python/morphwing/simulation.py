@@ -231,19 +231,18 @@ class _Recorder:
 
 def _check_state(x: Vector, flight: FlightModel, alpha_limit: float, v0: float) -> str | None:
     """Why the state is outside the model's range, or None."""
-    lay = flight.layout
-    if not np.all(np.isfinite(x)):
+    if not math.isfinite(float(x.sum())):
         return "the state is not finite (NaN or infinity)"
-    v = x[lay.velocity_body]
-    speed = float(np.linalg.norm(v))
-    alpha = math.degrees(math.atan2(v[2], v[0]))
+    u, v, w = (float(c) for c in x[7:10])  # V_f (StateLayout.velocity_body)
+    speed = math.sqrt(u * u + v * v + w * w)
+    alpha = math.degrees(math.atan2(w, u))
     if abs(alpha) > alpha_limit:
         return (
             f"the angle of attack reached {alpha:.3g} deg, beyond the vortex lattice's range "
             f"(|alpha| <= {alpha_limit:g} deg)"
         )
-    if speed > 10.0 * max(v0, 1.0) or float(np.abs(x[lay.omega_body]).max()) > 100.0:
-        w_max = float(np.abs(x[lay.omega_body]).max())
+    w_max = max(abs(float(c)) for c in x[10:13])  # omega (StateLayout.omega_body)
+    if speed > 10.0 * max(v0, 1.0) or w_max > 100.0:
         return f"the motion diverged (airspeed {speed:.4g} m/s, |omega| {w_max:.4g} rad/s)"
     return None
 

@@ -75,6 +75,113 @@ fn mat_vec(m: &[[f64; 3]; 3], v: V3) -> V3 {
     ]
 }
 
+/// The second-order actuators of SPEC.md section 4, one per joint:
+/// `qddot = -2 zeta w qdot - w^2 (q - q_c)`, with no acceleration beyond the
+/// rate limit or outward at an angle limit.
+#[derive(Debug, Clone)]
+pub struct Actuators {
+    damping: Vec<f64>,
+    stiffness: Vec<f64>,
+    q_min: Vec<f64>,
+    q_max: Vec<f64>,
+    rate_max: Vec<f64>,
+}
+
+impl Actuators {
+    /// Natural frequencies `omega` (rad/s, > 0), damping ratios `zeta`
+    /// (>= 0), angle limits (`q_min < q_max`, infinite for none) and rate
+    /// limits (> 0, infinite for none), one per joint.
+    pub fn new(
+        omega: &[f64],
+        zeta: &[f64],
+        q_min: &[f64],
+        q_max: &[f64],
+        rate_max: &[f64],
+    ) -> CoreResult<Self> {
+        let nj = omega.len();
+        for (name, v) in [
+            ("zeta", zeta),
+            ("q_min", q_min),
+            ("q_max", q_max),
+            ("rate_max", rate_max),
+        ] {
+            check_len(name, v, nj, 1)?;
+        }
+        for j in 0..nj {
+            let bad = |name: &'static str, value: f64, rule: &'static str| {
+                Err(CoreError::InvalidArgument { name, value, rule })
+            };
+            if !(omega[j].is_finite() && omega[j] > 0.0) {
+                return bad(
+                    "actuator omega",
+                    omega[j],
+                    "natural frequencies must be finite and > 0 rad/s",
+                );
+            }
+            if !(zeta[j].is_finite() && zeta[j] >= 0.0) {
+                return bad("actuator zeta", zeta[j], "damping ratios must be finite and >= 0");
+            }
+            if q_min[j].is_nan() || q_max[j].is_nan() || q_min[j] >= q_max[j] {
+                return bad("actuator q_min", q_min[j], "angle limits need q_min < q_max");
+            }
+            if rate_max[j].is_nan() || rate_max[j] <= 0.0 {
+                return bad("actuator rate_max", rate_max[j], "rate limits must be > 0");
+            }
+        }
+        Ok(Self {
+            damping: (0..nj).map(|j| -2.0 * zeta[j] * omega[j]).collect(),
+            stiffness: omega.iter().map(|w| -w * w).collect(),
+            q_min: q_min.to_vec(),
+            q_max: q_max.to_vec(),
+            rate_max: rate_max.to_vec(),
+        })
+    }
+
+    /// Number of joints.
+    pub fn len(&self) -> usize {
+        self.damping.len()
+    }
+
+    /// Whether there are no joints.
+    pub fn is_empty(&self) -> bool {
+        self.damping.is_empty()
+    }
+
+    /// Joint accelerations at (q, qdot) for the command `qc` (clipped to the
+    /// angle limits here), into `out`.
+    pub fn accelerations(&self, q: &[f64], qd: &[f64], qc: &[f64], out: &mut [f64]) -> CoreResult<()> {
+        let nj = self.len();
+        for (name, v) in [("q", q), ("qdot", qd), ("q_command", qc)] {
+            check_len(name, v, nj, 1)?;
+            check_finite(name, v)?;
+        }
+        check_len("qddot", out, nj, 1)?;
+        for j in 0..nj {
+            let c = qc[j].clamp(self.q_min[j], self.q_max[j]);
+            let a = self.damping[j] * qd[j] + self.stiffness[j] * (q[j] - c);
+            let stop = (qd[j] >= self.rate_max[j] && a > 0.0)
+                || (qd[j] <= -self.rate_max[j] && a < 0.0)
+                || (q[j] >= self.q_max[j] && qd[j] >= 0.0 && a > 0.0)
+                || (q[j] <= self.q_min[j] && qd[j] <= 0.0 && a < 0.0);
+            out[j] = if stop { 0.0 } else { a };
+        }
+        Ok(())
+    }
+
+    /// (q, qdot) kept inside the limits after a step: the rate clipped, an
+    /// outward rate at an angle limit zeroed, the angle clipped.
+    pub fn limit(&self, q: &mut [f64], qd: &mut [f64]) {
+        for j in 0..self.len().min(q.len()).min(qd.len()) {
+            let mut r = qd[j].clamp(-self.rate_max[j], self.rate_max[j]);
+            if (q[j] >= self.q_max[j] && r > 0.0) || (q[j] <= self.q_min[j] && r < 0.0) {
+                r = 0.0;
+            }
+            qd[j] = r;
+            q[j] = q[j].clamp(self.q_min[j], self.q_max[j]);
+        }
+    }
+}
+
 /// Panels of the vortex lattice, fixed to the bodies of the model.
 #[derive(Debug, Clone)]
 pub struct Panels {
@@ -176,8 +283,95 @@ struct Shape {
     /// Joint Jacobians at the collocation and force points, `[i * nj + j]`.
     jac_c: Vec<V3>,
     jac_f: Vec<V3>,
-    basis: Option<OnsetBasis>,
+    /// Unit solutions and, for a basis made for one joint-rate vector, that
+    /// vector (its morphing onset is the seventh unit).
+    basis: Option<(OnsetBasis, Option<Vec<f64>>)>,
     uses: usize,
+}
+
+/// The onset -(V_f + omega x x + sum_j x_j qdot_j) at the collocation and
+/// force points of a shape (`n x 3` each).
+fn onset(shape: &Shape, qd: &[f64], v: V3, w: V3, oc: &mut Vec<f64>, of: &mut Vec<f64>) {
+    let lat = shape.solver.lattice();
+    let n = lat.len();
+    let nj = qd.len();
+    oc.resize(3 * n, 0.0);
+    of.resize(3 * n, 0.0);
+    for (pts, jac, out) in [
+        (&lat.collocation, &shape.jac_c, oc),
+        (&lat.force_point, &shape.jac_f, of),
+    ] {
+        for i in 0..n {
+            let x = [pts[0][i], pts[1][i], pts[2][i]];
+            let mut u = add(v, cross(w, x));
+            for j in 0..nj {
+                u = add(u, scale(qd[j], jac[i * nj + j]));
+            }
+            out[3 * i..3 * i + 3].copy_from_slice(&scale(-1.0, u));
+        }
+    }
+}
+
+/// `k` unit onsets at the collocation and force points (`k` blocks of
+/// `n x 3`): V_f = e_d -> -e_d, omega = e_d -> -(e_d x x), then either one
+/// per joint (qdot_j = 1 -> -x_j) or, with `morph`, the one morphing onset
+/// -sum_j x_j morph_j.
+fn units(shape: &Shape, morph: Option<&[f64]>, k: usize) -> (Vec<f64>, Vec<f64>) {
+    let lat = shape.solver.lattice();
+    let n = lat.len();
+    let nj = shape.jac_c.len() / n.max(1);
+    let mut uc = vec![0.0; k * n * 3];
+    let mut uf = vec![0.0; k * n * 3];
+    for (pts, jac, out) in [
+        (&lat.collocation, &shape.jac_c, &mut uc),
+        (&lat.force_point, &shape.jac_f, &mut uf),
+    ] {
+        for i in 0..n {
+            let x = [pts[0][i], pts[1][i], pts[2][i]];
+            for d in 0..3 {
+                let mut e = [0.0; 3];
+                e[d] = 1.0;
+                out[(d * n + i) * 3 + d] = -1.0;
+                let ex = cross(e, x);
+                for c in 0..3 {
+                    out[((3 + d) * n + i) * 3 + c] = -ex[c];
+                }
+            }
+            match morph {
+                Some(qd) => {
+                    let mut u = [0.0; 3];
+                    for j in 0..nj {
+                        u = add(u, scale(qd[j], jac[i * nj + j]));
+                    }
+                    for c in 0..3 {
+                        out[(6 * n + i) * 3 + c] = -u[c];
+                    }
+                }
+                None => {
+                    for j in 0..nj {
+                        let jv = jac[i * nj + j];
+                        for c in 0..3 {
+                            out[((6 + j) * n + i) * 3 + c] = -jv[c];
+                        }
+                    }
+                }
+            }
+        }
+    }
+    (uc, uf)
+}
+
+/// Refinement steps with borrowed factors beyond which the next shape is
+/// factored afresh: a fresh f32 factorization converges in two or three, and
+/// each step costs an `n x n` product and two triangular solves per unit
+/// while the factorization costs about four steps' worth of seven units.
+const REFIT_MAX_STEPS: usize = 4;
+
+/// Whether the next shape should be factored rather than refitted: this
+/// one's borrowed factors took more than [`REFIT_MAX_STEPS`] steps.
+fn stale(s: &Shape) -> bool {
+    let sys = s.solver.system();
+    sys.is_refit() && sys.borrows_factors() && sys.last_refinements() > REFIT_MAX_STEPS
 }
 
 /// Whether a refitted shape's borrowed factors stopped converging fast, so
@@ -530,69 +724,51 @@ impl Flight {
         };
         shape.uses += 1;
         let n = shape.solver.lattice().len();
-        if shape.basis.is_none() && shape.uses > DIRECT_USES && self.opts.reuse {
-            // Unit onsets: V_f = e_k -> -e_k; omega = e_k -> -(e_k x x);
-            // qdot_j = 1 -> -x_j.
-            let k = 6 + nj;
-            let lat = shape.solver.lattice();
-            let mut uc = vec![0.0; k * n * 3];
-            let mut uf = vec![0.0; k * n * 3];
-            for (pts, jac, out) in [
-                (&lat.collocation, &shape.jac_c, &mut uc),
-                (&lat.force_point, &shape.jac_f, &mut uf),
-            ] {
-                for i in 0..n {
-                    let x = [pts[0][i], pts[1][i], pts[2][i]];
-                    for d in 0..3 {
-                        let mut e = [0.0; 3];
-                        e[d] = 1.0;
-                        out[(d * n + i) * 3 + d] = -1.0;
-                        let ex = cross(e, x);
-                        for c in 0..3 {
-                            out[((3 + d) * n + i) * 3 + c] = -ex[c];
-                        }
-                    }
-                    for j in 0..nj {
-                        let jv = jac[i * nj + j];
-                        for c in 0..3 {
-                            out[((6 + j) * n + i) * 3 + c] = -jv[c];
-                        }
-                    }
-                }
-            }
-            shape.basis = Some(shape.solver.basis(&uc, &uf, k)?);
-            self.stats.bases += 1;
-        }
-        if let Some(basis) = &shape.basis {
-            let mut coef = Vec::with_capacity(6 + nj);
-            coef.extend_from_slice(&v);
-            coef.extend_from_slice(&w);
-            coef.extend_from_slice(qd);
-            shape
-                .solver
-                .solve_basis(basis, &coef, density, &mut self.solution)?;
-            self.stats.superposed += 1;
-        } else {
-            let lat = shape.solver.lattice();
-            self.onset_c.resize(3 * n, 0.0);
-            self.onset_f.resize(3 * n, 0.0);
-            for (pts, jac, out) in [
-                (&lat.collocation, &shape.jac_c, &mut self.onset_c),
-                (&lat.force_point, &shape.jac_f, &mut self.onset_f),
-            ] {
-                for i in 0..n {
-                    let x = [pts[0][i], pts[1][i], pts[2][i]];
-                    let mut u = add(v, cross(w, x));
-                    for j in 0..nj {
-                        u = add(u, scale(qd[j], jac[i * nj + j]));
-                    }
-                    out[3 * i..3 * i + 3].copy_from_slice(&scale(-1.0, u));
-                }
-            }
+        let full = shape.basis.as_ref().is_some_and(|(_, morph)| morph.is_none());
+        let same_rate = shape
+            .basis
+            .as_ref()
+            .is_some_and(|(_, morph)| morph.as_deref() == Some(qd));
+        if !self.opts.reuse {
+            // The baseline: one direct solve of this onset.
+            onset(shape, qd, v, w, &mut self.onset_c, &mut self.onset_f);
             shape
                 .solver
                 .solve_into(&self.onset_c, &self.onset_f, density, &mut self.solution)?;
             self.stats.direct_solves += 1;
+        } else {
+            if !full && !same_rate {
+                // Unit onsets: V_f = e_k -> -e_k; omega = e_k -> -(e_k x x);
+                // then either qdot_j = 1 -> -x_j for every joint (a shape
+                // held: any joint rates), or the morphing velocity of this
+                // qdot alone (a shape met by the two evaluations of a
+                // Runge-Kutta half step, which share qdot).
+                let morph = if shape.uses > DIRECT_USES {
+                    None
+                } else {
+                    Some(qd.to_vec())
+                };
+                let k = 6 + morph.as_ref().map_or(nj, |_| 1);
+                let (uc, uf) = units(shape, morph.as_deref(), k);
+                let basis = shape.solver.basis(&uc, &uf, k)?;
+                shape.basis = Some((basis, morph));
+                self.stats.bases += 1;
+            }
+            let Some((basis, morph)) = &shape.basis else {
+                return Ok(Loads::default());
+            };
+            let mut coef = Vec::with_capacity(6 + nj);
+            coef.extend_from_slice(&v);
+            coef.extend_from_slice(&w);
+            if morph.is_some() {
+                coef.push(1.0);
+            } else {
+                coef.extend_from_slice(qd);
+            }
+            shape
+                .solver
+                .solve_basis(basis, &coef, density, &mut self.solution)?;
+            self.stats.superposed += 1;
         }
         let lat = shape.solver.lattice();
         let mut loads = Loads::default();
@@ -634,6 +810,12 @@ impl Flight {
         }
         let lattice = Lattice::new(&corners, &p.strips, p.trailing)?;
         let solver = match self.shape.take() {
+            Some(prev) if self.opts.reuse && stale(&prev) => {
+                // The borrowed factors have stopped paying: factor this shape.
+                self.stats.refactored += 1;
+                self.stats.factorizations += 1;
+                prev.solver.rebuild(lattice)?
+            }
             Some(prev) if self.opts.reuse => {
                 if refactored(&prev) {
                     self.stats.refactored += 1;

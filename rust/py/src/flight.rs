@@ -2,7 +2,9 @@
 
 use std::sync::Mutex;
 
-use morphwing_core::flight::{Flight, FlightEvaluation, FlightOptions, Loads, Panels, Surroundings};
+use morphwing_core::flight::{
+    Actuators as CoreActuators, Flight, FlightEvaluation, FlightOptions, Loads, Panels, Surroundings,
+};
 use numpy::{PyArray1, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -331,5 +333,86 @@ impl FlightKernel {
             );
         }
         v
+    }
+}
+
+/// The second-order actuators of SPEC.md section 4 (one per joint): the
+/// joint accelerations for a command, with the angle and rate limits.
+#[derive(Debug)]
+#[pyclass(frozen, module = "morphwing._core")]
+pub struct Actuators {
+    inner: CoreActuators,
+}
+
+#[pymethods]
+impl Actuators {
+    /// `omega` rad/s, `zeta`, `q_min`, `q_max` (rad or m; +-inf for none),
+    /// `rate_max` (rad/s or m/s; inf for none): (n_joints,) float64 each.
+    #[new]
+    fn new(
+        omega: &Bound<'_, PyAny>,
+        zeta: &Bound<'_, PyAny>,
+        q_min: &Bound<'_, PyAny>,
+        q_max: &Bound<'_, PyAny>,
+        rate_max: &Bound<'_, PyAny>,
+    ) -> PyResult<Self> {
+        let w = view_f64(omega, "omega", &[None])?;
+        let nj = Some(w.shape()[0]);
+        let z = view_f64(zeta, "zeta", &[nj])?;
+        let lo = view_f64(q_min, "q_min", &[nj])?;
+        let hi = view_f64(q_max, "q_max", &[nj])?;
+        let r = view_f64(rate_max, "rate_max", &[nj])?;
+        let inner = CoreActuators::new(
+            slice(&w, "omega")?,
+            slice(&z, "zeta")?,
+            slice(&lo, "q_min")?,
+            slice(&hi, "q_max")?,
+            slice(&r, "rate_max")?,
+        )
+        .map_err(PyCoreError::from)?;
+        Ok(Self { inner })
+    }
+
+    /// Joint accelerations (n_joints,) at (q, qdot) for the command `qc`
+    /// (clipped to the angle limits).
+    fn accelerations<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qdot: &Bound<'py, PyAny>,
+        qc: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let nj = Some(self.inner.len());
+        let (q, qd, qc) = (
+            view_f64(q, "q", &[nj])?,
+            view_f64(qdot, "qdot", &[nj])?,
+            view_f64(qc, "q_command", &[nj])?,
+        );
+        let mut out = vec![0.0; self.inner.len()];
+        self.inner
+            .accelerations(
+                slice(&q, "q")?,
+                slice(&qd, "qdot")?,
+                slice(&qc, "q_command")?,
+                &mut out,
+            )
+            .map_err(PyCoreError::from)?;
+        Ok(PyArray1::from_vec(py, out))
+    }
+
+    /// `(q, qdot)` kept inside the limits (new arrays): the rate clipped, an
+    /// outward rate at an angle limit zeroed, the angle clipped.
+    fn limit<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qdot: &Bound<'py, PyAny>,
+    ) -> PyResult<Pair<'py>> {
+        let nj = Some(self.inner.len());
+        let (qv, qdv) = (view_f64(q, "q", &[nj])?, view_f64(qdot, "qdot", &[nj])?);
+        let mut q = slice(&qv, "q")?.to_vec();
+        let mut qd = slice(&qdv, "qdot")?.to_vec();
+        self.inner.limit(&mut q, &mut qd);
+        Ok((PyArray1::from_vec(py, q), PyArray1::from_vec(py, qd)))
     }
 }

@@ -25,6 +25,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(vlm::induced_velocity, m)?)?;
     m.add_class::<model::MultibodyModel>()?;
     m.add_class::<flight::FlightKernel>()?;
+    m.add_class::<flight::Actuators>()?;
     m.add_function(wrap_pyfunction!(model::point_masses_from_inertia, m)?)?;
     Ok(())
 }

@@ -205,8 +205,12 @@ pub struct SteadySolver {
     lattice: Lattice,
     /// The normal-wash matrix and its mixed-precision factorization.
     system: MixedLu,
-    /// Velocity influence at the force points, column-major `3n x n`.
-    wash_force: Vec<f64>,
+    /// Velocity influence at the force points, column-major `3n x n`:
+    /// assembled by [`Self::new`] (beside the factorization, for lattices
+    /// solved many times); a refitted or rebuilt lattice has none and sums
+    /// its induced velocities without a matrix (one kernel evaluation per
+    /// pair for all columns at once, the cost of assembling it).
+    wash_force: Option<Vec<f64>>,
     /// Solutions for the six unit rigid-body motions, made on the second
     /// rigid solve (a single analysis is cheaper solved directly).
     rigid: OnceLock<RigidBasis>,
@@ -271,7 +275,7 @@ impl SteadySolver {
         Ok(Self {
             lattice,
             system: system?,
-            wash_force,
+            wash_force: Some(wash_force),
             rigid: OnceLock::new(),
             rigid_calls: AtomicUsize::new(0),
         })
@@ -287,13 +291,11 @@ impl SteadySolver {
     pub fn refit(self, lattice: Lattice) -> CoreResult<Self> {
         self.check_same_size(&lattice)?;
         let (mut a, factors) = self.system.into_parts();
-        let mut w = self.wash_force;
         assemble_normalwash(&lattice, &mut a);
-        assemble_force_wash(&lattice, &mut w);
         Ok(Self {
             system: MixedLu::refit(a, factors)?,
             lattice,
-            wash_force: w,
+            wash_force: None,
             rigid: OnceLock::new(),
             rigid_calls: AtomicUsize::new(0),
         })
@@ -306,16 +308,11 @@ impl SteadySolver {
         self.check_same_size(&lattice)?;
         let n = lattice.len();
         let (mut a, buf) = self.system.into_buffers();
-        let mut w = self.wash_force;
         assemble_normalwash(&lattice, &mut a);
-        let (system, ()) = rayon::join(
-            || MixedLu::new_in(a, n, buf),
-            || assemble_force_wash(&lattice, &mut w),
-        );
         Ok(Self {
-            system: system?,
+            system: MixedLu::new_in(a, n, buf)?,
             lattice,
-            wash_force: w,
+            wash_force: None,
             rigid: OnceLock::new(),
             rigid_calls: AtomicUsize::new(0),
         })
@@ -344,14 +341,24 @@ impl SteadySolver {
     fn induced_at_force_points(&self, gamma: &[f64], k: usize) -> Vec<f64> {
         let n = self.lattice.len();
         let mut induced = vec![0.0; 3 * n * k];
-        faer::linalg::matmul::matmul(
-            MatMut::from_column_major_slice_mut(&mut induced, 3 * n, k),
-            Accum::Replace,
-            MatRef::from_column_major_slice(&self.wash_force, 3 * n, n),
-            MatRef::from_column_major_slice(gamma, n, k),
-            1.0,
-            par_for(n),
-        );
+        if let Some(w) = &self.wash_force {
+            faer::linalg::matmul::matmul(
+                MatMut::from_column_major_slice_mut(&mut induced, 3 * n, k),
+                Accum::Replace,
+                MatRef::from_column_major_slice(w, 3 * n, n),
+                MatRef::from_column_major_slice(gamma, n, k),
+                1.0,
+                par_for(n),
+            );
+        } else {
+            let lat = &self.lattice;
+            let fp = [
+                &lat.force_point[0][..],
+                &lat.force_point[1][..],
+                &lat.force_point[2][..],
+            ];
+            induced_velocity_multi(lat, fp, gamma, k, &mut induced);
+        }
         induced
     }
 
