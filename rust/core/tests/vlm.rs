@@ -287,3 +287,62 @@ fn multi_rhs_solve_satisfies_the_system_and_checks_its_input() {
         Err(CoreError::NotFinite { .. })
     ));
 }
+
+/// The wing with its right half turned by `angle` about the x axis through
+/// the root (a hinge at y = 0).
+fn hinged(angle: f64) -> (Vec<f64>, Vec<usize>) {
+    let (mut c, s) = wing(4, 6);
+    let (sn, cs) = angle.sin_cos();
+    for p in c.chunks_mut(3) {
+        if p[1] > 0.0 {
+            let (y, z) = (p[1], p[2]);
+            p[1] = cs * y - sn * z;
+            p[2] = sn * y + cs * z;
+        }
+    }
+    (c, s)
+}
+
+fn max_rel(a: &[f64], b: &[f64]) -> f64 {
+    let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / scale
+}
+
+/// A refitted lattice (a nearby shape solved with borrowed factors, its
+/// induced velocities summed without a matrix) gives the solution of its
+/// own fresh factorization to round-off: SPEC.md section 5's system is the
+/// new shape's whatever preconditions the refinement. Near shapes keep the
+/// borrowed factors; a far one factors itself and is still exact.
+#[test]
+fn refit_and_rebuild_solve_the_new_shape_exactly() {
+    let (c0, s) = hinged(0.0);
+    let lat0 = Lattice::new(&c0, &s, [-1.0, 0.0, 0.0]).unwrap();
+    let mut solver = Some(SteadySolver::new(lat0).unwrap());
+    for (angle, near) in [(1e-6, true), (1e-3, true), (1.4, false)] {
+        let (c, s) = hinged(angle);
+        let lat = Lattice::new(&c, &s, [-1.0, 0.0, 0.0]).unwrap();
+        let onset_c = rigid_onset(&lat.collocation_points(), [-30.0, 1.0, -2.0], [0.1, 0.3, -0.2]);
+        let onset_f = rigid_onset(&lat.force_points(), [-30.0, 1.0, -2.0], [0.1, 0.3, -0.2]);
+        let fresh = SteadySolver::new(lat.clone())
+            .unwrap()
+            .solve(&onset_c, &onset_f, 1.2)
+            .unwrap();
+        let refit = solver.take().unwrap().refit(lat.clone()).unwrap();
+        let got = refit.solve(&onset_c, &onset_f, 1.2).unwrap();
+        assert_eq!(refit.system().borrows_factors(), near, "angle {angle}");
+        assert!(max_rel(&got.gamma, &fresh.gamma) < 1e-13, "angle {angle}");
+        assert!(max_rel(&got.force, &fresh.force) < 1e-13, "angle {angle}");
+        let rebuilt = refit.rebuild(lat).unwrap();
+        let again = rebuilt.solve(&onset_c, &onset_f, 1.2).unwrap();
+        assert!(!rebuilt.system().is_refit());
+        assert!(max_rel(&again.force, &fresh.force) < 1e-13, "angle {angle}");
+        solver = Some(rebuilt);
+    }
+    // A lattice of another size is refused, not solved.
+    let (c, s) = wing(4, 5);
+    let other = Lattice::new(&c, &s, [-1.0, 0.0, 0.0]).unwrap();
+    assert!(matches!(
+        solver.unwrap().refit(other),
+        Err(CoreError::Shape { .. })
+    ));
+}

@@ -1,0 +1,256 @@
+//! The flight kernel: its fast paths against its from-scratch baseline and
+//! against the state derivative assembled from the core's parts.
+#![allow(clippy::unwrap_used)] // fixtures are known-good
+
+use morphwing_core::flight::{
+    Actuators, Flight, FlightEvaluation, FlightOptions, Loads, Panels, Surroundings,
+};
+use morphwing_core::model::{Joint, JointKind, Model};
+use morphwing_core::CoreError;
+
+/// A fuselage (root) carrying a centre panel row, and two wing halves
+/// hinged along x at y = +-0.5, each with 4 x 6 panels; point masses on all
+/// three bodies.
+fn aircraft() -> (Model, Panels) {
+    let joints = [
+        Joint {
+            kind: JointKind::Revolute,
+            axis: [1.0, 0.0, 0.0],
+            origin: [0.0, -0.5, 0.0],
+        },
+        Joint {
+            kind: JointKind::Revolute,
+            axis: [1.0, 0.0, 0.0],
+            origin: [0.0, 0.5, 0.0],
+        },
+    ];
+    let bodies = [0, 0, 1, 1, 2, 2];
+    let masses = [20.0, 10.0, 3.0, 2.0, 3.0, 2.0];
+    let pos = [
+        [0.3, 0.0, 0.05],
+        [-1.0, 0.0, 0.0],
+        [-0.2, -1.2, 0.0],
+        [-0.3, -2.0, 0.01],
+        [-0.2, 1.2, 0.0],
+        [-0.3, 2.0, 0.01],
+    ];
+    let model = Model::new(&[0, 0, 0], &joints, &bodies, &masses, &pos).unwrap();
+    let (mut corners, mut strips, mut body) = (Vec::new(), Vec::new(), Vec::new());
+    let mut strip = 0;
+    for (y0, y1, b, ns) in [(-2.5, -0.5, 1, 6), (-0.5, 0.5, 0, 2), (0.5, 2.5, 2, 6)] {
+        for j in 0..ns {
+            let ya = y0 + (y1 - y0) * j as f64 / ns as f64;
+            let yb = y0 + (y1 - y0) * (j + 1) as f64 / ns as f64;
+            for i in 0..4 {
+                let (xa, xb) = (-0.25 * i as f64, -0.25 * (i + 1) as f64);
+                let p = |x: f64, y: f64| [x - 0.1 * y.abs(), y, 0.0];
+                for c in [p(xa, ya), p(xa, yb), p(xb, ya), p(xb, yb)] {
+                    corners.extend_from_slice(&c);
+                }
+                strips.push(strip);
+                body.push(b);
+            }
+            strip += 1;
+        }
+    }
+    let panels = Panels {
+        corners0: corners,
+        strips,
+        body,
+        trailing: [-1.0, 0.0, 0.0],
+    };
+    (model, panels)
+}
+
+fn options(reuse: bool) -> FlightOptions {
+    FlightOptions {
+        gravity: true,
+        hessian: true,
+        drag_area: 0.05,
+        reference_point: [0.0; 3],
+        thrust_point: [-1.0, 0.0, 0.0],
+        thrust_direction: [1.0, 0.0, 0.0],
+        reuse,
+        shape_tolerance: 0.0,
+    }
+}
+
+fn state(q: [f64; 2], qd: [f64; 2], v: [f64; 3]) -> Vec<f64> {
+    let mut x = vec![0.0, 0.0, -1000.0, 0.99, 0.05, 0.1, 0.02];
+    x.extend_from_slice(&v);
+    x.extend_from_slice(&[0.1, -0.2, 0.05]);
+    x.extend_from_slice(&q);
+    x.extend_from_slice(&qd);
+    x
+}
+
+fn rel(a: &[f64], b: &[f64]) -> f64 {
+    let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / scale
+}
+
+/// Along a morphing sequence (a new shape at every other evaluation, each
+/// evaluated twice as by the two stages of a Runge-Kutta half step, then a
+/// shape held for many evaluations), the reusing kernel (refitted lattices,
+/// unit solutions, superposition) and the baseline that assembles, factors
+/// and solves every evaluation from scratch agree to 1e-12 of each
+/// quantity's largest value: the derivative, the panel forces and the
+/// generalized forces (SPEC.md sections 3, 5, 6; the fast paths solve the
+/// same system).
+#[test]
+fn reuse_equals_the_from_scratch_baseline() {
+    let (model, panels) = aircraft();
+    let mut fast = Flight::new(model.clone(), Some(panels.clone()), options(true)).unwrap();
+    let mut slow = Flight::new(model, Some(panels), options(false)).unwrap();
+    let env = Surroundings {
+        density: 1.1,
+        thrust: 40.0,
+        extra: Loads {
+            force: [1.0, 2.0, -3.0],
+            moment: [0.1, 0.0, 0.2],
+        },
+    };
+    let (mut a, mut b) = (FlightEvaluation::default(), FlightEvaluation::default());
+    let mut worst: f64 = 0.0;
+    for step in 0..40 {
+        let t = step as f64 * 0.01;
+        let hold = step >= 20;
+        let s = if hold { 0.2 } else { t };
+        let q = [0.5 * s, -0.5 * s + 1e-4 * s];
+        let qd = if hold { [0.0, 0.0] } else { [0.5, -0.5] };
+        for k in 0..2 {
+            let x = state(q, qd, [40.0 + k as f64, 0.5 * t, 2.0]);
+            let qdd = [3.0 * t, -2.0];
+            fast.evaluate(&x, &qdd, &env, true, &mut a).unwrap();
+            slow.evaluate(&x, &qdd, &env, true, &mut b).unwrap();
+            worst = worst.max(rel(&a.dx, &b.dx));
+            worst = worst.max(rel(fast.panel_forces(), slow.panel_forces()));
+            let (ga, gb) = (a.joint_loads.as_ref().unwrap(), b.joint_loads.as_ref().unwrap());
+            worst = worst.max(rel(&ga.total, &gb.total));
+            worst = worst.max(rel(&ga.aero, &gb.aero));
+        }
+    }
+    assert!(worst < 1e-12, "largest relative difference {worst:e}");
+    let sf = fast.stats();
+    assert_eq!(slow.stats().factorizations, 80);
+    assert!(sf.factorizations + sf.refits == 21 && sf.refits > 0, "{sf:?}");
+    assert!(sf.superposed == 80 && sf.bases >= 21, "{sf:?}");
+}
+
+/// The derivative equals SPEC.md section 3's equations written out from the
+/// model's mass sums in vacuum: m (Vdot + omega x V) + m omegadot x dr_cm =
+/// m g + F1 + F2 + F4 (the translational equation, checked through its
+/// residual with the solved accelerations).
+#[test]
+fn vacuum_derivative_satisfies_the_translational_equation() {
+    let (model, _) = aircraft();
+    let mut k = Flight::new(model.clone(), None, options(true)).unwrap();
+    let x = state([0.3, -0.2], [1.0, 0.4], [40.0, 1.0, 2.0]);
+    let qdd = [2.0, -1.0];
+    let mut out = FlightEvaluation::default();
+    let env = Surroundings::default();
+    k.evaluate(&x, &qdd, &env, false, &mut out).unwrap();
+    let s = model
+        .mass_sums(&morphwing_core::model::Configuration {
+            q: &x[13..15],
+            qdot: &x[15..17],
+            qddot: &qdd,
+        })
+        .unwrap();
+    let cross = |a: [f64; 3], b: [f64; 3]| {
+        [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ]
+    };
+    let (v, w) = ([x[7], x[8], x[9]], [x[10], x[11], x[12]]);
+    let wv = cross(w, v);
+    let wdr = cross(out.omega_dot, s.first_moment);
+    let [f1, f2, _, f4] = out.morphing_force;
+    for i in 0..3 {
+        let lhs = s.mass * (out.velocity_dot[i] + wv[i]) + wdr[i];
+        let rhs = s.mass * out.gravity[i] + f1[i] + f2[i] + f4[i];
+        assert!((lhs - rhs).abs() < 1e-11 * s.mass * 9.81, "{i}: {lhs} {rhs}");
+    }
+}
+
+/// Bad input is an error that names it, never a panic.
+#[test]
+fn bad_input_is_refused() {
+    let (model, panels) = aircraft();
+    let mut k = Flight::new(model.clone(), Some(panels.clone()), options(true)).unwrap();
+    let mut out = FlightEvaluation::default();
+    let env = Surroundings {
+        density: 1.0,
+        ..Default::default()
+    };
+    let short = vec![0.0; 10];
+    assert!(matches!(
+        k.evaluate(&short, &[0.0, 0.0], &env, false, &mut out),
+        Err(CoreError::Shape { name: "state", .. })
+    ));
+    let mut x = state([0.0, 0.0], [0.0, 0.0], [40.0, 0.0, 0.0]);
+    x[8] = f64::NAN;
+    assert!(matches!(
+        k.evaluate(&x, &[0.0, 0.0], &env, false, &mut out),
+        Err(CoreError::NotFinite {
+            name: "state",
+            index: 8,
+            ..
+        })
+    ));
+    let x = state([0.0, 0.0], [0.0, 0.0], [40.0, 0.0, 0.0]);
+    let neg = Surroundings {
+        density: -1.0,
+        ..Default::default()
+    };
+    assert!(matches!(
+        k.evaluate(&x, &[0.0, 0.0], &neg, false, &mut out),
+        Err(CoreError::InvalidArgument { name: "density", .. })
+    ));
+    let mut bad = panels;
+    bad.body[3] = 7;
+    assert!(matches!(
+        Flight::new(model, Some(bad), options(true)),
+        Err(CoreError::InvalidArgument {
+            name: "panel body",
+            ..
+        })
+    ));
+}
+
+/// The actuator law of SPEC.md section 4 by hand, and its limits: no
+/// acceleration beyond the rate limit or outward at an angle limit.
+#[test]
+fn actuators_follow_the_second_order_law_within_their_limits() {
+    let inf = f64::INFINITY;
+    let a = Actuators::new(
+        &[10.0, 10.0, 10.0],
+        &[0.7, 0.7, 0.7],
+        &[-1.0, -1.0, -inf],
+        &[1.0, 1.0, inf],
+        &[2.0, 2.0, inf],
+    )
+    .unwrap();
+    let mut out = [0.0; 3];
+    // free: -2 zeta w qd - w^2 (q - qc); at the rate limit, pushing further; at the angle limit, outward
+    a.accelerations(&[0.1, 0.0, 1.0], &[0.5, 2.0, 0.0], &[0.3, 1.0, 5.0], &mut out)
+        .unwrap();
+    assert!((out[0] - (-2.0 * 0.7 * 10.0 * 0.5 - 100.0 * (0.1 - 0.3))).abs() < 1e-12);
+    assert_eq!(out[1], 0.0); // qd at +rate_max and qdd > 0
+    assert!((out[2] - (-100.0 * (1.0 - 5.0))).abs() < 1e-12); // no limits
+    a.accelerations(&[1.0, 0.0, 0.0], &[0.0, 0.0, 0.0], &[3.0, 0.0, 0.0], &mut out)
+        .unwrap();
+    assert_eq!(out[0], 0.0); // at q_max, pushed outward (the command is clipped to 1 too)
+    let (mut q, mut qd) = ([1.2, 0.5, 9.0], [1.0, -3.0, 7.0]);
+    a.limit(&mut q, &mut qd);
+    assert_eq!((q, qd), ([1.0, 0.5, 9.0], [0.0, -2.0, 7.0]));
+    assert!(matches!(
+        Actuators::new(&[0.0], &[0.7], &[-1.0], &[1.0], &[1.0]),
+        Err(CoreError::InvalidArgument {
+            name: "actuator omega",
+            ..
+        })
+    ));
+}

@@ -1,0 +1,174 @@
+"""The Rust flight kernel (``_core.FlightKernel``) and the partitioned RK4
+step: the same state derivative as the Python composition of the core's
+parts, the same loads whether the lattice is reused or rebuilt, and the order
+of the integrator."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import morphwing as mw
+from morphwing import _core
+from morphwing.aeroloads import LatticeLoads
+from morphwing.errors import InputError
+from morphwing.flight import FlightModel
+from morphwing.loads import EXACT_TERMS, generalized_forces, lattice_point_forces
+from morphwing.maneuver import Command, Maneuver
+from morphwing.result import VARIABLES
+
+JOINTS = ("left_wing", "right_wing", "left_winglet", "right_winglet")
+
+
+@pytest.fixture(scope="module")
+def gull():
+    return mw.gull_wing()
+
+
+def random_flight_state(fm: FlightModel, seed: int):
+    rng = np.random.default_rng(seed)
+    lay = fm.layout
+    x = fm.initial_state(
+        velocity_body=[66.0, 2.0, 4.0],
+        omega_body=0.2 * rng.normal(size=3),
+        attitude=[1.0, 0.1, 0.05, -0.2],
+        position_ned=[10.0, -3.0, -800.0],
+    )
+    x[lay.q] += 0.2 * rng.normal(size=lay.n_joints)
+    x[lay.qdot] = rng.normal(size=lay.n_joints)
+    return x, 4.0 * rng.normal(size=lay.n_joints)
+
+
+@pytest.mark.parametrize("aero", ["none", "quasi-steady"])
+@pytest.mark.parametrize("hessian", [True, False])
+def test_kernel_derivative_equals_the_python_composition(gull, aero, hessian):
+    """The kernel's one-call derivative equals the one composed in Python
+    from LatticeLoads, the mass sums and the 6x6 solve of SPEC.md section 3
+    (``FlightModel.evaluate``), with drag, thrust and a further load, at
+    random morphing states: both evaluate the same equations, so they agree
+    to round-off (1e-12 of the largest entry)."""
+
+    def push(t, x, q, qd):
+        return np.array([3.0, -1.0, 2.0]), np.array([0.5, 1.0, -0.2])
+
+    fm = FlightModel(gull, aero=aero, thrust=60.0, loads=push, hessian=hessian)
+    assert fm.kernel is not None
+    for seed in range(3):
+        x, qdd = random_flight_state(fm, seed)
+        fast = fm.derivative_at(0.3, x, qdd)
+        slow, _ = fm.evaluate(0.3, x, qdd)
+        assert np.abs(fast - slow).max() < 1e-12 * np.abs(slow).max()
+
+
+def test_kernel_record_equals_the_python_loads(gull):
+    """The record of one kernel evaluation (accelerations, F1..M4, external
+    loads, generalized forces by term) equals what the Python path computes
+    from the same state: ``FlightModel.evaluate`` and
+    ``loads.generalized_forces`` on its panel forces (SPEC.md section 6)."""
+    fm = FlightModel(gull, aero="quasi-steady", thrust=50.0)
+    x, qdd = random_flight_state(fm, 7)
+    lay = fm.layout
+    _, rec, rho = fm.record(0.0, x, qdd)
+    fields = {}
+    start = 0
+    for name, size in fm.kernel.record_fields(lay.n_joints, True):
+        fields[name] = rec[start : start + size]
+        start += size
+    assert start == rec.size
+    _, ev = fm.evaluate(0.0, x, qdd)
+    acc = ev.accelerations
+    np.testing.assert_allclose(fields["velocity_dot_body"], acc.velocity_dot_body, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(fields["morphing_moment_m4"], acc.morphing_moment_m4, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(fields["aero_force_body"], ev.aero_force, rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(fields["drag_moment_body"], ev.drag_moment, rtol=1e-12, atol=1e-12)
+    body, points, forces = lattice_point_forces(fm.lattice, ev.aero, np.zeros(6))
+    g_b = fields["gravity_body"]
+    jl = generalized_forces(
+        gull, x[lay.q], x[lay.qdot], qdd, x[lay.velocity_body], x[lay.omega_body],
+        acc.velocity_dot_body, acc.omega_dot_body, g_b, body, points, forces, True,
+    )  # fmt: skip
+    scale = np.abs(jl.total).max()
+    assert np.abs(fields["joint_moment_total"] - jl.total).max() < 1e-11 * scale
+    for term in EXACT_TERMS:
+        assert np.abs(fields[f"joint_moment_{term}"] - getattr(jl, term)).max() < 1e-11 * scale
+    # every record field the recorder keeps is a result variable
+    known = set(VARIABLES) | {"drag_moment_body", "thrust_moment_body", "gravity_body", "joint_moment_total"}
+    assert (
+        set(fields) - {f"joint_moment_paper_{t}" for t in ("panel", "panel_rate", "mixed", "mixed_literal")}
+        <= known
+    )
+
+
+def flatten_onset(t_end: float = 0.6):
+    return Maneuver("flat", t_end, (Command(JOINTS, "step", 0.1, 0.0),), mw.TrimSpec(70.0, 1000.0))
+
+
+def test_reused_lattice_flies_as_the_rebuilt_one(gull):
+    """The fast paths (superposition while the shape holds, refitted
+    lattices with borrowed factors while it moves) against a lattice
+    assembled, factored and solved from scratch at every evaluation, over the
+    onset of the flattening: the same flight and joint moments to 1e-10 of
+    their peaks (what the shape tolerance of 1e-12 rad allows, far below it
+    in practice), with far fewer factorizations."""
+    runs = {}
+    for reuse in (True, False):
+        runs[reuse] = mw.simulate(
+            gull, flatten_onset(0.4), aero=LatticeLoads(gull, reuse=reuse), progress=False
+        )
+    a, b = runs[True], runs[False]
+    for name in ("joint_moment", "omega_body", "velocity_body", "aero_force_body"):
+        x, y = getattr(a, name), getattr(b, name)
+        assert np.abs(x - y).max() < 1e-10 * np.abs(y).max(), name
+    fast, slow = a.attrs["lattice_stats"], b.attrs["lattice_stats"]
+    assert slow["factorizations"] == slow["direct_solves"]  # one per evaluation
+    # two shapes per step instead of a lattice per evaluation, and while the
+    # wings swing at their rate limit every other shape borrows its factors
+    assert fast["factorizations"] + fast["refits"] < 0.6 * slow["factorizations"]
+    assert fast["factorizations"] < 0.3 * slow["factorizations"]
+    assert fast["superposed"] == slow["direct_solves"]  # every evaluation superposed
+
+
+def test_partitioned_rk4_is_fourth_order_and_agrees_with_the_coupled_step(gull):
+    """The partitioned step (the joints' own RK4 step, the flight's midpoint
+    stages at the joints' cubic-Hermite midpoint) keeps RK4's order: the pitch
+    rate of the flattening onset changes by a factor ~16 less from dt = 5 ms to
+    2.5 ms than from 10 ms to 5 ms, and the coupled step on the whole state
+    (taken for commands that read the state) converges to the same flight."""
+    man = flatten_onset(0.4)
+    grid = np.arange(0, 401, 40) * 1e-3  # common times, on every grid
+    rates = {}
+    for dt in (0.01, 0.005, 0.0025):
+        r = mw.simulate(gull, man, dt=dt, progress=False)
+        rates[dt] = np.interp(grid, r.time, r.omega_body[:, 1])
+    d1 = np.abs(rates[0.01] - rates[0.005]).max()
+    d2 = np.abs(rates[0.005] - rates[0.0025]).max()
+    assert 10.0 < d1 / d2 < 25.0, (d1, d2)
+    plain = mw.simulate(gull, man, dt=0.005, progress=False)
+    q_end = plain.q[0].copy()
+    idx = [gull.joint_names.index(n) for n in JOINTS]
+    q_end[idx] = 0.0
+
+    def feedback(t, x):  # the same step, through the coupled path
+        return q_end if t >= 0.1 else plain.q[0]
+
+    coupled = mw.simulate(gull, man, commands=feedback, dt=0.005, progress=False)
+    d = np.abs(coupled.omega_body[:, 1] - plain.omega_body[:, 1]).max()
+    assert d < 0.5 * d1, (d, d1)  # both within RK4's error at 5 ms (~d1 / 16 each)
+
+
+def test_kernel_refuses_bad_input_with_the_argument_named(gull):
+    """Bad input at the Rust boundary is an InputError naming the argument."""
+    fm = FlightModel(gull, aero="quasi-steady")
+    x, qdd = random_flight_state(fm, 1)
+    with pytest.raises(InputError, match="x: expected shape"):
+        fm.kernel.derivative(x[:-1], qdd, 1.0)
+    bad = x.copy()
+    bad[8] = np.nan
+    with pytest.raises(InputError, match=r"state\[8\] is not finite"):
+        fm.kernel.derivative(bad, qdd, 1.0)
+    with pytest.raises(InputError, match="density"):
+        fm.kernel.derivative(x, qdd, -1.0)
+    with pytest.raises(InputError, match="actuator omega"):
+        _core.Actuators(np.zeros(1), np.ones(1), -np.ones(1), np.ones(1), np.ones(1))
+    with pytest.raises(InputError, match="corners, strips and panel_body"):
+        _core.FlightKernel(fm.model, np.zeros((2, 4, 3)))
