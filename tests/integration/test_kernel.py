@@ -68,7 +68,7 @@ def test_kernel_record_equals_the_python_loads(gull):
     fm = FlightModel(gull, aero="quasi-steady", thrust=50.0)
     x, qdd = random_flight_state(fm, 7)
     lay = fm.layout
-    _, rec, rho = fm.record(0.0, x, qdd)
+    _, rec, _ = fm.record(0.0, x, qdd)
     fields = {}
     start = 0
     for name, size in fm.kernel.record_fields(lay.n_joints, True):
