@@ -32,8 +32,10 @@
 
 use crate::error::{check_finite, check_len, CoreError, CoreResult};
 use crate::model::{BodyMotion, Configuration, GeneralizedForces, Model, PointForces, Poses, Workspace};
-use crate::vlm::{Lattice, OnsetBasis, Solution, SteadySolver};
+use crate::vlm::solver::MIRROR_TOLERANCE;
+use crate::vlm::{Lattice, Mirror, OnsetBasis, Solution, SteadySolver};
 use nalgebra::{Matrix6, Vector6};
+use std::sync::Arc;
 
 type V3 = [f64; 3];
 
@@ -273,6 +275,8 @@ pub struct LatticeStats {
     pub bases: usize,
     /// Evaluations by superposition of unit solutions.
     pub superposed: usize,
+    /// Shapes that were their own mirror image, solved as two half systems.
+    pub mirrored: usize,
 }
 
 /// The lattice of one shape.
@@ -370,14 +374,14 @@ const REFIT_MAX_STEPS: usize = 4;
 /// Whether the next shape should be factored rather than refitted: this
 /// one's borrowed factors took more than [`REFIT_MAX_STEPS`] steps.
 fn stale(s: &Shape) -> bool {
-    let sys = s.solver.system();
+    let sys = &s.solver;
     sys.is_refit() && sys.borrows_factors() && sys.last_refinements() > REFIT_MAX_STEPS
 }
 
 /// Whether a refitted shape's borrowed factors stopped converging fast, so
 /// that its own matrix was factored.
 fn refactored(s: &Shape) -> bool {
-    let sys = s.solver.system();
+    let sys = &s.solver;
     sys.is_refit() && !sys.borrows_factors()
 }
 
@@ -388,6 +392,9 @@ pub struct Flight {
     panels: Option<Panels>,
     /// Force points in F at q = 0 (the points of the panel forces).
     force_points0: Vec<V3>,
+    /// The pairing of the panels with their mirror images at q = 0, if the
+    /// aircraft is symmetric there.
+    mirror: Option<Arc<Mirror>>,
     opts: FlightOptions,
     ws: Workspace,
     poses: Poses,
@@ -431,6 +438,7 @@ impl Flight {
             });
         }
         let mut force_points0 = Vec::new();
+        let mut mirror = None;
         if let Some(p) = &panels {
             let n = p.strips.len();
             check_len("corners0", &p.corners0, n, 12)?;
@@ -449,6 +457,7 @@ impl Flight {
                 });
             }
             let lat = Lattice::new(&p.corners0, &p.strips, p.trailing)?;
+            mirror = Mirror::find(&lat, MIRROR_TOLERANCE).map(Arc::new);
             force_points0 = (0..n)
                 .map(|i| {
                     [
@@ -466,6 +475,7 @@ impl Flight {
             model,
             panels,
             force_points0,
+            mirror,
             opts,
             ws,
             poses,
@@ -809,25 +819,42 @@ impl Flight {
             }
         }
         let lattice = Lattice::new(&corners, &p.strips, p.trailing)?;
-        let solver = match self.shape.take() {
-            Some(prev) if self.opts.reuse && stale(&prev) => {
+        // A shape that is its own mirror image is solved as two half systems
+        // (vlm::mirror); the from-scratch baseline always solves the whole.
+        let mirror = match &self.mirror {
+            Some(m) if self.opts.reuse && m.holds(&lattice, MIRROR_TOLERANCE) => Some(Arc::clone(m)),
+            _ => None,
+        };
+        if mirror.is_some() {
+            self.stats.mirrored += 1;
+        }
+        let prev = self
+            .shape
+            .take()
+            .filter(|s| s.solver.mirror().is_some() == mirror.is_some());
+        let solver = match (prev, mirror) {
+            (Some(prev), _) if self.opts.reuse && stale(&prev) => {
                 // The borrowed factors have stopped paying: factor this shape.
                 self.stats.refactored += 1;
                 self.stats.factorizations += 1;
                 prev.solver.rebuild(lattice)?
             }
-            Some(prev) if self.opts.reuse => {
+            (Some(prev), _) if self.opts.reuse => {
                 if refactored(&prev) {
                     self.stats.refactored += 1;
                 }
                 self.stats.refits += 1;
                 prev.solver.refit(lattice)?
             }
-            Some(prev) => {
+            (Some(prev), _) => {
                 self.stats.factorizations += 1;
                 prev.solver.rebuild(lattice)?
             }
-            None => {
+            (None, Some(m)) => {
+                self.stats.factorizations += 1;
+                SteadySolver::new_mirrored(lattice, m)?
+            }
+            (None, None) => {
                 self.stats.factorizations += 1;
                 SteadySolver::new(lattice)?
             }

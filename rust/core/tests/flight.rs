@@ -116,7 +116,10 @@ fn reuse_equals_the_from_scratch_baseline() {
         let t = step as f64 * 0.01;
         let hold = step >= 20;
         let s = if hold { 0.2 } else { t };
-        let q = [0.5 * s, -0.5 * s + 1e-4 * s];
+        // mirror-symmetric shapes first (solved as two half systems), then
+        // asymmetric ones (the whole system), then a held symmetric one
+        let skew = if (10..20).contains(&step) { 1e-4 * s } else { 0.0 };
+        let q = [0.5 * s, -0.5 * s + skew];
         let qd = if hold { [0.0, 0.0] } else { [0.5, -0.5] };
         for k in 0..2 {
             let x = state(q, qd, [40.0 + k as f64, 0.5 * t, 2.0]);
@@ -135,6 +138,8 @@ fn reuse_equals_the_from_scratch_baseline() {
     assert_eq!(slow.stats().factorizations, 80);
     assert!(sf.factorizations + sf.refits == 21 && sf.refits > 0, "{sf:?}");
     assert!(sf.superposed == 80 && sf.bases >= 21, "{sf:?}");
+    assert_eq!(sf.mirrored, 11, "{sf:?}"); // 10 symmetric shapes and the held one
+    assert_eq!(slow.stats().mirrored, 0);
 }
 
 /// The derivative equals SPEC.md section 3's equations written out from the

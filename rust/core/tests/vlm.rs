@@ -1,8 +1,12 @@
 //! Properties of the assembled and solved vortex lattice.
 #![allow(clippy::unwrap_used)] // fixtures are known-good
 
-use morphwing_core::vlm::{induced_velocity, total_force_moment, trefftz_drag, Lattice, SteadySolver};
+use morphwing_core::vlm::solver::MIRROR_TOLERANCE;
+use morphwing_core::vlm::{
+    induced_velocity, total_force_moment, trefftz_drag, Lattice, Mirror, SteadySolver,
+};
 use morphwing_core::CoreError;
+use std::sync::Arc;
 
 /// A swept, tapered, dihedral wing (both halves) of `nc x ns` panels per half.
 fn wing(nc: usize, ns: usize) -> (Vec<f64>, Vec<usize>) {
@@ -264,7 +268,7 @@ fn multi_rhs_solve_satisfies_the_system_and_checks_its_input() {
     let rhs: Vec<f64> = (0..n * k).map(|i| ((i * 37 % 11) as f64 - 5.0) * 0.1).collect();
     let mut x = rhs.clone();
     s.solve_system_in_place(&mut x, k).unwrap();
-    let a = s.normalwash(); // column-major n x n
+    let a = s.normalwash().unwrap(); // column-major n x n
     for c in 0..k {
         for i in 0..n {
             let ax: f64 = (0..n).map(|j| a[j * n + i] * x[c * n + j]).sum();
@@ -329,12 +333,12 @@ fn refit_and_rebuild_solve_the_new_shape_exactly() {
             .unwrap();
         let refit = solver.take().unwrap().refit(lat.clone()).unwrap();
         let got = refit.solve(&onset_c, &onset_f, 1.2).unwrap();
-        assert_eq!(refit.system().borrows_factors(), near, "angle {angle}");
+        assert_eq!(refit.borrows_factors(), near, "angle {angle}");
         assert!(max_rel(&got.gamma, &fresh.gamma) < 1e-13, "angle {angle}");
         assert!(max_rel(&got.force, &fresh.force) < 1e-13, "angle {angle}");
         let rebuilt = refit.rebuild(lat).unwrap();
         let again = rebuilt.solve(&onset_c, &onset_f, 1.2).unwrap();
-        assert!(!rebuilt.system().is_refit());
+        assert!(!rebuilt.is_refit());
         assert!(max_rel(&again.force, &fresh.force) < 1e-13, "angle {angle}");
         solver = Some(rebuilt);
     }
@@ -344,5 +348,76 @@ fn refit_and_rebuild_solve_the_new_shape_exactly() {
     assert!(matches!(
         solver.unwrap().refit(other),
         Err(CoreError::Shape { .. })
+    ));
+}
+
+/// A mirror-symmetric lattice solved as its two half systems (vlm::mirror:
+/// A commutes with the mirror permutation) gives the whole system's
+/// circulations and forces to round-off, for a flow that is not symmetric
+/// (sideslip, roll and yaw rates); refitted to a nearby symmetric shape, it
+/// stays exact; an asymmetric shape is refused, not solved wrongly.
+#[test]
+fn mirrored_halves_solve_the_whole_system() {
+    let (c, s) = wing(4, 7);
+    let lat = Lattice::new(&c, &s, [-1.0, 0.0, 0.0]).unwrap();
+    let mirror = Arc::new(Mirror::find(&lat, MIRROR_TOLERANCE).unwrap());
+    assert_eq!((mirror.n_symmetric(), mirror.n_antisymmetric()), (28, 28));
+    let (v, w) = ([-30.0, 4.0, -2.0], [0.3, 0.1, -0.2]);
+    let solve = |lat: &Lattice, s: &SteadySolver| {
+        let oc = rigid_onset(&lat.collocation_points(), v, w);
+        let of = rigid_onset(&lat.force_points(), v, w);
+        s.solve(&oc, &of, 1.1).unwrap()
+    };
+    let whole = SteadySolver::new(lat.clone()).unwrap();
+    let halves = SteadySolver::new_mirrored(lat.clone(), Arc::clone(&mirror)).unwrap();
+    let (a, b) = (solve(&lat, &whole), solve(&lat, &halves));
+    assert!(max_rel(&b.gamma, &a.gamma) < 1e-13);
+    assert!(max_rel(&b.force, &a.force) < 1e-13);
+    // a symmetric dihedral change of both halves, refitted
+    let (mut c2, s2) = wing(4, 7);
+    for p in c2.chunks_mut(3) {
+        p[2] += 0.05 * p[1].abs();
+    }
+    let lat2 = Lattice::new(&c2, &s2, [-1.0, 0.0, 0.0]).unwrap();
+    assert!(mirror.holds(&lat2, MIRROR_TOLERANCE));
+    let refit = halves.refit(lat2.clone()).unwrap();
+    let fresh = SteadySolver::new(lat2.clone()).unwrap();
+    assert!(max_rel(&solve(&lat2, &refit).force, &solve(&lat2, &fresh).force) < 1e-13);
+    // an odd number of strips: the middle ones are their own images, where
+    // the antisymmetric part of the flow still induces sidewash
+    let (mut co, mut so) = (Vec::new(), Vec::new());
+    for j in 0..5 {
+        let (ya, yb) = (-2.5 + j as f64, -1.5 + j as f64);
+        for i in 0..3 {
+            let (xa, xb) = (-0.4 * i as f64, -0.4 * (i + 1) as f64);
+            let p = |x: f64, y: f64| [x - 0.3 * y.abs(), y, -0.1 * y.abs()];
+            for q in [p(xa, ya), p(xa, yb), p(xb, ya), p(xb, yb)] {
+                co.extend_from_slice(&q);
+            }
+            so.push(j);
+        }
+    }
+    let lo = Lattice::new(&co, &so, [-1.0, 0.0, 0.0]).unwrap();
+    let mo = Arc::new(Mirror::find(&lo, MIRROR_TOLERANCE).unwrap());
+    assert_eq!((mo.n_symmetric(), mo.n_antisymmetric()), (9, 6));
+    let whole = SteadySolver::new(lo.clone()).unwrap();
+    let halves = SteadySolver::new_mirrored(lo.clone(), mo).unwrap();
+    let (a, b) = (solve(&lo, &whole), solve(&lo, &halves));
+    assert!(max_rel(&b.gamma, &a.gamma) < 1e-13);
+    assert!(max_rel(&b.velocity, &a.velocity) < 1e-13);
+    assert!(max_rel(&b.force, &a.force) < 1e-13);
+    let (c3, s3) = hinged(0.01);
+    let lat3 = Lattice::new(&c3, &s3, [-1.0, 0.0, 0.0]).unwrap();
+    let m3 = Arc::new(
+        Mirror::find(
+            &Lattice::new(&hinged(0.0).0, &s3, [-1.0, 0.0, 0.0]).unwrap(),
+            MIRROR_TOLERANCE,
+        )
+        .unwrap(),
+    );
+    assert!(!m3.holds(&lat3, MIRROR_TOLERANCE));
+    assert!(matches!(
+        SteadySolver::new_mirrored(lat3, m3),
+        Err(CoreError::InvalidArgument { name: "mirror", .. })
     ));
 }

@@ -305,7 +305,7 @@ impl FlightKernel {
     }
 
     /// What the lattice has done so far: `factorizations`, `refits`,
-    /// `refactored`, `direct_solves`, `bases`, `superposed`.
+    /// `refactored`, `direct_solves`, `bases`, `superposed`, `mirrored`.
     fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let s = self.run(|k| Ok(k.stats()))?;
         let d = PyDict::new(py);
@@ -315,6 +315,7 @@ impl FlightKernel {
         d.set_item("direct_solves", s.direct_solves)?;
         d.set_item("bases", s.bases)?;
         d.set_item("superposed", s.superposed)?;
+        d.set_item("mirrored", s.mirrored)?;
         Ok(d)
     }
 

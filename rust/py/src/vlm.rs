@@ -322,7 +322,13 @@ impl VortexLattice {
     fn normalwash_matrix<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let n = self.inner.lattice().len();
         // Column-major n x n is the transpose of a row-major array.
-        let arr = PyArray1::from_slice(py, self.inner.normalwash()).reshape([n, n])?;
+        let arr = PyArray1::from_slice(
+            py,
+            self.inner
+                .normalwash()
+                .ok_or_else(|| InputError::new_err("this lattice holds its mirror halves only"))?,
+        )
+        .reshape([n, n])?;
         Ok(arr.transpose()?.cast_into::<PyArray2<f64>>()?)
     }
 

@@ -10,9 +10,11 @@
 pub mod kernels;
 pub mod lattice;
 pub mod linear;
+pub mod mirror;
 pub mod solver;
 
 pub use lattice::Lattice;
+pub use mirror::Mirror;
 pub use solver::{
     assemble_normalwash, assemble_velocity, induced_velocity, total_force_moment, trefftz_drag, OnsetBasis,
     Solution, SteadySolver,

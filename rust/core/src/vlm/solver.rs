@@ -3,10 +3,12 @@
 use super::kernels::horseshoe;
 use super::lattice::Lattice;
 use super::linear::MixedLu;
+use super::mirror::{Mirror, MirrorSystem};
 use crate::error::{check_finite, check_len, CoreError, CoreResult};
 use faer::{Accum, MatMut, MatRef, Par};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Arc;
 use std::sync::OnceLock;
 
 /// Below this many panels dense kernels run on one thread (measured on the
@@ -58,6 +60,37 @@ pub fn assemble_normalwash(lat: &Lattice, out: &mut [f64]) {
     ];
     let nrm = [&lat.normal[0][..], &lat.normal[1][..], &lat.normal[2][..]];
     out[..n * n].par_chunks_mut(n).enumerate().for_each(|(j, col)| {
+        let a = [lat.bound_a[0][j], lat.bound_a[1][j], lat.bound_a[2][j]];
+        let b = [lat.bound_b[0][j], lat.bound_b[1][j], lat.bound_b[2][j]];
+        let (d, core) = (lat.trailing, lat.core[j]);
+        crate::simd::dispatch(
+            #[inline(always)]
+            || {
+                let m = col.len().min(p[0].len()).min(p[1].len()).min(p[2].len());
+                let m = m.min(nrm[0].len()).min(nrm[1].len()).min(nrm[2].len());
+                for i in 0..m {
+                    let v = horseshoe([p[0][i], p[1][i], p[2][i]], a, b, d, core);
+                    col[i] = v[0] * nrm[0][i] + v[1] * nrm[1][i] + v[2] * nrm[2][i];
+                }
+            },
+        )
+    });
+}
+
+/// Rows `rows` of the normal-wash matrix, column-major `m x n` (m =
+/// `rows.len()`): the normal wash at those panels' collocation points of
+/// every horseshoe (the half a mirror-symmetric lattice needs).
+pub fn assemble_normalwash_rows(lat: &Lattice, rows: &[usize], out: &mut [f64]) {
+    let n = lat.len();
+    let m = rows.len();
+    let pick = |soa: &[Vec<f64>; 3]| -> [Vec<f64>; 3] {
+        [0, 1, 2].map(|c| rows.iter().map(|&i| soa[c][i]).collect())
+    };
+    let (pv, nv) = (pick(&lat.collocation), pick(&lat.normal));
+    // slices, not the vectors, in the hot loop: it vectorizes only on those
+    let p = [&pv[0][..], &pv[1][..], &pv[2][..]];
+    let nrm = [&nv[0][..], &nv[1][..], &nv[2][..]];
+    out[..m * n].par_chunks_mut(m).enumerate().for_each(|(j, col)| {
         let a = [lat.bound_a[0][j], lat.bound_a[1][j], lat.bound_a[2][j]];
         let b = [lat.bound_b[0][j], lat.bound_b[1][j], lat.bound_b[2][j]];
         let (d, core) = (lat.trailing, lat.core[j]);
@@ -136,7 +169,7 @@ pub fn induced_velocity(lat: &Lattice, points: &[f64], gamma: &[f64]) -> CoreRes
 /// the x, then y, then z components). Summed without forming a matrix: one
 /// kernel evaluation per (point, horseshoe) pair serves all `k` columns.
 pub fn induced_velocity_multi(lat: &Lattice, points: [&[f64]; 3], gamma: &[f64], k: usize, out: &mut [f64]) {
-    const CHUNK: usize = 128;
+    const CHUNK: usize = 32;
     let n = lat.len();
     let m = points[0].len();
     // Each task owns a chunk of points and runs over every horseshoe: the
@@ -203,8 +236,9 @@ pub struct Solution {
 #[derive(Debug)]
 pub struct SteadySolver {
     lattice: Lattice,
-    /// The normal-wash matrix and its mixed-precision factorization.
-    system: MixedLu,
+    /// The normal-wash system and its mixed-precision factorization: the
+    /// whole matrix, or the two half systems of a mirror-symmetric lattice.
+    system: System,
     /// Velocity influence at the force points, column-major `3n x n`:
     /// assembled by [`Self::new`] (beside the factorization, for lattices
     /// solved many times); a refitted or rebuilt lattice has none and sums
@@ -215,6 +249,21 @@ pub struct SteadySolver {
     /// rigid solve (a single analysis is cheaper solved directly).
     rigid: OnceLock<RigidBasis>,
     rigid_calls: AtomicUsize,
+}
+
+#[derive(Debug)]
+enum System {
+    Full(MixedLu),
+    Mirror(MirrorSystem),
+}
+
+impl System {
+    fn solve_in_place(&self, rhs: &mut [f64], k: usize) {
+        match self {
+            System::Full(lu) => lu.solve_in_place(rhs, k),
+            System::Mirror(m) => m.solve_in_place(rhs, k),
+        }
+    }
 }
 
 /// Circulations and induced velocities at the force points for the six unit
@@ -274,7 +323,7 @@ impl SteadySolver {
         );
         Ok(Self {
             lattice,
-            system: system?,
+            system: System::Full(system?),
             wash_force: Some(wash_force),
             rigid: OnceLock::new(),
             rigid_calls: AtomicUsize::new(0),
@@ -290,32 +339,95 @@ impl SteadySolver {
     /// either way.
     pub fn refit(self, lattice: Lattice) -> CoreResult<Self> {
         self.check_same_size(&lattice)?;
-        let (mut a, factors) = self.system.into_parts();
-        assemble_normalwash(&lattice, &mut a);
-        Ok(Self {
-            system: MixedLu::refit(a, factors)?,
-            lattice,
-            wash_force: None,
-            rigid: OnceLock::new(),
-            rigid_calls: AtomicUsize::new(0),
-        })
+        let system = match self.system {
+            System::Full(lu) => {
+                let (mut a, factors) = lu.into_parts();
+                assemble_normalwash(&lattice, &mut a);
+                System::Full(MixedLu::refit(a, factors)?)
+            }
+            System::Mirror(mut m) => {
+                let mut half = m.take_half();
+                half_rows(&lattice, &m.mirror, &mut half)?;
+                System::Mirror(m.refit(half)?)
+            }
+        };
+        Ok(Self::with_system(lattice, system))
     }
 
     /// [`Self::new`] for a lattice of the same size, assembled and factored
     /// from scratch into this solver's storage (no page faults on fresh
-    /// memory: the from-scratch baseline at the cost of its arithmetic).
+    /// memory: the from-scratch baseline at the cost of its arithmetic); a
+    /// mirrored solver stays mirrored.
     pub fn rebuild(self, lattice: Lattice) -> CoreResult<Self> {
         self.check_same_size(&lattice)?;
         let n = lattice.len();
-        let (mut a, buf) = self.system.into_buffers();
-        assemble_normalwash(&lattice, &mut a);
-        Ok(Self {
-            system: MixedLu::new_in(a, n, buf)?,
+        let system = match self.system {
+            System::Full(lu) => {
+                let (mut a, buf) = lu.into_buffers();
+                assemble_normalwash(&lattice, &mut a);
+                System::Full(MixedLu::new_in(a, n, buf)?)
+            }
+            System::Mirror(mut m) => {
+                let mut half = m.take_half();
+                half_rows(&lattice, &m.mirror, &mut half)?;
+                System::Mirror(m.rebuild(half)?)
+            }
+        };
+        Ok(Self::with_system(lattice, system))
+    }
+
+    /// Assemble and factor a mirror-symmetric lattice as its two half
+    /// systems (`vlm::mirror`): half the assembly, a quarter of the
+    /// factorization, the same solutions to round-off. Fails if the lattice
+    /// is not `mirror`'s image of itself.
+    pub fn new_mirrored(lattice: Lattice, mirror: Arc<Mirror>) -> CoreResult<Self> {
+        let mut half = Vec::new();
+        half_rows(&lattice, &mirror, &mut half)?;
+        let system = System::Mirror(MirrorSystem::new(mirror, half)?);
+        Ok(Self::with_system(lattice, system))
+    }
+
+    fn with_system(lattice: Lattice, system: System) -> Self {
+        Self {
             lattice,
+            system,
             wash_force: None,
             rigid: OnceLock::new(),
             rigid_calls: AtomicUsize::new(0),
-        })
+        }
+    }
+
+    /// The mirror pairing this solver exploits, if any.
+    pub fn mirror(&self) -> Option<&Arc<Mirror>> {
+        match &self.system {
+            System::Mirror(m) => Some(&m.mirror),
+            System::Full(_) => None,
+        }
+    }
+
+    /// Whether this solver was made by [`Self::refit`] (its factors, or
+    /// some of them, borrowed).
+    pub fn is_refit(&self) -> bool {
+        match &self.system {
+            System::Full(lu) => lu.is_refit(),
+            System::Mirror(m) => m.is_refit(),
+        }
+    }
+
+    /// Whether every solve so far was carried by borrowed factors.
+    pub fn borrows_factors(&self) -> bool {
+        match &self.system {
+            System::Full(lu) => lu.borrows_factors(),
+            System::Mirror(m) => m.borrows_factors(),
+        }
+    }
+
+    /// Refinement steps of the last solve (the larger half's, mirrored).
+    pub fn last_refinements(&self) -> usize {
+        match &self.system {
+            System::Full(lu) => lu.last_refinements(),
+            System::Mirror(m) => m.last_refinements(),
+        }
     }
 
     fn check_same_size(&self, lattice: &Lattice) -> CoreResult<()> {
@@ -328,11 +440,6 @@ impl SteadySolver {
             });
         }
         Ok(())
-    }
-
-    /// The normal-wash system and its factorization.
-    pub fn system(&self) -> &MixedLu {
-        &self.system
     }
 
     /// Velocity induced at the force points by `k` circulation columns
@@ -350,6 +457,8 @@ impl SteadySolver {
                 1.0,
                 par_for(n),
             );
+        } else if let System::Mirror(m) = &self.system {
+            mirrored_induced(&self.lattice, &m.mirror, gamma, k, &mut induced);
         } else {
             let lat = &self.lattice;
             let fp = [
@@ -370,12 +479,19 @@ impl SteadySolver {
     /// Ratio of the smallest to the largest pivot magnitude of the LU
     /// factorization (a cheap conditioning indicator, 1 for the identity).
     pub fn pivot_ratio(&self) -> f64 {
-        self.system.pivot_ratio()
+        match &self.system {
+            System::Full(lu) => lu.pivot_ratio(),
+            System::Mirror(m) => m.pivot_ratio(),
+        }
     }
 
-    /// The normal-wash influence matrix, column-major `n x n`.
-    pub fn normalwash(&self) -> &[f64] {
-        self.system.matrix()
+    /// The normal-wash influence matrix, column-major `n x n` (None for a
+    /// mirrored solver, which holds only its two halves).
+    pub fn normalwash(&self) -> Option<&[f64]> {
+        match &self.system {
+            System::Full(lu) => Some(lu.matrix()),
+            System::Mirror(_) => None,
+        }
     }
 
     /// Solve for an onset flow and evaluate the panel forces.
@@ -654,6 +770,78 @@ impl SteadySolver {
         check_finite("rhs", rhs)?;
         self.system.solve_in_place(rhs, k);
         Ok(())
+    }
+}
+
+/// The representative rows of the normal-wash matrix of a lattice that must
+/// be `mirror`'s image of itself.
+fn half_rows(lattice: &Lattice, mirror: &Mirror, half: &mut Vec<f64>) -> CoreResult<()> {
+    if !mirror.holds(lattice, MIRROR_TOLERANCE) {
+        return Err(CoreError::InvalidArgument {
+            name: "mirror",
+            value: lattice.len() as f64,
+            rule: "a mirrored solver needs a lattice that is its own mirror image (y -> -y)",
+        });
+    }
+    half.resize(mirror.n_symmetric() * lattice.len(), 0.0);
+    assemble_normalwash_rows(lattice, mirror.rows(), half);
+    Ok(())
+}
+
+/// Relative tolerance of the mirror-symmetry checks: a few ulps of the
+/// lattice's extent (a mirrored pose reproduces its image to round-off).
+pub const MIRROR_TOLERANCE: f64 = 1e-13;
+
+/// Induced velocities at the force points of a mirror-symmetric lattice
+/// from the representative force points only. Each column splits into its
+/// symmetric and antisymmetric parts `g = (Gamma + P Gamma) / 2`,
+/// `h = (Gamma - P Gamma) / 2`; with `u(.) = sum_j W_ij (.)_j` at a
+/// representative `i`, the velocity there is `u(g) + u(h)` and at its image
+/// `M (u(g) - u(h))`. A part below 1e-14 of its column (the symmetric
+/// motions V_x, V_z, omega_y and a symmetric morphing rate have no
+/// antisymmetric part, the others no symmetric one) is not summed, so a set
+/// of unit solutions costs one kernel evaluation per pair of half the
+/// lattice and one accumulation per unit.
+fn mirrored_induced(lat: &Lattice, mirror: &Mirror, gamma: &[f64], k: usize, out: &mut [f64]) {
+    let n = lat.len();
+    let rows = mirror.rows();
+    let m = rows.len();
+    let pts: [Vec<f64>; 3] = [0, 1, 2].map(|c| rows.iter().map(|&i| lat.force_point[c][i]).collect());
+    // The parts summed: (column, sign of its image term, values).
+    let mut parts: Vec<(usize, f64)> = Vec::with_capacity(2 * k);
+    let mut g2: Vec<f64> = Vec::with_capacity(2 * k * n);
+    for c in 0..k {
+        let col = &gamma[c * n..(c + 1) * n];
+        let scale = col.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+        for sign in [1.0, -1.0] {
+            let start = g2.len();
+            g2.extend((0..n).map(|j| 0.5 * (col[j] + sign * col[mirror.image_of(j)])));
+            let size = g2[start..].iter().fold(0.0f64, |a, x| a.max(x.abs()));
+            if size > 1e-14 * scale {
+                parts.push((c, sign));
+            } else {
+                g2.truncate(start);
+            }
+        }
+    }
+    let kk = parts.len();
+    let mut half = vec![0.0; 3 * m * kk];
+    induced_velocity_multi(lat, [&pts[0], &pts[1], &pts[2]], &g2, kk, &mut half);
+    out[..3 * n * k].iter_mut().for_each(|v| *v = 0.0);
+    for (u, &(c, sign)) in parts.iter().enumerate() {
+        let part = &half[u * 3 * m..(u + 1) * 3 * m];
+        let col = &mut out[c * 3 * n..(c + 1) * 3 * n];
+        for (r, &i) in rows.iter().enumerate() {
+            let p = mirror.image_of(i);
+            for comp in 0..3 {
+                let v = part[comp * m + r];
+                let reflect = if comp == 1 { -1.0 } else { 1.0 };
+                col[comp * n + i] += v;
+                if p != i {
+                    col[comp * n + p] += reflect * sign * v;
+                }
+            }
+        }
     }
 }
 
