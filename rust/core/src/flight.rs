@@ -14,18 +14,26 @@
 //! attitude quaternion scalar first (4), V_f (3), omega (3), q (nj),
 //! qdot (nj).
 //!
-//! The lattice (quasi-steady, SPEC.md section 5) is reused three ways:
+//! The lattice (quasi-steady, SPEC.md section 5) is reused four ways:
 //!
 //! * while the shape stays put (q within `shape_tolerance` of the cached
 //!   shape), the onset `-(V_f + omega x x + sum_j x_j qdot_j)` is linear in
-//!   the 6 + nj coefficients (V_f, omega, qdot): from the third evaluation at
-//!   a shape on, each evaluation superposes 6 + nj unit solutions (O(n k), no
-//!   n x n work);
-//! * the first two evaluations at a new shape solve their onset directly;
-//! * a new shape assembles both influence matrices and solves with the last
+//!   the 6 + nj coefficients (V_f, omega, qdot): each evaluation superposes
+//!   unit solutions (O(n k), no n x n work). A shape met first gets seven
+//!   units (the six rigid motions and the morphing onset of the current
+//!   qdot, enough for the evaluations that share that qdot, as the two
+//!   stages of a Runge-Kutta half step do); from its third evaluation on
+//!   with another qdot it gets the full 6 + nj;
+//! * a new shape assembles its influence matrix and solves with the last
 //!   factorization as the preconditioner of the refinement
-//!   ([`SteadySolver::refit`]), factoring anew only when that stops
-//!   converging fast.
+//!   ([`SteadySolver::refit`]); once the borrowed factors need more than
+//!   [`REFIT_MAX_STEPS`] refinement steps, the next shape is factored afresh;
+//! * a shape that is its own mirror image (the aircraft is symmetric at
+//!   q = 0 and the joints moved symmetrically) is solved as two half
+//!   systems (`vlm::mirror`): half the assembly, a quarter of the
+//!   factorization, the same solutions;
+//! * the induced velocities of a refitted lattice are summed without
+//!   assembling the velocity influence at the force points.
 //!
 //! With `reuse = false` every evaluation poses, assembles, factors and
 //! solves from scratch (the baseline of the benchmarks).
@@ -45,9 +53,8 @@ pub const G0: f64 = 9.80665;
 /// Entries of the state vector before the joint coordinates.
 pub const RIGID_STATE: usize = 13;
 
-/// Evaluations at one shape solved directly before its unit solutions are
-/// made (a shape met by two Runge-Kutta stages costs two single solves, one
-/// held longer pays for 6 + nj unit solutions once).
+/// Evaluations of one shape that may make units for one joint-rate vector
+/// (seven units); later evaluations with another rate make the full 6 + nj.
 const DIRECT_USES: usize = 2;
 
 #[inline]
@@ -269,7 +276,8 @@ pub struct LatticeStats {
     /// Refitted lattices whose borrowed factors stopped converging fast, so
     /// the lattice was factored after all.
     pub refactored: usize,
-    /// Onsets solved directly (a refined solve and a velocity product).
+    /// Onsets solved directly (the baseline: a refined solve and a velocity
+    /// product per evaluation).
     pub direct_solves: usize,
     /// Unit-solution sets made (6 + nj refined solves at once).
     pub bases: usize,
@@ -369,7 +377,7 @@ fn units(shape: &Shape, morph: Option<&[f64]>, k: usize) -> (Vec<f64>, Vec<f64>)
 /// factored afresh: a fresh f32 factorization converges in two or three, and
 /// each step costs an `n x n` product and two triangular solves per unit
 /// while the factorization costs about four steps' worth of seven units.
-const REFIT_MAX_STEPS: usize = 4;
+pub const REFIT_MAX_STEPS: usize = 4;
 
 /// Whether the next shape should be factored rather than refitted: this
 /// one's borrowed factors took more than [`REFIT_MAX_STEPS`] steps.

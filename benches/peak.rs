@@ -1,0 +1,143 @@
+//! The vortex lattice against the machine's floating-point peak, in one run.
+//!
+//! `cargo bench --bench peak` measures, on the flat rectangular wing of
+//! `benches/vlm.rs` (8 chordwise panels):
+//!
+//! * the peak: the rate of a large matrix product (faer's gemm, 1536^3, on
+//!   all threads) in f64 and f32, the fastest dense kernel this machine
+//!   runs, beside the nominal rate (cores x clock x 32 f64 flops per cycle
+//!   for two AVX-512 FMA units; the clock from /proc/cpuinfo);
+//! * the assembly of the normal-wash matrix: time per influence
+//!   coefficient, and its rate counting [`FLOPS_PER_COEFFICIENT`] per
+//!   horseshoe (square roots and the division counted as one flop each,
+//!   which flatters the bound: they cost several);
+//! * the cold solve (geometry to panel forces: both influence matrices, the
+//!   f32 factorization, the refined solve, the forces) against the time the
+//!   measured peak allows for its two assemblies at the f64 rate plus the
+//!   factorization (2/3 n^3) at the f32 rate.
+//!
+//! Medians of repeated runs; every ratio is printed.
+
+#![allow(clippy::expect_used)] // a benchmark may stop on a broken fixture
+
+use faer::{Accum, MatMut, MatRef, Par};
+use morphwing_core::vlm::{assemble_normalwash, Lattice, SteadySolver};
+use std::hint::black_box;
+use std::time::Instant;
+
+/// Floating-point operations of one horseshoe influence coefficient (the
+/// fused kernel of `vlm::kernels::horseshoe` and the normal projection,
+/// counted by hand: 3 differences and 3 cross products of 3-vectors, 9 dot
+/// products, the numerators and denominators of the three legs, one
+/// reciprocal shared by the legs, their scaling and the sum).
+pub const FLOPS_PER_COEFFICIENT: f64 = 150.0;
+
+fn rectangular_wing(n: usize) -> (Vec<f64>, Vec<usize>) {
+    let nc = 8;
+    let ns = n / nc;
+    let mut corners = Vec::with_capacity(ns * nc * 12);
+    let mut strips = Vec::with_capacity(ns * nc);
+    for j in 0..ns {
+        let ya = -4.0 + 8.0 * j as f64 / ns as f64;
+        let yb = -4.0 + 8.0 * (j + 1) as f64 / ns as f64;
+        for i in 0..nc {
+            let xl = -(i as f64) / nc as f64;
+            let xt = -((i + 1) as f64) / nc as f64;
+            corners.extend_from_slice(&[xl, ya, 0.0, xl, yb, 0.0, xt, ya, 0.0, xt, yb, 0.0]);
+            strips.push(j);
+        }
+    }
+    (corners, strips)
+}
+
+fn median(mut f: impl FnMut(), reps: usize) -> f64 {
+    f();
+    let mut t: Vec<f64> = (0..reps)
+        .map(|_| {
+            let t0 = Instant::now();
+            f();
+            t0.elapsed().as_secs_f64()
+        })
+        .collect();
+    t.sort_by(f64::total_cmp);
+    t[t.len() / 2]
+}
+
+fn gemm_rate<T: faer::traits::ComplexField + Copy + From<f32>>(n: usize) -> f64 {
+    let a: Vec<T> = (0..n * n).map(|i| T::from(((i % 7) as f32) * 0.1)).collect();
+    let b = a.clone();
+    let mut c = vec![T::from(0.0); n * n];
+    let t = median(
+        || {
+            faer::linalg::matmul::matmul(
+                MatMut::from_column_major_slice_mut(&mut c, n, n),
+                Accum::Replace,
+                MatRef::from_column_major_slice(&a, n, n),
+                MatRef::from_column_major_slice(&b, n, n),
+                T::from(1.0),
+                Par::rayon(0),
+            );
+            black_box(&c);
+        },
+        5,
+    );
+    2.0 * (n as f64).powi(3) / t
+}
+
+fn clock_hz() -> Option<f64> {
+    let info = std::fs::read_to_string("/proc/cpuinfo").ok()?;
+    let line = info.lines().find(|l| l.starts_with("cpu MHz"))?;
+    let mhz: f64 = line.split(':').nth(1)?.trim().parse().ok()?;
+    Some(mhz * 1e6)
+}
+
+fn main() {
+    let threads = rayon::current_num_threads();
+    let peak64 = gemm_rate::<f64>(1536);
+    let peak32 = gemm_rate::<f32>(1536);
+    println!("machine: {threads} threads");
+    if let Some(hz) = clock_hz() {
+        let nominal = threads as f64 * hz * 32.0;
+        println!(
+            "peak f64: gemm {:.1} Gflop/s measured, {:.1} Gflop/s nominal ({:.2} GHz x 32 flop/cycle x {threads}); gemm reaches {:.0}%",
+            peak64 * 1e-9,
+            nominal * 1e-9,
+            hz * 1e-9,
+            100.0 * peak64 / nominal
+        );
+    }
+    println!("peak f32: gemm {:.1} Gflop/s measured", peak32 * 1e-9);
+    println!();
+    println!("| panels | assembly per coefficient | assembly rate | of gemm peak | cold solve | peak-rate bound | cold / bound |");
+    println!("|---|---|---|---|---|---|---|");
+    for n in [200usize, 400, 800, 1600] {
+        let (corners, strips) = rectangular_wing(n);
+        let lat = Lattice::new(&corners, &strips, [-1.0, 0.0, 0.0]).expect("valid wing");
+        let n = lat.len();
+        let mut a = vec![0.0; n * n];
+        let t_asm = median(|| assemble_normalwash(black_box(&lat), &mut a), 20);
+        let per = t_asm / (n * n) as f64;
+        let rate = FLOPS_PER_COEFFICIENT / per;
+        let uc: Vec<f64> = (0..n).flat_map(|_| [-30.0, 0.0, -2.0]).collect();
+        let t_cold = median(
+            || {
+                let s = SteadySolver::new(lat.clone()).expect("solvable");
+                black_box(s.solve(&uc, &uc, 1.225).expect("solves"));
+            },
+            if n > 1000 { 5 } else { 15 },
+        );
+        // Two assemblies (normal wash, velocity at the force points) at the
+        // f64 peak, the factorization at the f32 peak.
+        let n3 = (n as f64).powi(3);
+        let bound = 2.0 * FLOPS_PER_COEFFICIENT * (n * n) as f64 / peak64 + 2.0 / 3.0 * n3 / peak32;
+        println!(
+            "| {n} | {:.2} ns | {:.1} Gflop/s | {:.0}% | {:.2} ms | {:.2} ms | {:.2} |",
+            per * 1e9,
+            rate * 1e-9,
+            100.0 * rate / peak64,
+            t_cold * 1e3,
+            bound * 1e3,
+            t_cold / bound
+        );
+    }
+}
