@@ -80,7 +80,9 @@ def main() -> int:
         x = fm.initial_state(velocity_body=[70.0, 0.0, 1.0], position_ned=[0.0, 0.0, -1000.0])
         qdd = np.zeros(lay.n_joints)
         reps = 7 if ac.n_panels > 1500 else 25
-        wings = [ac.joint_names.index(n) for n in ("left_wing", "right_wing", "left_winglet", "right_winglet")]
+        wings = [
+            ac.joint_names.index(n) for n in ("left_wing", "right_wing", "left_winglet", "right_winglet")
+        ]
 
         k = kernel(fm, True)
         for _ in range(3):

@@ -4,10 +4,14 @@ process.
 
     python benches/flatten.py [--t-end 60] [--dt 0.005]
 
-Both runs fly the same maneuver (trim, RK4, quasi-steady lattice, loads at
-every step); the baseline is `LatticeLoads(..., reuse=False)`. Prints the wall
-times, their ratio, the flight time per wall second, and the largest
-difference of the joint moments relative to their peak.
+Both runs fly the same maneuver with the same integrator (trim, the
+partitioned RK4 at 5 ms, quasi-steady lattice, loads recorded at every step)
+through the same Rust flight kernel; the baseline is
+`LatticeLoads(..., reuse=False)`: the lattice posed, assembled, factored and
+solved from scratch at every evaluation, the whole system, never its mirror
+halves. Prints the wall times, their ratio, the flight time per wall second,
+what each lattice did, and the largest difference of the joint moments
+relative to their peak (exit status 1 if above 1e-8).
 """
 
 from __future__ import annotations
@@ -35,6 +39,7 @@ def main() -> int:
         )
         times[name] = time.perf_counter() - t0
         print(f"{name:<10s} {times[name]:8.2f} s wall for {args.t_end:g} s of flight ({ac.n_panels} panels)")
+        print(f"           lattice: {runs[name].attrs['lattice_stats']}")
     a, b = runs["morphwing"].joint_moment, runs["baseline"].joint_moment
     diff = np.abs(a - b).max() / np.abs(b).max()
     print(f"baseline / morphwing: {times['baseline'] / times['morphwing']:.2f}x")

@@ -24,6 +24,7 @@ import itertools
 import json
 import math
 import multiprocessing
+import os
 import re
 import time
 from collections.abc import Iterable, Mapping, Sequence
@@ -184,6 +185,15 @@ class SweepResult:
     reused: int
 
 
+def _share_cores(workers: int) -> None:
+    """Worker start-up: the Rust core's thread pool takes this worker's share
+    of the cores (cores / workers, at least one), so parallel cases do not
+    oversubscribe the machine. Runs before the first lattice is built (the
+    pool reads RAYON_NUM_THREADS when it starts); a value already set wins."""
+    share = max(1, (os.cpu_count() or 1) // max(1, workers))
+    os.environ.setdefault("RAYON_NUM_THREADS", str(share))
+
+
 def sweep(
     maneuver: Maneuver | str | Path,
     parameters: Mapping[str, Iterable[float]],
@@ -248,7 +258,13 @@ def sweep(
     # (the Rust core's, tqdm's) without their threads and can deadlock.
     ex = executor
     if ex is None and todo:
-        ex = ProcessPoolExecutor(max_workers=max_workers, mp_context=multiprocessing.get_context("spawn"))
+        workers = max_workers or os.cpu_count() or 1
+        ex = ProcessPoolExecutor(
+            max_workers=workers,
+            mp_context=multiprocessing.get_context("spawn"),
+            initializer=_share_cores,
+            initargs=(workers,),
+        )
     try:
         if todo:
             assert ex is not None
