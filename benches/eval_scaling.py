@@ -67,6 +67,51 @@ def kernel(fm: FlightModel, reuse: bool):
     )
 
 
+def measure(target: int) -> str:
+    """One table row: the four costs at about ``target`` panels."""
+    ac = scaled_gull(target)
+    fm = FlightModel(ac, aero="quasi-steady")
+    lay = fm.layout
+    x = fm.initial_state(velocity_body=[70.0, 0.0, 1.0], position_ned=[0.0, 0.0, -1000.0])
+    qdd = np.zeros(lay.n_joints)
+    reps = 7 if ac.n_panels > 1500 else 25
+    wings = [ac.joint_names.index(n) for n in ("left_wing", "right_wing", "left_winglet", "right_winglet")]
+
+    k = kernel(fm, True)
+    for _ in range(3):
+        k.derivative(x, qdd, 1.1)
+    frozen = median_time(lambda: k.derivative(x, qdd, 1.1), 200)
+
+    def new_shape(k, x, symmetric):
+        def step():
+            x[lay.q][wings] += 1e-4  # left and right wing joints mirror each other at equal q
+            if not symmetric:
+                x[13] += 3e-5
+            x[lay.qdot] = 0.1
+            k.derivative(x, qdd, 1.1)
+            x[7] += 1e-3
+            k.derivative(x, qdd, 1.1)
+
+        return step
+
+    km = kernel(fm, True)
+    mirrored = median_time(new_shape(km, x.copy(), True), reps)
+    assert km.stats()["mirrored"] > 0, km.stats()
+    asym = median_time(new_shape(kernel(fm, True), x.copy(), False), reps)
+    kb = kernel(fm, False)
+    xb = x.copy()
+
+    def base():
+        xb[lay.q][wings] += 1e-4
+        kb.derivative(xb, qdd, 1.1)
+
+    baseline = median_time(base, reps)
+    return (
+        f"| {ac.n_panels} | {frozen * 1e6:.1f} us | {mirrored * 1e3:.2f} ms | {asym * 1e3:.2f} ms "
+        f"| {baseline * 1e3:.2f} ms | {2 * baseline / mirrored:.1f} |"
+    )
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=[100, 200, 400, 800, 1600, 3200])
@@ -74,50 +119,7 @@ def main() -> int:
     print("| panels | frozen | new shape, mirrored | new shape | baseline | baseline x 2 / mirrored |")
     print("|---|---|---|---|---|---|")
     for target in args.sizes:
-        ac = scaled_gull(target)
-        fm = FlightModel(ac, aero="quasi-steady")
-        lay = fm.layout
-        x = fm.initial_state(velocity_body=[70.0, 0.0, 1.0], position_ned=[0.0, 0.0, -1000.0])
-        qdd = np.zeros(lay.n_joints)
-        reps = 7 if ac.n_panels > 1500 else 25
-        wings = [
-            ac.joint_names.index(n) for n in ("left_wing", "right_wing", "left_winglet", "right_winglet")
-        ]
-
-        k = kernel(fm, True)
-        for _ in range(3):
-            k.derivative(x, qdd, 1.1)
-        frozen = median_time(lambda k=k: k.derivative(x, qdd, 1.1), 200)
-
-        def new_shape(k, x, symmetric):
-            def step():
-                x[lay.q][wings] += 1e-4  # left and right wing joints mirror each other at equal q
-                if not symmetric:
-                    x[13] += 3e-5
-                x[lay.qdot] = 0.1
-                k.derivative(x, qdd, 1.1)
-                x[7] += 1e-3
-                k.derivative(x, qdd, 1.1)
-
-            return step
-
-        km = kernel(fm, True)
-        mirrored = median_time(new_shape(km, x.copy(), True), reps)
-        assert km.stats()["mirrored"] > 0, km.stats()
-        ka = kernel(fm, True)
-        asym = median_time(new_shape(ka, x.copy(), False), reps)
-        kb = kernel(fm, False)
-        xb = x.copy()
-
-        def base():
-            xb[lay.q][wings] += 1e-4
-            kb.derivative(xb, qdd, 1.1)
-
-        baseline = median_time(base, reps)
-        print(
-            f"| {ac.n_panels} | {frozen * 1e6:.1f} us | {mirrored * 1e3:.2f} ms | {asym * 1e3:.2f} ms "
-            f"| {baseline * 1e3:.2f} ms | {2 * baseline / mirrored:.1f} |"
-        )
+        print(measure(target))
     return 0
 
 
