@@ -273,8 +273,10 @@ pub struct LatticeStats {
     pub factorizations: usize,
     /// Lattices assembled and solved with borrowed factors.
     pub refits: usize,
-    /// Refitted lattices whose borrowed factors stopped converging fast, so
-    /// the lattice was factored after all.
+    /// Shapes factored because borrowed factors stopped paying: the
+    /// previous shape's needed more than [`REFIT_MAX_STEPS`] steps (this one
+    /// is then factored afresh, and counted in `factorizations` too), or a
+    /// refitted lattice's failed to converge (it factored itself).
     pub refactored: usize,
     /// Onsets solved directly (the baseline: a refined solve and a velocity
     /// product per evaluation).
