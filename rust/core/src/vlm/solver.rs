@@ -76,7 +76,6 @@ pub fn assemble_normalwash(lat: &Lattice, out: &mut [f64]) {
         )
     });
 }
-
 /// Rows `rows` of the normal-wash matrix, column-major `m x n` (m =
 /// `rows.len()`): the normal wash at those panels' collocation points of
 /// every horseshoe (the half a mirror-symmetric lattice needs).
@@ -90,22 +89,30 @@ pub fn assemble_normalwash_rows(lat: &Lattice, rows: &[usize], out: &mut [f64]) 
     // slices, not the vectors, in the hot loop: it vectorizes only on those
     let p = [&pv[0][..], &pv[1][..], &pv[2][..]];
     let nrm = [&nv[0][..], &nv[1][..], &nv[2][..]];
-    out[..m * n].par_chunks_mut(m).enumerate().for_each(|(j, col)| {
-        let a = [lat.bound_a[0][j], lat.bound_a[1][j], lat.bound_a[2][j]];
-        let b = [lat.bound_b[0][j], lat.bound_b[1][j], lat.bound_b[2][j]];
-        let (d, core) = (lat.trailing, lat.core[j]);
-        crate::simd::dispatch(
-            #[inline(always)]
-            || {
-                let m = col.len().min(p[0].len()).min(p[1].len()).min(p[2].len());
-                let m = m.min(nrm[0].len()).min(nrm[1].len()).min(nrm[2].len());
-                for i in 0..m {
-                    let v = horseshoe([p[0][i], p[1][i], p[2][i]], a, b, d, core);
-                    col[i] = v[0] * nrm[0][i] + v[1] * nrm[1][i] + v[2] * nrm[2][i];
-                }
-            },
-        )
-    });
+    // Several columns per task: the columns of half a lattice are short.
+    const COLUMNS: usize = 8;
+    out[..m * n]
+        .par_chunks_mut(m * COLUMNS)
+        .enumerate()
+        .for_each(|(t, cols)| {
+            crate::simd::dispatch(
+                #[inline(always)]
+                || {
+                    for (c, col) in cols.chunks_mut(m).enumerate() {
+                        let j = t * COLUMNS + c;
+                        let a = [lat.bound_a[0][j], lat.bound_a[1][j], lat.bound_a[2][j]];
+                        let b = [lat.bound_b[0][j], lat.bound_b[1][j], lat.bound_b[2][j]];
+                        let (d, core) = (lat.trailing, lat.core[j]);
+                        let m = col.len().min(p[0].len()).min(p[1].len()).min(p[2].len());
+                        let m = m.min(nrm[0].len()).min(nrm[1].len()).min(nrm[2].len());
+                        for i in 0..m {
+                            let v = horseshoe([p[0][i], p[1][i], p[2][i]], a, b, d, core);
+                            col[i] = v[0] * nrm[0][i] + v[1] * nrm[1][i] + v[2] * nrm[2][i];
+                        }
+                    }
+                },
+            )
+        });
 }
 
 /// The velocity influence matrix at `points` (structure of arrays), column-major
@@ -169,34 +176,36 @@ pub fn induced_velocity(lat: &Lattice, points: &[f64], gamma: &[f64]) -> CoreRes
 /// the x, then y, then z components). Summed without forming a matrix: one
 /// kernel evaluation per (point, horseshoe) pair serves all `k` columns.
 pub fn induced_velocity_multi(lat: &Lattice, points: [&[f64]; 3], gamma: &[f64], k: usize, out: &mut [f64]) {
-    const CHUNK: usize = 32;
     let n = lat.len();
     let m = points[0].len();
-    // Each task owns a chunk of points and runs over every horseshoe: the
-    // kernel is evaluated for the chunk in one vectorized sweep, then added
-    // to the k accumulators with vectorized axpys.
-    let blocks: Vec<Vec<f64>> = (0..m.div_ceil(CHUNK))
+    if n == 0 || m == 0 || k == 0 {
+        out[..3 * m * k].iter_mut().for_each(|v| *v = 0.0);
+        return;
+    }
+    // Each task owns a range of horseshoes and sweeps all the points for
+    // each (long vectorized columns, as the assembly), adding into its own
+    // accumulators; the tasks' sums are added in a fixed order.
+    let tasks = 2 * rayon::current_num_threads().max(1);
+    let per = n.div_ceil(tasks).max(1);
+    let partials: Vec<Vec<f64>> = (0..n.div_ceil(per))
         .into_par_iter()
         .map(|b| {
-            let lo = b * CHUNK;
-            let len = CHUNK.min(m - lo);
-            let p = [
-                &points[0][lo..lo + len],
-                &points[1][lo..lo + len],
-                &points[2][lo..lo + len],
-            ];
-            let mut acc = vec![0.0f64; 3 * k * len];
-            let mut v = vec![0.0f64; 3 * len];
+            let (lo, hi) = (b * per, ((b + 1) * per).min(n));
+            let mut acc = vec![0.0f64; 3 * m * k];
+            let mut v = vec![0.0f64; 3 * m];
             crate::simd::dispatch(
                 #[inline(always)]
                 || {
-                    for j in 0..n {
-                        let (vx, rest) = v.split_at_mut(len);
-                        let (vy, vz) = rest.split_at_mut(len);
-                        horseshoe_column(lat, j, p, vx, vy, vz);
+                    for j in lo..hi {
+                        let (vx, rest) = v.split_at_mut(m);
+                        let (vy, vz) = rest.split_at_mut(m);
+                        horseshoe_column(lat, j, points, vx, vy, vz);
                         for c in 0..k {
                             let g = gamma[c * n + j];
-                            let a = &mut acc[3 * c * len..3 * (c + 1) * len];
+                            if g == 0.0 {
+                                continue;
+                            }
+                            let a = &mut acc[3 * c * m..3 * (c + 1) * m];
                             for (ai, vi) in a.iter_mut().zip(v.iter()) {
                                 *ai += g * vi;
                             }
@@ -207,14 +216,11 @@ pub fn induced_velocity_multi(lat: &Lattice, points: [&[f64]; 3], gamma: &[f64],
             acc
         })
         .collect();
-    for (b, acc) in blocks.iter().enumerate() {
-        let lo = b * CHUNK;
-        let len = CHUNK.min(m - lo);
-        for c in 0..k {
-            for comp in 0..3 {
-                let src = &acc[(3 * c + comp) * len..(3 * c + comp + 1) * len];
-                out[c * 3 * m + comp * m + lo..c * 3 * m + comp * m + lo + len].copy_from_slice(src);
-            }
+    let total = &mut out[..3 * m * k];
+    total.copy_from_slice(&partials[0]);
+    for p in &partials[1..] {
+        for (t, x) in total.iter_mut().zip(p) {
+            *t += x;
         }
     }
 }
