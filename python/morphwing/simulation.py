@@ -83,6 +83,7 @@ class _Recorder:
         self.drag_moment = np.empty((n, 3))
         self.states = np.empty((n, flight.layout.size))
         self._fields: list[tuple[str, slice]] = []
+        self._from_records = False  # rows came from add_record (the kernel)
         if flight.kernel is not None:
             start = 0
             for name, size in flight.kernel.record_fields(nj, True):
@@ -112,6 +113,7 @@ class _Recorder:
         """Record the state and a kernel record (``FlightModel.record``) at t."""
         self._state(t, x, qddot, density)
         self.raw[self.n] = record
+        self._from_records = True
         self.n += 1
 
     def _state(self, t: float, x: Vector, qddot: Vector, density: float) -> None:
@@ -155,7 +157,7 @@ class _Recorder:
 
     def result(self, attrs: dict[str, Any]) -> SimulationResult:
         n, d, lay = self.n, self.data, self.flight.layout
-        if self._fields:
+        if self._from_records:
             for name, sl in self._fields:
                 if name == "joint_moment_total":
                     d["joint_moment"][:n] = self.raw[:n, sl]

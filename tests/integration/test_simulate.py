@@ -271,7 +271,9 @@ def test_a_failed_simulation_carries_time_reason_and_partial_result(gull):
 
 def test_adaptive_integration_agrees_with_rk4(gull):
     """solve_ivp (DOP853, rtol 1e-9) and RK4 at 5 ms integrate the same
-    equations; on a smooth maneuver they agree to RK4's error (~1e-6)."""
+    equations; on a smooth maneuver they agree to RK4's error (~1e-6), and so
+    do the loads they record (the RK4 run's from the kernel's records, the
+    adaptive run's from the Python composition)."""
     man = Maneuver(
         "s", 0.5, (Command(("left_wing", "right_wing"), "smooth", 0.0, 15.0, 0.4),), mw.TrimSpec(70.0, 1000.0)
     )
@@ -283,6 +285,9 @@ def test_adaptive_integration_agrees_with_rk4(gull):
     assert np.abs(a.omega_body - b.omega_body).max() < 1e-6
     assert np.abs(a.velocity_body - b.velocity_body).max() < 1e-5
     assert np.abs(a.q - b.q).max() < 1e-8
+    for name in ("joint_moment", "aero_force_body", "morphing_moment_m4", "velocity_dot_body"):
+        x, y = getattr(a, name), getattr(b, name)
+        assert np.abs(x - y).max() < 1e-5 * np.abs(y).max(), name
 
 
 def test_commands_can_close_the_loop_on_the_state(gull):
