@@ -22,6 +22,17 @@ the joint's angle limits; the joint stops at a limit (no acceleration
 outward, and :meth:`FlightModel.project` zeroes an outward rate and clips the
 angle after each step); the rate saturates at the rate limit (no acceleration
 beyond it, and the rate is clipped after each step).
+
+Where it runs: for the vacuum and the quasi-steady lattice, each derivative
+is one call of the Rust flight kernel (``_core.FlightKernel``,
+``rust/core/src/flight.rs``), which keeps the lattice of the current shape
+(superposed while the shape holds, refitted with borrowed factors and split
+into mirror halves while it moves); :meth:`FlightModel.evaluate` composes the
+same derivative in Python from LatticeLoads, the mass sums and
+:mod:`morphwing.dynamics` (the kernel is tested against it, and the
+quasi-unsteady lattice runs it). The commands and the RK4 step stay in
+Python; with commands of time alone the step is partitioned (see
+:meth:`FlightModel.rk4_step`).
 """
 
 from __future__ import annotations
