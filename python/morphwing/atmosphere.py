@@ -58,8 +58,9 @@ _EXPONENT = -G0 / (LAPSE * R_AIR) - 1.0
 
 
 def isa_density(altitude: float) -> float:
-    """:func:`density` without building an :class:`Atmosphere` (the
-    per-evaluation path of the flight model): the same formulas."""
+    """ISA air density, kg/m^3, at ``altitude`` (m, geopotential): :func:`density`
+    without building an :class:`Atmosphere` (the per-evaluation path of the
+    flight model), the same formulas."""
     h = altitude
     if not (H_MIN <= h <= H_MAX):
         return isa(h).density  # raises the error that names the range

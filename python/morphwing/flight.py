@@ -319,20 +319,18 @@ class FlightModel:
         return self.actuators.accelerations(q, qdot, qc)
 
     def _limit(self, q: Vector, qd: Vector) -> tuple[Vector, Vector]:
-        """(q, qdot) inside the joint limits, as :meth:`project`."""
+        """(q, qdot) inside the joint limits (``_core.Actuators.limit``): the
+        rate clipped, an outward rate at an angle limit zeroed, the angle
+        clipped."""
         if not self._limited:
             return q, qd
-        return self.actuators.limit(q, qd)
+        return self.actuators.limit(np.ascontiguousarray(q), np.ascontiguousarray(qd))
 
     def project(self, x: Vector) -> Vector:
         """Keep a state inside the joint limits (after an integration step):
         the angle clipped, an outward rate at a limit zeroed, the rate clipped."""
         lay = self.layout
-        q, qd = x[lay.q], x[lay.qdot]
-        qd = np.clip(qd, -self.rate_max, self.rate_max)
-        qd = np.where(((q >= self.q_max) & (qd > 0.0)) | ((q <= self.q_min) & (qd < 0.0)), 0.0, qd)
-        x[lay.q] = np.clip(q, self.q_min, self.q_max)
-        x[lay.qdot] = qd
+        x[lay.q], x[lay.qdot] = self._limit(x[lay.q], x[lay.qdot])
         return x
 
     def air_density(self, x: Vector) -> float:

@@ -20,6 +20,7 @@ all joints (``MultibodyModel.generalized_forces``).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -69,10 +70,22 @@ class JointLoads:
         }
 
 
-def _from_core(names: tuple[str, ...], g: dict[str, Any]) -> JointLoads:
-    paper_total = (
-        g["cm"] + g["paper_panel"] + g["paper_panel_rate"] + g["paper_mixed"] + g["aero"] + g["gravity"]
+def paper_sum(term: Callable[[str], Vector]) -> Vector:
+    """The paper's total Q_CM + Q_Panel + Q_Panel-Rate + Q_Mixed + aero +
+    gravity (its Eqs. 27-30 with the external terms), from ``term(name)``
+    for the core's term names (N m, or N for prismatic joints)."""
+    return (
+        term("cm")
+        + term("paper_panel")
+        + term("paper_panel_rate")
+        + term("paper_mixed")
+        + term("aero")
+        + term("gravity")
     )
+
+
+def _from_core(names: tuple[str, ...], g: dict[str, Any]) -> JointLoads:
+    paper_total = paper_sum(lambda term: g[term])
     core_keys = ("total", *EXACT_TERMS, *(t for t in PAPER_TERMS if t != "paper_cm"))
     return JointLoads(
         joint_names=names,

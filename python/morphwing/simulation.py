@@ -51,7 +51,7 @@ from .aircraft import Aircraft
 from .commands import JointCommands
 from .errors import InputError, MorphwingError, SimulationError
 from .flight import G0, Evaluation, FlightModel, quaternion_to_matrix
-from .loads import EXACT_TERMS, generalized_forces, lattice_point_forces
+from .loads import EXACT_TERMS, generalized_forces, lattice_point_forces, paper_sum
 from .maneuver import AERO_CHOICES, Maneuver, TrimSpec, as_maneuver
 from .result import VARIABLES, SimulationResult
 from .trim import ALPHA_LIMIT_DEG, TrimResult
@@ -208,14 +208,7 @@ class _Recorder:
         d["Cl"][:n] = moment[:, 0] * inv / ref.span
         d["Cm"][:n] = moment[:, 1] * inv / ref.chord
         d["Cn"][:n] = moment[:, 2] * inv / ref.span
-        d["joint_moment_paper"][:n] = (
-            d["joint_moment_cm"][:n]
-            + d["joint_moment_paper_panel"][:n]
-            + d["joint_moment_paper_panel_rate"][:n]
-            + d["joint_moment_paper_mixed"][:n]
-            + d["joint_moment_aero"][:n]
-            + d["joint_moment_gravity"][:n]
-        )
+        d["joint_moment_paper"][:n] = paper_sum(lambda term: d[f"joint_moment_{term}"][:n])
         d["joint_power"][:n] = d["joint_moment"][:n] * d["qdot"][:n]
         t, p = self.time[:n], d["joint_power"][:n]
         for name, part in (

@@ -69,6 +69,14 @@ def test_isa_matches_the_standard_table():
     assert mw.isa(20000.0).pressure == pytest.approx(5474.89, rel=1e-4)
     with pytest.raises(mw.InputError, match="altitude = 30000"):
         mw.isa(30000.0)
+    # The flight model's shortcut is the same density, rewritten as rho0 (T/T0)^(g/(L R) - 1)
+    # in the troposphere, to round-off across both layers, and refuses the same altitudes.
+    from morphwing.atmosphere import isa_density
+
+    for h in (-5000.0, -1.0, 0.0, 1000.0, 10999.0, 11000.0, 15000.0, 20000.0):
+        assert isa_density(h) == pytest.approx(mw.isa(h).density, rel=1e-14)
+    with pytest.raises(mw.InputError, match="altitude = 30000"):
+        isa_density(30000.0)
 
 
 def test_no_trim_within_the_limits_is_a_clear_error(gull):

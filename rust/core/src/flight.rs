@@ -39,7 +39,9 @@
 //! solves from scratch (the baseline of the benchmarks).
 
 use crate::error::{check_finite, check_len, CoreError, CoreResult};
-use crate::model::{BodyMotion, Configuration, GeneralizedForces, Model, PointForces, Poses, Workspace};
+use crate::model::{
+    add, cross, mat_vec, BodyMotion, Configuration, GeneralizedForces, Model, PointForces, Poses, Workspace,
+};
 use crate::vlm::solver::MIRROR_TOLERANCE;
 use crate::vlm::{Lattice, Mirror, OnsetBasis, Solution, SteadySolver};
 use nalgebra::{Matrix6, Vector6};
@@ -58,30 +60,8 @@ pub const RIGID_STATE: usize = 13;
 const DIRECT_USES: usize = 2;
 
 #[inline]
-fn cross(a: V3, b: V3) -> V3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-#[inline]
-fn add(a: V3, b: V3) -> V3 {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-
-#[inline]
 fn scale(s: f64, a: V3) -> V3 {
     [s * a[0], s * a[1], s * a[2]]
-}
-
-fn mat_vec(m: &[[f64; 3]; 3], v: V3) -> V3 {
-    [
-        m[0][0] * v[0] + m[0][1] * v[1] + m[0][2] * v[2],
-        m[1][0] * v[0] + m[1][1] * v[1] + m[1][2] * v[2],
-        m[2][0] * v[0] + m[2][1] * v[1] + m[2][2] * v[2],
-    ]
 }
 
 /// The second-order actuators of SPEC.md section 4, one per joint:

@@ -90,3 +90,13 @@ pub fn slice<'a, T: numpy::Element>(view: &'a PyReadonlyArrayDyn<'_, T>, name: &
     view.as_slice()
         .map_err(|e| InputError::new_err(format!("{name}: {e}")))
 }
+
+/// Non-negative int64 values as indices, an error naming `name[i]` otherwise.
+pub fn indices(v: &[i64], name: &str) -> PyResult<Vec<usize>> {
+    v.iter()
+        .enumerate()
+        .map(|(i, &x)| {
+            usize::try_from(x).map_err(|_| InputError::new_err(format!("{name}[{i}] = {x} must be >= 0")))
+        })
+        .collect()
+}

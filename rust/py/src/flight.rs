@@ -9,7 +9,7 @@ use numpy::{PyArray1, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::arrays::{slice, view_f64, view_i64};
+use crate::arrays::{indices, slice, view_f64, view_i64};
 use crate::errors::{InputError, PyCoreError};
 use crate::model::MultibodyModel;
 
@@ -110,6 +110,29 @@ pub struct FlightKernel {
 }
 
 impl FlightKernel {
+    /// One evaluation at (x, qddot) in `env`: the derivative and, with
+    /// `record_out`, the evaluation record.
+    fn eval(
+        &self,
+        x: &Bound<'_, PyAny>,
+        qddot: &Bound<'_, PyAny>,
+        env: &Surroundings,
+        joint_loads: bool,
+        record_out: bool,
+    ) -> PyResult<(Vec<f64>, Vec<f64>)> {
+        let xv = view_f64(x, "x", &[Some(self.state_len)])?;
+        let qv = view_f64(qddot, "qddot", &[Some(self.n_joints)])?;
+        let (xs, qs) = (slice(&xv, "x")?, slice(&qv, "qddot")?);
+        let nj = self.n_joints;
+        self.run(|k| {
+            let mut ev = FlightEvaluation::default();
+            k.evaluate(xs, qs, env, joint_loads, &mut ev)
+                .map_err(PyCoreError::from)?;
+            let rec = if record_out { record(&ev, nj) } else { Vec::new() };
+            Ok((ev.dx, rec))
+        })
+    }
+
     fn run<T>(&self, f: impl FnOnce(&mut Flight) -> PyResult<T>) -> PyResult<T> {
         let mut k = self
             .inner
@@ -168,19 +191,10 @@ impl FlightKernel {
                 let n = s.shape()[0];
                 let b = view_i64(b, "panel_body", Some(n))?;
                 let c = view_f64(c, "corners", &[Some(n), Some(4), Some(3)])?;
-                let to_usize = |v: &[i64], name: &str| -> PyResult<Vec<usize>> {
-                    v.iter()
-                        .enumerate()
-                        .map(|(i, &x)| {
-                            usize::try_from(x)
-                                .map_err(|_| InputError::new_err(format!("{name}[{i}] = {x} must be >= 0")))
-                        })
-                        .collect()
-                };
                 Some(Panels {
                     corners0: slice(&c, "corners")?.to_vec(),
-                    strips: to_usize(slice(&s, "strips")?, "strips")?,
-                    body: to_usize(slice(&b, "panel_body")?, "panel_body")?,
+                    strips: indices(slice(&s, "strips")?, "strips")?,
+                    body: indices(slice(&b, "panel_body")?, "panel_body")?,
                     trailing,
                 })
             }
@@ -245,16 +259,8 @@ impl FlightKernel {
         extra_force: Option<[f64; 3]>,
         extra_moment: Option<[f64; 3]>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let xv = view_f64(x, "x", &[Some(self.state_len)])?;
-        let qv = view_f64(qddot, "qddot", &[Some(self.n_joints)])?;
-        let (xs, qs) = (slice(&xv, "x")?, slice(&qv, "qddot")?);
         let e = surroundings(density, thrust, extra_force, extra_moment);
-        let dx = self.run(|k| {
-            let mut ev = FlightEvaluation::default();
-            k.evaluate(xs, qs, &e, false, &mut ev)
-                .map_err(PyCoreError::from)?;
-            Ok(ev.dx)
-        })?;
+        let (dx, _) = self.eval(x, qddot, &e, false, false)?;
         Ok(PyArray1::from_vec(py, dx))
     }
 
@@ -275,18 +281,8 @@ impl FlightKernel {
         extra_moment: Option<[f64; 3]>,
         joint_loads: bool,
     ) -> PyResult<Pair<'py>> {
-        let xv = view_f64(x, "x", &[Some(self.state_len)])?;
-        let qv = view_f64(qddot, "qddot", &[Some(self.n_joints)])?;
-        let (xs, qs) = (slice(&xv, "x")?, slice(&qv, "qddot")?);
         let e = surroundings(density, thrust, extra_force, extra_moment);
-        let nj = self.n_joints;
-        let (dx, rec) = self.run(|k| {
-            let mut ev = FlightEvaluation::default();
-            k.evaluate(xs, qs, &e, joint_loads, &mut ev)
-                .map_err(PyCoreError::from)?;
-            let rec = record(&ev, nj);
-            Ok((ev.dx, rec))
-        })?;
+        let (dx, rec) = self.eval(x, qddot, &e, joint_loads, true)?;
         Ok((PyArray1::from_vec(py, dx), PyArray1::from_vec(py, rec)))
     }
 

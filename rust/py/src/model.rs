@@ -11,8 +11,8 @@ use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::arrays::{slice, view_f64, view_i64};
-use crate::errors::{InputError, PyCoreError};
+use crate::arrays::{indices, slice, view_f64, view_i64};
+use crate::errors::PyCoreError;
 
 fn vec3s(v: &[f64]) -> Vec<[f64; 3]> {
     v.chunks(3).map(|c| [c[0], c[1], c[2]]).collect()
@@ -61,17 +61,8 @@ impl MultibodyModel {
         let ne = eb.shape()[0];
         let em = view_f64(element_mass, "element_mass", &[Some(ne)])?;
         let ep = view_f64(element_position, "element_position", &[Some(ne), Some(3)])?;
-        let to_usize = |v: &[i64], name: &str| -> PyResult<Vec<usize>> {
-            v.iter()
-                .enumerate()
-                .map(|(i, &x)| {
-                    usize::try_from(x)
-                        .map_err(|_| InputError::new_err(format!("{name}[{i}] = {x} must be >= 0")))
-                })
-                .collect()
-        };
-        let parents = to_usize(slice(&p, "parents")?, "parents")?;
-        let bodies = to_usize(slice(&eb, "element_body")?, "element_body")?;
+        let parents = indices(slice(&p, "parents")?, "parents")?;
+        let bodies = indices(slice(&eb, "element_body")?, "element_body")?;
         let kinds = slice(&r, "revolute")?;
         let (ax, or) = (vec3s(slice(&ax, "axes")?), vec3s(slice(&or, "origins")?));
         let joints: Vec<Joint> = (0..nj)

@@ -7,7 +7,7 @@ use crate::error::{check_finite, check_len, CoreResult};
 type V3 = [f64; 3];
 
 #[inline]
-pub(super) fn cross(a: V3, b: V3) -> V3 {
+pub(crate) fn cross(a: V3, b: V3) -> V3 {
     [
         a[1] * b[2] - a[2] * b[1],
         a[2] * b[0] - a[0] * b[2],
@@ -16,8 +16,13 @@ pub(super) fn cross(a: V3, b: V3) -> V3 {
 }
 
 #[inline]
-pub(super) fn dot(a: V3, b: V3) -> f64 {
+pub(crate) fn dot(a: V3, b: V3) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+#[inline]
+pub(crate) fn add(a: V3, b: V3) -> V3 {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
 }
 
 /// 3x3 rotation by `angle` about the unit `axis` (Rodrigues), row-major.
@@ -32,7 +37,8 @@ fn rotation(axis: V3, angle: f64) -> [[f64; 3]; 3] {
     ]
 }
 
-fn mat_vec(m: &[[f64; 3]; 3], v: V3) -> V3 {
+/// `m v` for a row-major 3x3 `m`.
+pub(crate) fn mat_vec(m: &[[f64; 3]; 3], v: V3) -> V3 {
     [dot(m[0], v), dot(m[1], v), dot(m[2], v)]
 }
 

@@ -10,16 +10,11 @@
 //! One pass over the elements serves every joint: each element contributes
 //! to the joints on its body's path only.
 
-use super::eval::{cross, dot, Configuration, Workspace};
+use super::eval::{add, cross, dot, Configuration, Workspace};
 use super::{JointKind, Model};
 use crate::error::{check_finite, CoreError, CoreResult};
 
 type V3 = [f64; 3];
-
-#[inline]
-fn add(a: V3, b: V3) -> V3 {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
 
 /// Motion of the body frame and gravity at one instant, body axes.
 #[derive(Debug, Clone, Copy, Default)]
