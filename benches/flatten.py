@@ -4,14 +4,16 @@ process.
 
     python benches/flatten.py [--t-end 60] [--dt 0.005]
 
-Both runs fly the same maneuver with the same integrator (trim, the
+All runs fly the same maneuver with the same integrator (trim, the
 partitioned RK4 at 5 ms, quasi-steady lattice, loads recorded at every step)
 through the same Rust flight kernel; the baseline is
 `LatticeLoads(..., reuse=False)`: the lattice posed, assembled, factored and
 solved from scratch at every evaluation, the whole system, never its mirror
-halves. Prints the wall times, their ratio, the flight time per wall second,
-what each lattice did, and the largest difference of the joint moments
-relative to their peak (exit status 1 if above 1e-8).
+halves. Between them, `interpolate=False` solves every new shape exactly
+(refitted, mirrored, superposed) but interpolates none. Prints the wall
+times, the ratios, the flight time per wall second, what each lattice did,
+and the largest difference of the joint moments relative to their peak
+(exit status 1 if morphwing's is above 1e-8).
 """
 
 from __future__ import annotations
@@ -32,20 +34,27 @@ def main() -> int:
     args = ap.parse_args()
     ac = mw.gull_wing()
     runs, times = {}, {}
-    for name, reuse in (("morphwing", True), ("baseline", False)):
+    configs = (
+        ("morphwing", {}),
+        ("exact", {"interpolate": False}),
+        ("baseline", {"reuse": False}),
+    )
+    for name, kw in configs:
         t0 = time.perf_counter()
         runs[name] = mw.simulate(
-            ac, "flatten", t_end=args.t_end, dt=args.dt, aero=LatticeLoads(ac, reuse=reuse), progress=False
+            ac, "flatten", t_end=args.t_end, dt=args.dt, aero=LatticeLoads(ac, **kw), progress=False
         )
         times[name] = time.perf_counter() - t0
         print(f"{name:<10s} {times[name]:8.2f} s wall for {args.t_end:g} s of flight ({ac.n_panels} panels)")
         print(f"           lattice: {runs[name].attrs['lattice_stats']}")
-    a, b = runs["morphwing"].joint_moment, runs["baseline"].joint_moment
-    diff = np.abs(a - b).max() / np.abs(b).max()
+    b = runs["baseline"].joint_moment
+    diffs = {k: np.abs(runs[k].joint_moment - b).max() / np.abs(b).max() for k in ("morphwing", "exact")}
     print(f"baseline / morphwing: {times['baseline'] / times['morphwing']:.2f}x")
+    print(f"exact / morphwing: {times['exact'] / times['morphwing']:.2f}x")
     print(f"flight seconds per wall second: {args.t_end / times['morphwing']:.2f}")
-    print(f"joint moments: largest difference {diff:.2e} of the peak")
-    return 0 if diff < 1e-8 else 1
+    for k, d in diffs.items():
+        print(f"joint moments, {k} against the baseline: largest difference {d:.2e} of the peak")
+    return 0 if diffs["morphwing"] < 1e-8 else 1
 
 
 if __name__ == "__main__":

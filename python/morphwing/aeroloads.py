@@ -109,6 +109,21 @@ class LatticeLoads:
             forces change smoothly, by ~1e-12 of the largest per 1e-12 rad of
             any joint, far below 1e-10; 0 reuses the lattice only for a
             bitwise-equal q.
+        interpolate: interpolate shapes from exact solutions of the lattice
+            (quasi-steady, with ``reuse``; morphwing_core::shapes). Joints
+            moving in proportion (commanded together through identical
+            actuators) follow a straight path in joint space: along it, the
+            lattice is solved exactly at Chebyshev points of segments whose
+            length adapts so that the interpolant's estimated error stays
+            below 1e-12 of each quantity. A settling shape off such a path
+            gets a quadratic through a stencil of exact shapes about it.
+            On the gull wing's flatten, the joint moments then agree with
+            exact solutions of every shape to ~1e-14 of their peak while
+            morphing. False solves every new shape exactly.
+        interpolation_step: step (rad, or m) of the settling stencil: built
+            once the joints' estimated remaining travel is below half of it
+            (error of order step^3, ~1e-13 relative at the default 1e-4);
+            0 for no stencil.
     """
 
     def __init__(
@@ -117,6 +132,8 @@ class LatticeLoads:
         mode: str = "quasi-steady",
         reuse: bool = True,
         shape_tolerance: float = 1e-12,
+        interpolate: bool = True,
+        interpolation_step: float = 1e-4,
     ) -> None:
         from .aero import AeroModel
 
@@ -132,6 +149,13 @@ class LatticeLoads:
                 f"shape_tolerance = {shape_tolerance!r} is invalid: it must be a finite number >= 0"
             )
         self.shape_tolerance = float(shape_tolerance)
+        if not (math.isfinite(interpolation_step) and interpolation_step >= 0.0):
+            raise InputError(
+                f"interpolation_step = {interpolation_step!r} is invalid: it must be a finite number >= 0"
+                " (0: no interpolation)"
+            )
+        self.interpolation_step = float(interpolation_step)
+        self.interpolate = bool(interpolate)
         self.model = aircraft.compile()
         nj = len(aircraft.joint_names)
         flat = AeroModel(aircraft, q=np.zeros(nj))  # the panels in F at q = 0

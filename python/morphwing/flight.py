@@ -251,7 +251,7 @@ class FlightModel:
         self._limited = bool(
             np.isfinite(self.q_min).any() or np.isfinite(self.q_max).any() or np.isfinite(self.rate_max).any()
         )
-        self._last_command: tuple[CommandFn, float, Vector] | None = None
+        self._last_command: tuple[CommandFn, float, float, Vector] | None = None
         self._needs_air = bool(
             self.lattice is not None or self.aircraft.drag.cd0 or self.aircraft.drag.fuselage_area
         )
@@ -273,6 +273,8 @@ class FlightModel:
                 "panel_body": np.ascontiguousarray(lat._body, dtype=np.int64),
                 "reuse": lat.reuse,
                 "shape_tolerance": lat.shape_tolerance,
+                "interpolate": lat.interpolate,
+                "interpolation_step": lat.interpolation_step,
                 "drag_area": ac.drag.cd0 * ac.reference.area + ac.drag.fuselage_area,
             }
         if ac.thrust is not None:
@@ -288,11 +290,12 @@ class FlightModel:
 
     def command(self, t: float, x: Vector) -> Vector:
         """The joint command q_c at (t, x), clipped to the angle limits (a
-        command of time alone is evaluated once per distinct t in a row)."""
+        command of time alone is evaluated once per distinct t in a row, or
+        once per interval over which it says it is constant)."""
         if not self._commands_take_state:
             last = self._last_command
-            if last is not None and last[0] is self.commands and last[1] == t:
-                return last[2]
+            if last is not None and last[0] is self.commands and (last[1] <= t < last[2] or t == last[1]):
+                return last[3]
         qc = self.commands(t, x) if self._commands_take_state else self.commands(t)
         qc = np.asarray(qc, dtype=float)
         if qc.shape != (self.layout.n_joints,):
@@ -303,7 +306,12 @@ class FlightModel:
         if self._limited:
             qc = np.minimum(np.maximum(qc, self.q_min), self.q_max)
         if not self._commands_take_state:
-            self._last_command = (self.commands, t, qc)
+            # Commands that say where they stay constant (a maneuver's) are
+            # evaluated once per constant interval, others once per t.
+            interval = getattr(self.commands, "constant_interval", None)
+            span = interval(t) if interval is not None else None
+            lo, hi = span if span is not None else (t, t)
+            self._last_command = (self.commands, lo, hi, qc)
         return qc
 
     def joint_accelerations(self, t: float, q: Vector, qdot: Vector, x: Vector | None = None) -> Vector:
@@ -467,44 +475,45 @@ class FlightModel:
         """
         if self._commands_take_state:
             return self._rk4_coupled(t, x, dt, k1)
-        lay = self.layout
-        q, qd = x[lay.q], x[lay.qdot]
+        nj = self.layout.n_joints
+        joints = slice(13, 13 + 2 * nj)  # [q, qdot] (StateLayout.q, .qdot)
         tm, te = t + dt / 2, t + dt * (1.0 - 1e-9)
         # The last stage takes the command's left limit at t + dt, so a step
         # command at a grid time acts from the next step on and RK4 keeps its
         # fourth order across it.
         qc0, qcm, qce = self.command(t, x), self.command(tm, x), self.command(te, x)
-        acc = self.actuator_accelerations
+        rates = self.actuators.rates
         h2 = dt / 2
-        a1 = acc(q, qd, qc0)
-        q2, qd2 = q + h2 * qd, qd + h2 * a1
-        a2 = acc(q2, qd2, qcm)
-        q3, qd3 = q + h2 * qd2, qd + h2 * a2
-        a3 = acc(q3, qd3, qcm)
-        q4, qd4 = q + dt * qd3, qd + dt * a3
-        a4 = acc(q4, qd4, qce)
-        qn, qdn = self._limit(
-            q + dt / 6 * (qd + 2 * qd2 + 2 * qd3 + qd4), qd + dt / 6 * (a1 + 2 * a2 + 2 * a3 + a4)
-        )
-        an = acc(qn, qdn, qce)
-        qm, qdm = self._limit(0.5 * (q + qn) + dt / 8 * (qd - qdn), 0.5 * (qd + qdn) + dt / 8 * (a1 - an))
-        am = acc(qm, qdm, qcm)
+        # The joints' own RK4 step on y = [q, qdot].
+        y = x[joints]
+        j1 = rates(y, qc0)
+        j2 = rates(y + h2 * j1, qcm)
+        j3 = rates(y + h2 * j2, qcm)
+        j4 = rates(y + dt * j3, qce)
+        yn = y + (dt / 6) * (j1 + j4 + 2.0 * (j2 + j3))
+        if self._limited:
+            yn = self.actuators.limit_joints(yn)
+        jn = rates(yn, qce)
+        # Cubic-Hermite midpoint: (y0 + y1)/2 + dt/8 (y0' - y1').
+        ym = 0.5 * (y + yn) + (dt / 8) * (j1 - jn)
+        if self._limited:
+            ym = self.actuators.limit_joints(ym)
+        am = rates(ym, qcm)[nj:]
         if k1 is None:
-            k1 = self.derivative_at(t, x, a1)
-        sq, sd = lay.q, lay.qdot
+            k1 = self.derivative_at(t, x, j1[nj:])
         xs = x + h2 * k1
-        xs[sq], xs[sd] = qm, qdm
+        xs[joints] = ym
         k2 = self.derivative_at(tm, xs, am)
         xs = x + h2 * k2
-        xs[sq], xs[sd] = qm, qdm
+        xs[joints] = ym
         k3 = self.derivative_at(tm, xs, am)
         xs = x + dt * k3
-        xs[sq], xs[sd] = qn, qdn
-        k4 = self.derivative_at(te, xs, an)
-        xn = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-        xn[sq], xn[sd] = qn, qdn
-        att = lay.attitude
-        xn[att] /= np.linalg.norm(xn[att])
+        xs[joints] = yn
+        k4 = self.derivative_at(te, xs, jn[nj:])
+        xn = x + (dt / 6) * (k1 + k4 + 2.0 * (k2 + k3))
+        xn[joints] = yn
+        att = xn[3:7]  # StateLayout.attitude
+        att /= math.sqrt(float(att @ att))
         return xn
 
     def _rk4_coupled(self, t: float, x: Vector, dt: float, k1: Vector | None = None) -> Vector:

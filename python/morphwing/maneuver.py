@@ -36,6 +36,7 @@ prismatic ones: the key is ``q_deg`` for both, as in the aircraft file),
 
 from __future__ import annotations
 
+import bisect
 import math
 import tomllib
 from dataclasses import dataclass, field
@@ -151,6 +152,27 @@ class ManeuverCommands:
                     self._per_joint[k].append((c, np.array([resolve(v) for v in c.target])))  # type: ignore[union-attr]
                 else:
                     self._per_joint[k].append((c, resolve(c.target)))
+        # Times at which some command starts or stops changing, and the
+        # intervals over which a ramp, smooth step or table changes it.
+        changing: list[tuple[float, float]] = []
+        for c in maneuver.commands:
+            if c.type in ("ramp", "smooth"):
+                assert c.t1 is not None
+                changing.append((c.t, c.t1))
+            elif c.type == "table":
+                changing.append((c.times[0], c.times[-1]))
+        self._breaks = sorted({c.t for c in maneuver.commands} | {b for _, b in changing})
+        self._changing = changing
+
+    def constant_interval(self, t: float) -> tuple[float, float] | None:
+        """``(t0, t1)`` with q_c constant for ``t0 <= t < t1`` (the value at
+        t), or None while a ramp, smooth step or table is changing it."""
+        i = bisect.bisect_right(self._breaks, t)
+        lo = self._breaks[i - 1] if i > 0 else -math.inf
+        hi = self._breaks[i] if i < len(self._breaks) else math.inf
+        if any(a <= lo and hi <= b for a, b in self._changing):
+            return None
+        return lo, hi
 
     def __call__(self, t: float) -> NDArray[np.float64]:
         out = self.q_start.copy()

@@ -230,9 +230,10 @@ class _Recorder:
 
 def _check_state(x: Vector, flight: FlightModel, alpha_limit: float, v0: float) -> str | None:
     """Why the state is outside the model's range, or None."""
-    if not math.isfinite(float(x.sum())):
+    values = x.tolist()
+    if not all(map(math.isfinite, values)):
         return "the state is not finite (NaN or infinity)"
-    u, v, w = (float(c) for c in x[7:10])  # V_f (StateLayout.velocity_body)
+    u, v, w, p, q, r = values[7:13]  # V_f, omega (StateLayout.velocity_body, omega_body)
     speed = math.sqrt(u * u + v * v + w * w)
     alpha = math.degrees(math.atan2(w, u))
     if abs(alpha) > alpha_limit:
@@ -240,7 +241,7 @@ def _check_state(x: Vector, flight: FlightModel, alpha_limit: float, v0: float) 
             f"the angle of attack reached {alpha:.3g} deg, beyond the vortex lattice's range "
             f"(|alpha| <= {alpha_limit:g} deg)"
         )
-    w_max = max(abs(float(c)) for c in x[10:13])  # omega (StateLayout.omega_body)
+    w_max = max(abs(p), abs(q), abs(r))
     if speed > 10.0 * max(v0, 1.0) or w_max > 100.0:
         return f"the motion diverged (airspeed {speed:.4g} m/s, |omega| {w_max:.4g} rad/s)"
     return None

@@ -11,6 +11,7 @@ import pytest
 import morphwing as mw
 from morphwing import _core
 from morphwing.aeroloads import LatticeLoads
+from morphwing.config import parse_aircraft
 from morphwing.errors import InputError
 from morphwing.flight import FlightModel
 from morphwing.loads import EXACT_TERMS, generalized_forces, lattice_point_forces
@@ -128,6 +129,52 @@ def test_reused_lattice_flies_as_the_rebuilt_one(gull):
     assert fast["superposed"] == slow["direct_solves"]  # every evaluation superposed
 
 
+@pytest.mark.parametrize("winglet_omega", [10.0, 14.0])
+def test_interpolated_shapes_fly_as_exact_ones(gull, winglet_omega):
+    """Shapes interpolated from exact solutions (morphwing_core::shapes)
+    against every shape solved exactly, over 1.5 s of the flattening: the
+    same flight and joint moments to 1e-10 of their peaks. With identical
+    actuators the joints move in proportion and the segments along their
+    straight path replace all but their nodes; with faster winglets the path
+    curves and the settling stencil takes over the tail."""
+    if winglet_omega == 10.0:
+        ac = gull
+    else:
+        data = gull.to_dict()
+        for a in data["actuator"]:
+            if "winglet" in a["joint"]:
+                a["omega"] = winglet_omega
+        ac = parse_aircraft(data, "gull wing, faster winglets")
+    man = flatten_onset(1.6)
+    runs = {}
+    for interpolate in (True, False):
+        runs[interpolate] = mw.simulate(
+            ac, man, aero=LatticeLoads(ac, interpolate=interpolate), progress=False
+        )
+    a, b = runs[True], runs[False]
+    for name in ("joint_moment", "omega_body", "velocity_body", "aero_force_body"):
+        x, y = getattr(a, name), getattr(b, name)
+        assert np.abs(x - y).max() < 1e-10 * np.abs(y).max(), name
+    fast, slow = a.attrs["lattice_stats"], b.attrs["lattice_stats"]
+    exact_fast = fast["factorizations"] + fast["refits"]
+    exact_slow = slow["factorizations"] + slow["refits"]
+    assert fast["interpolated"] > 0 and slow["interpolated"] == 0
+    if winglet_omega == 10.0:
+        assert fast["segments"] >= 1 and fast["interpolants"] == 0, fast
+        assert exact_fast <= 13 * (fast["segments"] + fast["segments_rejected"]) + 3, fast
+        assert exact_fast < 0.2 * exact_slow, (fast, slow)
+    else:
+        assert fast["segments"] == 0 and fast["interpolants"] >= 1, fast
+        assert exact_fast < 0.8 * exact_slow, (fast, slow)
+
+
+def test_interpolation_options_are_checked(gull):
+    """A negative or non-finite stencil step is refused, naming it."""
+    for bad in (-1e-4, float("nan")):
+        with pytest.raises(InputError, match="interpolation_step"):
+            LatticeLoads(gull, interpolation_step=bad)
+
+
 def test_partitioned_rk4_is_fourth_order_and_agrees_with_the_coupled_step(gull):
     """The partitioned step (the joints' own RK4 step, the flight's midpoint
     stages at the joints' cubic-Hermite midpoint) keeps RK4's order: the pitch
@@ -154,6 +201,25 @@ def test_partitioned_rk4_is_fourth_order_and_agrees_with_the_coupled_step(gull):
     coupled = mw.simulate(gull, man, commands=feedback, dt=0.005, progress=False)
     d = np.abs(coupled.omega_body[:, 1] - plain.omega_body[:, 1]).max()
     assert d < 0.5 * d1, (d, d1)  # both within RK4's error at 5 ms (~d1 / 16 each)
+
+
+def test_stacked_joint_rates_and_limits_equal_the_separate_ones():
+    """``Actuators.rates`` and ``limit_joints`` (the joint state y = [q, qdot]
+    of the partitioned step) return what ``accelerations`` and ``limit`` do
+    (SPEC.md section 4's actuator law and its limits), bit for bit, inside
+    and at the limits."""
+    rng = np.random.default_rng(3)
+    n = 5
+    act = _core.Actuators(
+        np.full(n, 10.0), np.full(n, 0.8), np.full(n, -0.5), np.full(n, 0.5), np.full(n, 2.0)
+    )
+    for _ in range(50):
+        q, qd, qc = rng.uniform(-0.7, 0.7, n), rng.uniform(-3.0, 3.0, n), rng.uniform(-1.0, 1.0, n)
+        y = np.concatenate([q, qd])
+        assert np.array_equal(act.rates(y, qc), np.concatenate([qd, act.accelerations(q, qd, qc)]))
+        assert np.array_equal(act.limit_joints(y), np.concatenate(act.limit(q, qd)))
+    with pytest.raises(InputError, match="y: expected shape"):
+        act.rates(np.zeros(n), np.zeros(n))
 
 
 def test_kernel_refuses_bad_input_with_the_argument_named(gull):

@@ -88,6 +88,36 @@ def test_commands_apply_in_time_order_from_the_starting_value():
     assert np.array_equal(qc(3.0)[others], start[others])
 
 
+def test_constant_intervals_hold_the_command_exactly():
+    """Where a maneuver says its command is constant (between the times at
+    which a command starts or a ramp, smooth step or table ends), it is: the
+    value equals the one at the interval's start, bit for bit, on a dense
+    grid; inside a ramp, smooth step or table it says nothing."""
+    ac = mw.gull_wing()
+    m = mw.parse_maneuver(
+        _m(
+            command=[
+                {"joint": "left_wing", "t": 1.0, "q_deg": 0.0},
+                {"joint": "left_wing", "type": "ramp", "t": 2.0, "t1": 4.0, "q_deg": 10.0},
+                {"joint": "right_wing", "type": "smooth", "t": 5.0, "t1": 6.0, "q_deg": 3.0},
+                {"joint": "left_winglet", "type": "table", "times": [8.0, 9.0], "q_deg": [0.0, 20.0]},
+            ]
+        )
+    )
+    qc = m.schedule(ac, ac.q0)
+    assert qc.constant_interval(0.5) == (-math.inf, 1.0)
+    assert qc.constant_interval(1.0) == (1.0, 2.0)
+    assert qc.constant_interval(4.0) == (4.0, 5.0)
+    assert qc.constant_interval(9.5) == (9.0, math.inf)
+    for t in (2.0, 3.0, 5.5, 8.2):
+        assert qc.constant_interval(t) is None
+    for t in np.linspace(0.0, 10.0, 2001):
+        span = qc.constant_interval(float(t))
+        if span is not None:
+            lo = span[0] if math.isfinite(span[0]) else float(t)
+            assert np.array_equal(qc(float(t)), qc(lo)), t
+
+
 @pytest.mark.parametrize(
     ("section", "value", "message"),
     [

@@ -42,7 +42,8 @@ use crate::error::{check_finite, check_len, CoreError, CoreResult};
 use crate::model::{
     add, cross, mat_vec, BodyMotion, Configuration, GeneralizedForces, Model, PointForces, Poses, Workspace,
 };
-use crate::vlm::solver::MIRROR_TOLERANCE;
+use crate::shapes::{directions, stencil, Line, Segment, ShapeInterpolant};
+use crate::vlm::solver::{superpose_units, MIRROR_TOLERANCE};
 use crate::vlm::{Lattice, Mirror, OnsetBasis, Solution, SteadySolver};
 use nalgebra::{Matrix6, Vector6};
 use std::sync::Arc;
@@ -204,6 +205,12 @@ pub struct FlightOptions {
     pub reuse: bool,
     /// Joint motion (rad or m) below which the shape counts as unchanged.
     pub shape_tolerance: f64,
+    /// Interpolate shapes between exact ones (`crate::shapes`): along a
+    /// straight path of the joints, and through a stencil about a settling
+    /// shape (with `reuse` only).
+    pub interpolate: bool,
+    /// Step (rad or m) of the stencil about a settling shape; 0 for none.
+    pub interpolation_step: f64,
 }
 
 /// A force (N) and its moment about O (N m), body axes.
@@ -267,6 +274,16 @@ pub struct LatticeStats {
     pub superposed: usize,
     /// Shapes that were their own mirror image, solved as two half systems.
     pub mirrored: usize,
+    /// Interpolants built through stencils of exact shapes (their shapes
+    /// are counted above as exact shapes).
+    pub interpolants: usize,
+    /// Segments interpolated along straight paths of the joints, and those
+    /// solved but rejected for their error estimate (their shapes are
+    /// counted above as exact shapes).
+    pub segments: usize,
+    pub segments_rejected: usize,
+    /// Shapes evaluated from an interpolant instead of a lattice.
+    pub interpolated: usize,
 }
 
 /// The lattice of one shape.
@@ -393,7 +410,77 @@ pub struct Flight {
     onset_c: Vec<f64>,
     onset_f: Vec<f64>,
     stats: LatticeStats,
+    /// The interpolant of the settling shape, if one is built.
+    interpolant: Option<Interpolant>,
+    /// The current shape when it came from an interpolant.
+    interpolated: Option<Interpolated>,
+    /// The last exact shapes met by evaluations (not the stencils'), oldest
+    /// first.
+    history: Vec<Vec<f64>>,
+    /// Interpolants in a row that served fewer shapes than they cost.
+    misses: i32,
+    /// Straight paths of the joints met so far, newest last, with the
+    /// interpolants built along them.
+    lines: Vec<LinePath>,
 }
+
+/// A straight path of the joints and the segments interpolated along it.
+#[derive(Debug)]
+struct LinePath {
+    line: Line,
+    segments: Vec<Segment>,
+    /// Length of the next segment up and down the path (rad or m).
+    next_length: [f64; 2],
+}
+
+/// Degree of the interpolant of a segment of a straight path
+/// (`SEGMENT_DEGREE + 1` exact shapes).
+pub const SEGMENT_DEGREE: usize = 12;
+
+/// Largest estimated error of a segment's interpolant relative to the
+/// size of each of its quantities (the last Chebyshev coefficients); a
+/// segment above it is solved again over a shorter length.
+pub const SEGMENT_TOLERANCE: f64 = 1e-12;
+
+/// Length of the first segment of a path (rad or m); later ones adapt to
+/// the error of the last.
+const FIRST_SEGMENT: f64 = 0.1;
+
+/// Paths kept, and segments per path.
+const MAX_LINES: usize = 2;
+const MAX_SEGMENTS: usize = 16;
+
+/// A shape evaluated from an interpolant.
+#[derive(Debug)]
+struct Interpolated {
+    q: Vec<f64>,
+    /// Laid out as [`snapshot`].
+    values: Vec<f64>,
+    /// The joint-rate direction of the seventh unit (a straight path), or
+    /// None for the full 6 + nj units.
+    morph: Option<Vec<f64>>,
+}
+
+/// Joint rates off a straight path's direction by more than this, relative
+/// to the largest rate (at least 1 rad/s or m/s), are not along the path.
+pub const RATE_TOLERANCE: f64 = 1e-12;
+
+/// An interpolant with what it cost and what it served.
+#[derive(Debug)]
+struct Interpolant {
+    shapes: ShapeInterpolant,
+    /// Exact shapes of its stencil beyond the centre.
+    cost: usize,
+    served: usize,
+}
+
+/// Directions beyond which no interpolant is built (a stencil of
+/// `1 + 2d + d(d - 1)` exact shapes: 13 for three).
+pub const MAX_DIRECTIONS: usize = 3;
+
+/// Exact shapes met in a row from which the remaining travel of a settling
+/// shape is estimated.
+const HISTORY: usize = 3;
 
 impl Flight {
     /// Build the kernel. Fails on panels that do not fit the model (a body
@@ -411,6 +498,13 @@ impl Flight {
                 name: "drag_area",
                 value: opts.drag_area,
                 rule: "the drag area must be finite and >= 0 m^2",
+            });
+        }
+        if !(opts.interpolation_step.is_finite() && opts.interpolation_step >= 0.0) {
+            return Err(CoreError::InvalidArgument {
+                name: "interpolation_step",
+                value: opts.interpolation_step,
+                rule: "the interpolation step must be finite and >= 0 (0: no interpolation)",
             });
         }
         if !(opts.shape_tolerance.is_finite() && opts.shape_tolerance >= 0.0) {
@@ -474,6 +568,11 @@ impl Flight {
             onset_c: Vec::new(),
             onset_f: Vec::new(),
             stats: LatticeStats::default(),
+            interpolant: None,
+            interpolated: None,
+            history: Vec::new(),
+            misses: 0,
+            lines: Vec::new(),
         })
     }
 
@@ -704,18 +803,56 @@ impl Flight {
     /// Lattice loads at (q, qdot, V_f, omega), about O; the panel forces are
     /// left in `self.solution`.
     fn lattice_loads(&mut self, q: &[f64], qd: &[f64], v: V3, w: V3, density: f64) -> CoreResult<Loads> {
-        let same = match &self.shape {
-            Some(s) if self.opts.reuse => {
-                s.q == q
-                    || (self.opts.shape_tolerance > 0.0
-                        && s.q
-                            .iter()
-                            .zip(q)
-                            .all(|(a, b)| (a - b).abs() <= self.opts.shape_tolerance))
-            }
-            _ => false,
+        let tol = self.opts.shape_tolerance;
+        let current = match &self.interpolated {
+            Some(it) => Some(&it.q[..]),
+            None => self.shape.as_ref().map(|s| &s.q[..]),
         };
-        if !same {
+        let same = self.opts.reuse
+            && current
+                .is_some_and(|c| c == q || (tol > 0.0 && c.iter().zip(q).all(|(a, b)| (a - b).abs() <= tol)));
+        if !same && !self.along_line(q)? && !self.interpolate(q) {
+            self.interpolated = None;
+            self.new_shape(q)?;
+            if self.opts.reuse {
+                self.settling(q)?;
+            }
+        }
+        if let Some(it) = &self.interpolated {
+            let mut coef = Vec::with_capacity(6 + qd.len());
+            coef.extend_from_slice(&v);
+            coef.extend_from_slice(&w);
+            match &it.morph {
+                None => coef.extend_from_slice(qd),
+                Some(u) => {
+                    // Values along a straight path carry the morphing onset of
+                    // its direction alone: the joint rates must lie along it.
+                    let rate: f64 = qd.iter().zip(u).map(|(a, b)| a * b).sum();
+                    let size = qd.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+                    if qd
+                        .iter()
+                        .zip(u)
+                        .all(|(a, b)| (a - rate * b).abs() <= RATE_TOLERANCE * size)
+                    {
+                        coef.push(rate);
+                    } else {
+                        coef.clear();
+                    }
+                }
+            }
+            if !coef.is_empty() {
+                check_finite("coefficients", &coef)?;
+                self.stats.superposed += 1;
+                return Ok(superpose(
+                    &it.values,
+                    self.n_panels(),
+                    &coef,
+                    density,
+                    &mut self.solution,
+                ));
+            }
+            // Rates off the path: this shape is solved exactly.
+            self.interpolated = None;
             self.new_shape(q)?;
         }
         let nj = self.model.n_joints();
@@ -787,6 +924,253 @@ impl Flight {
             loads.moment = add(loads.moment, cross(xf, f));
         }
         Ok(loads)
+    }
+
+    /// Make the interpolant of a straight path at `q` the current shape, if
+    /// `q` lies on a path met before; a part of the path not yet covered
+    /// gets its segments first (exact shapes at their nodes).
+    fn along_line(&mut self, q: &[f64]) -> CoreResult<bool> {
+        if !(self.opts.reuse && self.opts.interpolate) {
+            return Ok(false);
+        }
+        let Some((li, s)) = self
+            .lines
+            .iter()
+            .enumerate()
+            .rev()
+            .find_map(|(i, l)| l.line.coordinate(q).map(|s| (i, s)))
+        else {
+            return Ok(false);
+        };
+        if !self.lines[li].segments.iter().any(|g| g.contains(s)) && !self.cover(li, s) {
+            return Ok(false);
+        }
+        let path = &self.lines[li];
+        let Some(seg) = path.segments.iter().find(|g| g.contains(s)) else {
+            return Ok(false);
+        };
+        let mut values = self.interpolated.take().map(|it| it.values).unwrap_or_default();
+        seg.evaluate_into(s, &mut values);
+        self.interpolated = Some(Interpolated {
+            q: q.to_vec(),
+            values,
+            morph: Some(path.line.direction().to_vec()),
+        });
+        self.stats.interpolated += 1;
+        Ok(true)
+    }
+
+    /// Extend the segments of path `li` until they cover `s`; false (and
+    /// the path dropped) if a shape of a segment cannot be solved or the
+    /// path has all its segments.
+    fn cover(&mut self, li: usize, s: f64) -> bool {
+        let nj = self.model.n_joints();
+        let n = self.n_panels();
+        let k = 6 + nj;
+        let mut blocks = vec![n; k];
+        blocks.extend(std::iter::repeat_n(3 * n, k + 2));
+        for _ in 0..4 * MAX_SEGMENTS {
+            let path = &self.lines[li];
+            if path.segments.iter().any(|g| g.contains(s)) {
+                return true;
+            }
+            if path.segments.len() >= MAX_SEGMENTS {
+                return false;
+            }
+            let covered = path.segments.iter().fold(None, |acc: Option<(f64, f64)>, g| {
+                let (lo, hi) = g.range();
+                Some(acc.map_or((lo, hi), |(a, b)| (a.min(lo), b.max(hi))))
+            });
+            // Segments grow from the covered part outwards, up or down the
+            // path, each way at its own length.
+            let up = covered.is_none_or(|(_, b)| s > b);
+            let len = path.next_length[usize::from(!up)];
+            let (lo, hi) = match covered {
+                None => (s, s + len),
+                Some((_, b)) if up => (b, b + len),
+                Some((a, _)) => (a - len, a),
+            };
+            let line = path.line.clone();
+            let mut values = Vec::with_capacity(SEGMENT_DEGREE + 1);
+            for x in Segment::nodes(lo, hi, SEGMENT_DEGREE) {
+                let solved = self
+                    .new_shape(&line.point(x))
+                    .and_then(|_| self.snapshot(Some(line.direction())));
+                match solved {
+                    Ok(v) => values.push(v),
+                    Err(_) => {
+                        self.lines.remove(li);
+                        return false;
+                    }
+                }
+            }
+            let seg = Segment::new(lo, hi, values);
+            let est = seg.error_estimate(&blocks);
+            let path = &mut self.lines[li];
+            // The error of a Chebyshev interpolant of degree p scales as the
+            // p-th power of the length, until it meets the round-off of the
+            // exact shapes (~1e-14): below a tenth of the tolerance, double.
+            let fit = if est < 0.1 * SEGMENT_TOLERANCE {
+                2.0
+            } else {
+                0.9 * (SEGMENT_TOLERANCE / est).powf(1.0 / SEGMENT_DEGREE as f64)
+            };
+            path.next_length[usize::from(!up)] = len * fit.min(2.0);
+            if est <= SEGMENT_TOLERANCE {
+                path.segments.push(seg);
+                self.stats.segments += 1;
+            } else {
+                self.stats.segments_rejected += 1;
+            }
+        }
+        false
+    }
+
+    /// Make the interpolant's value at `q` the current shape, if `q` lies in
+    /// its cube; drop an interpolant that `q` has left.
+    fn interpolate(&mut self, q: &[f64]) -> bool {
+        let Some(it) = self.interpolant.as_mut() else {
+            return false;
+        };
+        match it.shapes.coordinates(q) {
+            Some(sigma) => {
+                let mut values = self.interpolated.take().map(|it| it.values).unwrap_or_default();
+                it.shapes.evaluate_into(&sigma, &mut values);
+                self.interpolated = Some(Interpolated {
+                    q: q.to_vec(),
+                    values,
+                    morph: None,
+                });
+                it.served += 1;
+                self.stats.interpolated += 1;
+                true
+            }
+            None => {
+                // An interpolant that served fewer shapes than twice its
+                // stencil did not pay: the next one waits for a slower shape.
+                self.misses = if it.served < 2 * it.cost {
+                    self.misses + 1
+                } else {
+                    0
+                };
+                self.interpolant = None;
+                false
+            }
+        }
+    }
+
+    /// After the exact shape `q` of an evaluation: build an interpolant
+    /// about it if the shape is settling, so slowly that the estimated
+    /// remaining travel stays inside half the stencil's step.
+    ///
+    /// The travel is the geometric series of the last steps between exact
+    /// shapes, `b r / (1 - r)` with `r = b / a` for the last two steps
+    /// `a`, `b` (the joints' largest moves); each interpolant in a row that
+    /// did not pay divides the allowance by four.
+    fn settling(&mut self, q: &[f64]) -> CoreResult<()> {
+        self.history.push(q.to_vec());
+        if self.history.len() > HISTORY {
+            self.history.remove(0);
+        }
+        let h = self.opts.interpolation_step;
+        if !self.opts.interpolate || self.interpolant.is_some() || self.history.len() < HISTORY {
+            return Ok(());
+        }
+        let [a, b, c] = [0, 1, 2].map(|i| &self.history[i][..]);
+        if let Some(line) = Line::through(a, b, c, self.opts.shape_tolerance) {
+            // Joints moving in proportion: interpolate along their path.
+            if self.lines.len() >= MAX_LINES {
+                self.lines.remove(0);
+            }
+            self.lines.push(LinePath {
+                line,
+                segments: Vec::new(),
+                next_length: [FIRST_SEGMENT; 2],
+            });
+            return Ok(());
+        }
+        if h <= 0.0 {
+            return Ok(());
+        }
+        let largest = |a: &[f64], b: &[f64]| a.iter().zip(b).fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()));
+        let a = largest(&self.history[1], &self.history[0]);
+        let b = largest(&self.history[2], &self.history[1]);
+        if !(a > 0.0 && b < a) {
+            return Ok(());
+        }
+        let r = b / a;
+        let remaining = b * r / (1.0 - r);
+        if remaining > 0.5 * h * 0.25_f64.powi(self.misses) {
+            return Ok(());
+        }
+        let views: Vec<&[f64]> = self.history.iter().map(|v| &v[..]).collect();
+        let groups = directions(&views, self.opts.shape_tolerance);
+        if groups.is_empty() || groups.len() > MAX_DIRECTIONS {
+            return Ok(());
+        }
+        if self.build_interpolant(q, groups).is_err() {
+            // A stencil shape that cannot be solved: carry on with exact
+            // shapes, from this one posed again.
+            self.interpolant = None;
+            self.interpolated = None;
+            self.misses = i32::MAX / 2;
+            self.new_shape(q)?;
+        }
+        Ok(())
+    }
+
+    /// Solve the stencil about the current exact shape `q` and make the
+    /// interpolant through it; the centre becomes the current shape.
+    fn build_interpolant(&mut self, q: &[f64], groups: Vec<Vec<usize>>) -> CoreResult<()> {
+        let h = self.opts.interpolation_step;
+        let offsets = stencil(groups.len());
+        let mut values = Vec::with_capacity(offsets.len());
+        values.push(self.snapshot(None)?);
+        for sigma in &offsets[1..] {
+            let mut qs = q.to_vec();
+            for (members, s) in groups.iter().zip(sigma) {
+                for &j in members {
+                    qs[j] += h * s;
+                }
+            }
+            self.new_shape(&qs)?;
+            values.push(self.snapshot(None)?);
+        }
+        let shapes = ShapeInterpolant::new(q, groups, h, self.opts.shape_tolerance, &values);
+        let center = values.swap_remove(0);
+        self.interpolant = Some(Interpolant {
+            shapes,
+            cost: offsets.len() - 1,
+            served: 0,
+        });
+        self.interpolated = Some(Interpolated {
+            q: q.to_vec(),
+            values: center,
+            morph: None,
+        });
+        self.stats.interpolants += 1;
+        Ok(())
+    }
+
+    /// The current exact shape's values for interpolation: with `morph`,
+    /// the six rigid units and the morphing onset of the joint rates
+    /// `morph`; without, a full set of 6 + nj (made if the shape has none).
+    fn snapshot(&mut self, morph: Option<&[f64]>) -> CoreResult<Vec<f64>> {
+        let nj = self.model.n_joints();
+        let Some(shape) = self.shape.as_mut() else {
+            return Ok(Vec::new());
+        };
+        if !shape.basis.as_ref().is_some_and(|(_, m)| m.as_deref() == morph) {
+            let k = 6 + morph.map_or(nj, |_| 1);
+            let (uc, uf) = units(shape, morph, k);
+            let basis = shape.solver.basis(&uc, &uf, k)?;
+            shape.basis = Some((basis, morph.map(<[f64]>::to_vec)));
+            self.stats.bases += 1;
+        }
+        let Some((basis, _)) = &shape.basis else {
+            return Ok(Vec::new());
+        };
+        Ok(snapshot(shape.solver.lattice(), basis))
     }
 
     /// Pose the panels at `q` and make their lattice the current shape.
@@ -872,4 +1256,54 @@ impl Flight {
         });
         Ok(())
     }
+}
+
+/// The values of a shape that the evaluations need, in one vector for
+/// interpolation: the unit circulations (`n x k`, column-major), the unit
+/// local velocities at the force points (`k` blocks of `n x 3`), the bound
+/// legs and the force points (`n x 3` each).
+fn snapshot(lat: &Lattice, basis: &OnsetBasis) -> Vec<f64> {
+    let n = lat.len();
+    let mut out = Vec::with_capacity(4 * n * basis.len() + 6 * n);
+    out.extend_from_slice(basis.circulations());
+    out.extend_from_slice(basis.velocities());
+    for i in 0..n {
+        for d in 0..3 {
+            out.push(lat.bound_b[d][i] - lat.bound_a[d][i]);
+        }
+    }
+    for i in 0..n {
+        for d in 0..3 {
+            out.push(lat.force_point[d][i]);
+        }
+    }
+    out
+}
+
+/// The onset `sum_u coefficients[u] * unit_u` on the `n` panels of a
+/// [`snapshot`]: circulations, local velocities and Kutta-Joukowski forces
+/// into `out`, and their loads about O.
+fn superpose(values: &[f64], n: usize, coefficients: &[f64], density: f64, out: &mut Solution) -> Loads {
+    let k = coefficients.len();
+    let (gamma, rest) = values.split_at(n * k);
+    let (velocity, rest) = rest.split_at(3 * n * k);
+    let (bound, force_point) = rest.split_at(3 * n);
+    superpose_units(gamma, velocity, n, coefficients, out);
+    out.force.clear();
+    out.force.resize(3 * n, 0.0);
+    let mut loads = Loads::default();
+    for i in 0..n {
+        let v = [
+            out.velocity[3 * i],
+            out.velocity[3 * i + 1],
+            out.velocity[3 * i + 2],
+        ];
+        let l = [bound[3 * i], bound[3 * i + 1], bound[3 * i + 2]];
+        let f = scale(density * out.gamma[i], cross(v, l));
+        out.force[3 * i..3 * i + 3].copy_from_slice(&f);
+        let xf = [force_point[3 * i], force_point[3 * i + 1], force_point[3 * i + 2]];
+        loads.force = add(loads.force, f);
+        loads.moment = add(loads.moment, cross(xf, f));
+    }
+    loads
 }

@@ -11,11 +11,14 @@
 //!   point kinematics, generalized actuator forces.
 //! * [`flight`]: the state derivative in flight in one call, with the
 //!   lattice reused while the shape stays put and refitted when it moves.
+//! * [`shapes`]: quadratic interpolation of the lattice's solutions over a
+//!   small neighbourhood of shapes (a settling shape).
 #![deny(unsafe_code)]
 
 pub mod error;
 pub mod flight;
 pub mod model;
+pub mod shapes;
 mod simd;
 pub mod vlm;
 

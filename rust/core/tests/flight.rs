@@ -72,6 +72,8 @@ fn options(reuse: bool) -> FlightOptions {
         thrust_direction: [1.0, 0.0, 0.0],
         reuse,
         shape_tolerance: 0.0,
+        interpolate: false,
+        interpolation_step: 0.0,
     }
 }
 
@@ -87,6 +89,20 @@ fn state(q: [f64; 2], qd: [f64; 2], v: [f64; 3]) -> Vec<f64> {
 fn rel(a: &[f64], b: &[f64]) -> f64 {
     let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / scale
+}
+
+/// One evaluation by two kernels: the largest difference of the derivative,
+/// the panel forces and the generalized forces, relative to each one's
+/// largest value.
+fn difference(fast: &mut Flight, slow: &mut Flight, x: &[f64], qdd: &[f64], env: &Surroundings) -> f64 {
+    let (mut a, mut b) = (FlightEvaluation::default(), FlightEvaluation::default());
+    fast.evaluate(x, qdd, env, true, &mut a).unwrap();
+    slow.evaluate(x, qdd, env, true, &mut b).unwrap();
+    let (ga, gb) = (a.joint_loads.as_ref().unwrap(), b.joint_loads.as_ref().unwrap());
+    rel(&a.dx, &b.dx)
+        .max(rel(fast.panel_forces(), slow.panel_forces()))
+        .max(rel(&ga.total, &gb.total))
+        .max(rel(&ga.aero, &gb.aero))
 }
 
 /// Along a morphing sequence (a new shape at every other evaluation, each
@@ -110,7 +126,6 @@ fn reuse_equals_the_from_scratch_baseline() {
             moment: [0.1, 0.0, 0.2],
         },
     };
-    let (mut a, mut b) = (FlightEvaluation::default(), FlightEvaluation::default());
     let mut worst: f64 = 0.0;
     for step in 0..40 {
         let t = step as f64 * 0.01;
@@ -124,13 +139,7 @@ fn reuse_equals_the_from_scratch_baseline() {
         for k in 0..2 {
             let x = state(q, qd, [40.0 + k as f64, 0.5 * t, 2.0]);
             let qdd = [3.0 * t, -2.0];
-            fast.evaluate(&x, &qdd, &env, true, &mut a).unwrap();
-            slow.evaluate(&x, &qdd, &env, true, &mut b).unwrap();
-            worst = worst.max(rel(&a.dx, &b.dx));
-            worst = worst.max(rel(fast.panel_forces(), slow.panel_forces()));
-            let (ga, gb) = (a.joint_loads.as_ref().unwrap(), b.joint_loads.as_ref().unwrap());
-            worst = worst.max(rel(&ga.total, &gb.total));
-            worst = worst.max(rel(&ga.aero, &gb.aero));
+            worst = worst.max(difference(&mut fast, &mut slow, &x, &qdd, &env));
         }
     }
     assert!(worst < 1e-12, "largest relative difference {worst:e}");
@@ -140,6 +149,79 @@ fn reuse_equals_the_from_scratch_baseline() {
     assert!(sf.superposed == 80 && sf.bases >= 21, "{sf:?}");
     assert_eq!(sf.mirrored, 11, "{sf:?}"); // 10 symmetric shapes and the held one
     assert_eq!(slow.stats().mirrored, 0);
+}
+
+/// A damped step response from rest, `1 - e^(-zeta w t) (cos(wd t) +
+/// zeta w / wd sin(wd t))`, and its rate (SPEC.md section 4's actuator).
+fn step_response(t: f64, w: f64, zeta: f64) -> (f64, f64) {
+    let (a, wd) = (zeta * w, w * (1.0 - zeta * zeta).sqrt());
+    let e = (-a * t).exp();
+    let phi = 1.0 - e * ((wd * t).cos() + a / wd * (wd * t).sin());
+    let rate = e * (a * a / wd + wd) * (wd * t).sin();
+    (phi, rate)
+}
+
+/// Shapes interpolated from exact ones (`morphwing_core::shapes`) give
+/// what exact solutions of every shape give, to 1e-10 of each quantity's
+/// largest value (the interpolants' own error estimates are 1e-12): the
+/// derivative, the panel forces and the generalized forces, along a
+/// straight path of the joints (both wings folding in proportion, the
+/// segments along the path) and along a curved one (the wings on actuators
+/// of different bandwidth, the settling stencil).
+#[test]
+fn interpolated_shapes_equal_exact_ones() {
+    let (model, panels) = aircraft();
+    let env = Surroundings {
+        density: 1.1,
+        thrust: 40.0,
+        extra: Loads::default(),
+    };
+    let interp = FlightOptions {
+        shape_tolerance: 1e-12,
+        interpolate: true,
+        interpolation_step: 1e-4,
+        ..options(true)
+    };
+    let exact = FlightOptions {
+        shape_tolerance: 1e-12,
+        ..options(true)
+    };
+    for (w2, straight) in [(10.0, true), (14.0, false)] {
+        let mut fast = Flight::new(model.clone(), Some(panels.clone()), interp).unwrap();
+        let mut slow = Flight::new(model.clone(), Some(panels.clone()), exact).unwrap();
+        let mut worst: f64 = 0.0;
+        let shapes = 800;
+        for i in 0..shapes {
+            let t = 0.0025 * i as f64;
+            let (p1, r1) = step_response(t, 10.0, 0.8);
+            let (p2, r2) = step_response(t, w2, 0.8);
+            let (q, qd) = ([0.6 * p1, -0.6 * p2], [0.6 * r1, -0.6 * r2]);
+            for k in 0..2 {
+                let x = state(q, qd, [40.0 + k as f64, 0.5, 2.0]);
+                let qdd = [1.0, -2.0];
+                worst = worst.max(difference(&mut fast, &mut slow, &x, &qdd, &env));
+            }
+        }
+        let sf = fast.stats();
+        assert!(
+            worst < 1e-10,
+            "straight {straight}: largest relative difference {worst:e}, {sf:?}"
+        );
+        // Exact shapes: the segments' nodes (13 each), or the curve's shapes
+        // until it settles and the stencils (7 each).
+        let exact_shapes = sf.factorizations + sf.refits;
+        if straight {
+            assert!(sf.segments >= 1 && sf.interpolants == 0, "{sf:?}");
+            assert!(
+                exact_shapes <= 13 * (sf.segments + sf.segments_rejected) + 3,
+                "{sf:?}"
+            );
+        } else {
+            assert!(sf.segments == 0 && sf.interpolants >= 1, "{sf:?}");
+            assert!(exact_shapes < shapes * 2 / 3, "{sf:?}");
+        }
+        assert!(sf.interpolated > shapes / 4, "{sf:?}");
+    }
 }
 
 /// The derivative equals SPEC.md section 3's equations written out from the
@@ -213,6 +295,17 @@ fn bad_input_is_refused() {
     assert!(matches!(
         k.evaluate(&x, &[0.0, 0.0], &neg, false, &mut out),
         Err(CoreError::InvalidArgument { name: "density", .. })
+    ));
+    let step = FlightOptions {
+        interpolation_step: -1e-4,
+        ..options(true)
+    };
+    assert!(matches!(
+        Flight::new(model.clone(), Some(panels.clone()), step),
+        Err(CoreError::InvalidArgument {
+            name: "interpolation_step",
+            ..
+        })
     ));
     let mut bad = panels;
     bad.body[3] = 7;

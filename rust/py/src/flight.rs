@@ -165,7 +165,7 @@ impl FlightKernel {
         model, corners = None, strips = None, panel_body = None, *,
         trailing = [-1.0, 0.0, 0.0], gravity = true, hessian = true, drag_area = 0.0,
         reference_point = [0.0; 3], thrust_point = [0.0; 3], thrust_direction = [1.0, 0.0, 0.0],
-        reuse = true, shape_tolerance = 1e-12,
+        reuse = true, shape_tolerance = 1e-12, interpolate = true, interpolation_step = 1e-4,
     ))]
     #[allow(clippy::too_many_arguments)] // one keyword per option of the kernel
     fn new(
@@ -183,6 +183,8 @@ impl FlightKernel {
         thrust_direction: [f64; 3],
         reuse: bool,
         shape_tolerance: f64,
+        interpolate: bool,
+        interpolation_step: f64,
     ) -> PyResult<Self> {
         let panels = match (corners, strips, panel_body) {
             (None, None, None) => None,
@@ -213,6 +215,8 @@ impl FlightKernel {
             thrust_direction,
             reuse,
             shape_tolerance,
+            interpolate,
+            interpolation_step,
         };
         let m = (*model.inner).clone();
         let flight = py
@@ -301,7 +305,8 @@ impl FlightKernel {
     }
 
     /// What the lattice has done so far: `factorizations`, `refits`,
-    /// `refactored`, `direct_solves`, `bases`, `superposed`, `mirrored`.
+    /// `refactored`, `direct_solves`, `bases`, `superposed`, `mirrored`,
+    /// `interpolants`, `segments`, `segments_rejected`, `interpolated`.
     fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let s = self.run(|k| Ok(k.stats()))?;
         let d = PyDict::new(py);
@@ -312,6 +317,10 @@ impl FlightKernel {
         d.set_item("bases", s.bases)?;
         d.set_item("superposed", s.superposed)?;
         d.set_item("mirrored", s.mirrored)?;
+        d.set_item("interpolants", s.interpolants)?;
+        d.set_item("segments", s.segments)?;
+        d.set_item("segments_rejected", s.segments_rejected)?;
+        d.set_item("interpolated", s.interpolated)?;
         Ok(d)
     }
 
@@ -411,5 +420,42 @@ impl Actuators {
         let mut qd = slice(&qdv, "qdot")?.to_vec();
         self.inner.limit(&mut q, &mut qd);
         Ok((PyArray1::from_vec(py, q), PyArray1::from_vec(py, qd)))
+    }
+
+    /// The joints' state rates `[qdot, qddot]` (2 n_joints,) at the joint
+    /// state `y = [q, qdot]` for the command `qc` (as [`Self::accelerations`]).
+    fn rates<'py>(
+        &self,
+        py: Python<'py>,
+        y: &Bound<'py, PyAny>,
+        qc: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let nj = self.inner.len();
+        let (yv, qcv) = (
+            view_f64(y, "y", &[Some(2 * nj)])?,
+            view_f64(qc, "q_command", &[Some(nj)])?,
+        );
+        let y = slice(&yv, "y")?;
+        let mut out = vec![0.0; 2 * nj];
+        out[..nj].copy_from_slice(&y[nj..]);
+        self.inner
+            .accelerations(&y[..nj], &y[nj..], slice(&qcv, "q_command")?, &mut out[nj..])
+            .map_err(PyCoreError::from)?;
+        Ok(PyArray1::from_vec(py, out))
+    }
+
+    /// The joint state `y = [q, qdot]` kept inside the limits (a new array,
+    /// as [`Self::limit`]).
+    fn limit_joints<'py>(
+        &self,
+        py: Python<'py>,
+        y: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let nj = self.inner.len();
+        let yv = view_f64(y, "y", &[Some(2 * nj)])?;
+        let mut y = slice(&yv, "y")?.to_vec();
+        let (q, qd) = y.split_at_mut(nj);
+        self.inner.limit(q, qd);
+        Ok(PyArray1::from_vec(py, y))
     }
 }

@@ -307,6 +307,17 @@ impl OnsetBasis {
     pub fn is_empty(&self) -> bool {
         self.k == 0
     }
+
+    /// The unit circulations, `n x k` column-major, m^2/s per unit.
+    pub fn circulations(&self) -> &[f64] {
+        &self.gamma
+    }
+
+    /// The unit local velocities at the force points (onset plus induced),
+    /// `k` blocks of `n x 3`, m/s per unit.
+    pub fn velocities(&self) -> &[f64] {
+        &self.velocity
+    }
 }
 
 impl SteadySolver {
@@ -740,25 +751,7 @@ impl SteadySolver {
         check_len("coefficients", coefficients, basis.k, 1)?;
         check_finite("coefficients", coefficients)?;
         check_density(density)?;
-        out.gamma.clear();
-        out.gamma.resize(n, 0.0);
-        out.velocity.clear();
-        out.velocity.resize(3 * n, 0.0);
-        for (u, &c) in coefficients.iter().enumerate() {
-            if c == 0.0 {
-                continue;
-            }
-            for (g, b) in out.gamma.iter_mut().zip(&basis.gamma[u * n..(u + 1) * n]) {
-                *g += c * b;
-            }
-            for (v, b) in out
-                .velocity
-                .iter_mut()
-                .zip(&basis.velocity[u * 3 * n..(u + 1) * 3 * n])
-            {
-                *v += c * b;
-            }
-        }
+        superpose_units(&basis.gamma, &basis.velocity, n, coefficients, out);
         self.kutta_joukowski(density, out);
         Ok(())
     }
@@ -776,6 +769,33 @@ impl SteadySolver {
         check_finite("rhs", rhs)?;
         self.system.solve_in_place(rhs, k);
         Ok(())
+    }
+}
+
+/// `out.gamma` and `out.velocity` of the onset `sum_u coefficients[u] *
+/// unit_u`, from unit circulations (`n x k` column-major) and unit local
+/// velocities (`k` blocks of `n x 3`), as an [`OnsetBasis`] holds them.
+pub(crate) fn superpose_units(
+    gamma: &[f64],
+    velocity: &[f64],
+    n: usize,
+    coefficients: &[f64],
+    out: &mut Solution,
+) {
+    out.gamma.clear();
+    out.gamma.resize(n, 0.0);
+    out.velocity.clear();
+    out.velocity.resize(3 * n, 0.0);
+    for (u, &c) in coefficients.iter().enumerate() {
+        if c == 0.0 {
+            continue;
+        }
+        for (g, b) in out.gamma.iter_mut().zip(&gamma[u * n..(u + 1) * n]) {
+            *g += c * b;
+        }
+        for (v, b) in out.velocity.iter_mut().zip(&velocity[u * 3 * n..(u + 1) * 3 * n]) {
+            *v += c * b;
+        }
     }
 }
 
