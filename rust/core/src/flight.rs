@@ -298,6 +298,9 @@ struct Shape {
     /// vector (its morphing onset is the seventh unit).
     basis: Option<(OnsetBasis, Option<Vec<f64>>)>,
     uses: usize,
+    /// The lattice loads as a quadratic form in the basis' coefficients,
+    /// made for a shape held over many evaluations.
+    tensor: Option<LoadTensor>,
 }
 
 /// The onset -(V_f + omega x x + sum_j x_j qdot_j) at the collocation and
@@ -422,6 +425,9 @@ pub struct Flight {
     /// Straight paths of the joints met so far, newest last, with the
     /// interpolants built along them.
     lines: Vec<LinePath>,
+    /// The coefficients and density of the last evaluation if its loads
+    /// came from a [`LoadTensor`]: its panel forces are made when asked for.
+    pending: Option<(Vec<f64>, f64)>,
 }
 
 /// A straight path of the joints and the segments interpolated along it.
@@ -459,6 +465,92 @@ struct Interpolated {
     /// The joint-rate direction of the seventh unit (a straight path), or
     /// None for the full 6 + nj units.
     morph: Option<Vec<f64>>,
+    uses: usize,
+    tensor: Option<LoadTensor>,
+}
+
+impl Interpolated {
+    fn new(q: &[f64], values: Vec<f64>, morph: Option<Vec<f64>>) -> Self {
+        Self {
+            q: q.to_vec(),
+            values,
+            morph,
+            uses: 0,
+            tensor: None,
+        }
+    }
+}
+
+/// Evaluations of one shape after which its lattice loads come from a
+/// [`LoadTensor`] (when the panel forces themselves are not asked for).
+const TENSOR_USES: usize = 4;
+
+/// The lattice loads of a shape as a quadratic form in the coefficients
+/// `c` of its unit onsets: with circulations `Gamma = sum_u c_u Gamma_u`
+/// and local velocities `v = sum_w c_w v_w`, the Kutta-Joukowski forces
+/// `rho Gamma_i v_i x l_i` sum to `F = rho sum_uw c_u c_w T_uw`, `T_uw =
+/// sum_i Gamma_u,i (v_w,i x l_i)`, and their moments about O to `M = rho
+/// sum_uw c_u c_w sum_i x_i x (Gamma_u,i (v_w,i x l_i))`: O(k^2) per
+/// evaluation instead of O(n k).
+#[derive(Debug, Clone)]
+struct LoadTensor {
+    k: usize,
+    force: Vec<V3>,
+    moment: Vec<V3>,
+}
+
+impl LoadTensor {
+    /// From unit circulations (`n x k` column-major) and unit velocities
+    /// (`k` blocks of `n x 3`), with the bound leg and force point of panel
+    /// `i` from `geometry(i)`.
+    fn new(
+        gamma: &[f64],
+        velocity: &[f64],
+        n: usize,
+        k: usize,
+        geometry: impl Fn(usize) -> (V3, V3),
+    ) -> Self {
+        let mut force = vec![[0.0; 3]; k * k];
+        let mut moment = vec![[0.0; 3]; k * k];
+        let mut vxl = vec![[0.0; 3]; k];
+        for i in 0..n {
+            let (l, x) = geometry(i);
+            for (w, out) in vxl.iter_mut().enumerate() {
+                let o = (w * n + i) * 3;
+                *out = cross([velocity[o], velocity[o + 1], velocity[o + 2]], l);
+            }
+            for u in 0..k {
+                let g = gamma[u * n + i];
+                if g == 0.0 {
+                    continue;
+                }
+                for (w, c) in vxl.iter().enumerate() {
+                    let f = scale(g, *c);
+                    force[u * k + w] = add(force[u * k + w], f);
+                    moment[u * k + w] = add(moment[u * k + w], cross(x, f));
+                }
+            }
+        }
+        Self { k, force, moment }
+    }
+
+    fn loads(&self, coefficients: &[f64], density: f64) -> Loads {
+        let mut out = Loads::default();
+        for (u, &cu) in coefficients.iter().enumerate().take(self.k) {
+            if cu == 0.0 {
+                continue;
+            }
+            for (w, &cw) in coefficients.iter().enumerate().take(self.k) {
+                let c = cu * cw;
+                out.force = add(out.force, scale(c, self.force[u * self.k + w]));
+                out.moment = add(out.moment, scale(c, self.moment[u * self.k + w]));
+            }
+        }
+        Loads {
+            force: scale(density, out.force),
+            moment: scale(density, out.moment),
+        }
+    }
 }
 
 /// Joint rates off a straight path's direction by more than this, relative
@@ -573,6 +665,7 @@ impl Flight {
             history: Vec::new(),
             misses: 0,
             lines: Vec::new(),
+            pending: None,
         })
     }
 
@@ -602,13 +695,34 @@ impl Flight {
 
     /// The panel forces of the last evaluation (`n x 3`, N, at the force
     /// points of the current shape), empty without a lattice.
-    pub fn panel_forces(&self) -> &[f64] {
+    pub fn panel_forces(&mut self) -> &[f64] {
+        self.refresh();
         &self.solution.force
     }
 
     /// The circulations of the last evaluation, m^2/s.
-    pub fn circulation(&self) -> &[f64] {
+    pub fn circulation(&mut self) -> &[f64] {
+        self.refresh();
         &self.solution.gamma
+    }
+
+    /// Superpose the last evaluation's panel forces if its loads came from
+    /// the load tensor.
+    fn refresh(&mut self) {
+        let Some((coef, density)) = self.pending.take() else {
+            return;
+        };
+        let n = self.n_panels();
+        if let Some(it) = &self.interpolated {
+            superpose(&it.values, n, &coef, density, &mut self.solution);
+        } else if let Some(shape) = &self.shape {
+            if let Some((basis, _)) = &shape.basis {
+                // The coefficients were checked when they were first used.
+                let _ = shape
+                    .solver
+                    .solve_basis(basis, &coef, density, &mut self.solution);
+            }
+        }
     }
 
     /// The state derivative at state `x` with joint accelerations `qddot`
@@ -683,7 +797,7 @@ impl Flight {
         let mut aero = Loads::default();
         let mut drag = Loads::default();
         if self.panels.is_some() {
-            aero = self.lattice_loads(q, qd, v, w, density)?;
+            aero = self.lattice_loads(q, qd, v, w, density, joint_loads)?;
             if self.opts.drag_area > 0.0 {
                 let u = scale(-1.0, v);
                 let speed = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt();
@@ -777,6 +891,7 @@ impl Flight {
                 omega_dot: w_dot,
                 gravity: g_b,
             };
+            self.refresh();
             let n = self.solution.force.len() / 3;
             let force: Vec<V3> = self
                 .solution
@@ -801,8 +916,18 @@ impl Flight {
     }
 
     /// Lattice loads at (q, qdot, V_f, omega), about O; the panel forces are
-    /// left in `self.solution`.
-    fn lattice_loads(&mut self, q: &[f64], qd: &[f64], v: V3, w: V3, density: f64) -> CoreResult<Loads> {
+    /// left in `self.solution` (with `forces`, or else made when asked for
+    /// if a held shape's loads come from its load tensor).
+    fn lattice_loads(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        v: V3,
+        w: V3,
+        density: f64,
+        forces: bool,
+    ) -> CoreResult<Loads> {
+        self.pending = None;
         let tol = self.opts.shape_tolerance;
         let current = match &self.interpolated {
             Some(it) => Some(&it.q[..]),
@@ -843,13 +968,27 @@ impl Flight {
             if !coef.is_empty() {
                 check_finite("coefficients", &coef)?;
                 self.stats.superposed += 1;
-                return Ok(superpose(
-                    &it.values,
-                    self.n_panels(),
-                    &coef,
-                    density,
-                    &mut self.solution,
-                ));
+                let n = self.n_panels();
+                let Some(it) = self.interpolated.as_mut() else {
+                    return Ok(Loads::default());
+                };
+                it.uses += 1;
+                if !forces && it.uses > TENSOR_USES {
+                    let k = coef.len();
+                    let values = &it.values;
+                    let tensor = it.tensor.get_or_insert_with(|| {
+                        let (gamma, rest) = values.split_at(n * k);
+                        let (velocity, geometry) = rest.split_at(3 * n * k);
+                        LoadTensor::new(gamma, velocity, n, k, |i| {
+                            let (l, x) = (&geometry[3 * i..], &geometry[3 * n + 3 * i..]);
+                            ([l[0], l[1], l[2]], [x[0], x[1], x[2]])
+                        })
+                    });
+                    let loads = tensor.loads(&coef, density);
+                    self.pending = Some((coef, density));
+                    return Ok(loads);
+                }
+                return Ok(superpose(&it.values, n, &coef, density, &mut self.solution));
             }
             // Rates off the path: this shape is solved exactly.
             self.interpolated = None;
@@ -889,6 +1028,7 @@ impl Flight {
                 let (uc, uf) = units(shape, morph.as_deref(), k);
                 let basis = shape.solver.basis(&uc, &uf, k)?;
                 shape.basis = Some((basis, morph));
+                shape.tensor = None;
                 self.stats.bases += 1;
             }
             let Some((basis, morph)) = &shape.basis else {
@@ -902,10 +1042,23 @@ impl Flight {
             } else {
                 coef.extend_from_slice(qd);
             }
+            self.stats.superposed += 1;
+            if !forces && shape.uses > TENSOR_USES {
+                check_finite("coefficients", &coef)?;
+                let lat = shape.solver.lattice();
+                let tensor = shape.tensor.get_or_insert_with(|| {
+                    LoadTensor::new(basis.circulations(), basis.velocities(), n, coef.len(), |i| {
+                        let l = [0, 1, 2].map(|d| lat.bound_b[d][i] - lat.bound_a[d][i]);
+                        (l, [0, 1, 2].map(|d| lat.force_point[d][i]))
+                    })
+                });
+                let loads = tensor.loads(&coef, density);
+                self.pending = Some((coef, density));
+                return Ok(loads);
+            }
             shape
                 .solver
                 .solve_basis(basis, &coef, density, &mut self.solution)?;
-            self.stats.superposed += 1;
         }
         let lat = shape.solver.lattice();
         let mut loads = Loads::default();
@@ -951,11 +1104,7 @@ impl Flight {
         };
         let mut values = self.interpolated.take().map(|it| it.values).unwrap_or_default();
         seg.evaluate_into(s, &mut values);
-        self.interpolated = Some(Interpolated {
-            q: q.to_vec(),
-            values,
-            morph: Some(path.line.direction().to_vec()),
-        });
+        self.interpolated = Some(Interpolated::new(q, values, Some(path.line.direction().to_vec())));
         self.stats.interpolated += 1;
         Ok(true)
     }
@@ -1036,11 +1185,7 @@ impl Flight {
             Some(sigma) => {
                 let mut values = self.interpolated.take().map(|it| it.values).unwrap_or_default();
                 it.shapes.evaluate_into(&sigma, &mut values);
-                self.interpolated = Some(Interpolated {
-                    q: q.to_vec(),
-                    values,
-                    morph: None,
-                });
+                self.interpolated = Some(Interpolated::new(q, values, None));
                 it.served += 1;
                 self.stats.interpolated += 1;
                 true
@@ -1143,11 +1288,7 @@ impl Flight {
             cost: offsets.len() - 1,
             served: 0,
         });
-        self.interpolated = Some(Interpolated {
-            q: q.to_vec(),
-            values: center,
-            morph: None,
-        });
+        self.interpolated = Some(Interpolated::new(q, center, None));
         self.stats.interpolants += 1;
         Ok(())
     }
@@ -1253,6 +1394,7 @@ impl Flight {
             jac_f,
             basis: None,
             uses: 0,
+            tensor: None,
         });
         Ok(())
     }

@@ -339,19 +339,22 @@ impl Segment {
     pub fn error_estimate(&self, blocks: &[usize]) -> f64 {
         let p = self.values.len() - 1;
         let len = self.values[0].len();
-        // c_k = (2/p) sum_j'' f_j cos(pi j k / p), k = p - 1, p (Lobatto).
-        let coefficient = |k: usize, i: usize| -> f64 {
-            let mut c = 0.0;
-            for (j, v) in self.values.iter().enumerate() {
-                let w = if j == 0 || j == p { 0.5 } else { 1.0 };
-                c += w * v[i] * (std::f64::consts::PI * (j * k) as f64 / p as f64).cos();
+        // c_k = (2/p) sum_j'' f_j cos(pi j k / p), k = p - 1, p (Lobatto),
+        // with c_p halved; the weights once per (k, j).
+        let weights: Vec<[f64; 2]> = (0..=p)
+            .map(|j| {
+                let w = if j == 0 || j == p { 0.5 } else { 1.0 } * 2.0 / p as f64;
+                let angle = |k: usize| (std::f64::consts::PI * (j * k) as f64 / p as f64).cos();
+                [w * angle(p - 1), 0.5 * w * angle(p)]
+            })
+            .collect();
+        let coefficients = |i: usize| -> [f64; 2] {
+            let mut c = [0.0; 2];
+            for (w, v) in weights.iter().zip(&self.values) {
+                c[0] += w[0] * v[i];
+                c[1] += w[1] * v[i];
             }
-            let c = 2.0 / p as f64 * c;
-            if k == p {
-                0.5 * c
-            } else {
-                c
-            }
+            c
         };
         let mut worst: f64 = 0.0;
         let mut start = 0;
@@ -364,8 +367,8 @@ impl Segment {
                 .fold(0.0f64, |m, x| m.max(x.abs()));
             if scale > 0.0 {
                 for i in start..end {
-                    let tail = coefficient(p - 1, i).abs().max(coefficient(p, i).abs());
-                    worst = worst.max(tail / scale);
+                    let [a, b] = coefficients(i);
+                    worst = worst.max(a.abs().max(b.abs()) / scale);
                 }
             }
             start = end;

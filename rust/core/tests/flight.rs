@@ -224,6 +224,58 @@ fn interpolated_shapes_equal_exact_ones() {
     }
 }
 
+/// A shape held over many evaluations takes its lattice loads from their
+/// quadratic form in the unit coefficients (the Kutta-Joukowski forces
+/// summed per pair of units) and its panel forces only when asked for: the
+/// same derivative and panel forces as a superposition at every evaluation
+/// and as the from-scratch baseline, to 1e-12, for an exact shape and for an
+/// interpolated one.
+#[test]
+fn held_shapes_load_from_their_quadratic_form() {
+    let (model, panels) = aircraft();
+    let env = Surroundings {
+        density: 1.1,
+        thrust: 40.0,
+        extra: Loads::default(),
+    };
+    let interp = FlightOptions {
+        shape_tolerance: 1e-12,
+        interpolate: true,
+        interpolation_step: 1e-4,
+        ..options(true)
+    };
+    for opts in [interp, options(true)] {
+        let mut fast = Flight::new(model.clone(), Some(panels.clone()), opts).unwrap();
+        let mut slow = Flight::new(model.clone(), Some(panels.clone()), options(false)).unwrap();
+        let (mut a, mut b) = (FlightEvaluation::default(), FlightEvaluation::default());
+        // Move along a straight path (interpolated with `interp`), then hold.
+        let mut worst: f64 = 0.0;
+        for i in 0..60 {
+            let t = 0.0025 * i.min(40) as f64;
+            let (p, r) = step_response(t, 10.0, 0.8);
+            let rate = if i < 40 { r } else { 0.0 };
+            let x = state(
+                [0.6 * p, -0.6 * p],
+                [0.6 * rate, -0.6 * rate],
+                [40.0 + 0.1 * i as f64, 0.5, 2.0],
+            );
+            let qdd = [1.0, -2.0];
+            fast.evaluate(&x, &qdd, &env, false, &mut a).unwrap();
+            slow.evaluate(&x, &qdd, &env, false, &mut b).unwrap();
+            worst = worst.max(rel(&a.dx, &b.dx));
+            if i % 7 == 0 {
+                worst = worst.max(rel(fast.panel_forces(), slow.panel_forces()));
+                worst = worst.max(rel(fast.circulation(), slow.circulation()));
+            }
+        }
+        assert!(
+            worst < 1e-12,
+            "{opts:?}: largest relative difference {worst:e}, {:?}",
+            fast.stats()
+        );
+    }
+}
+
 /// The derivative equals SPEC.md section 3's equations written out from the
 /// model's mass sums in vacuum: m (Vdot + omega x V) + m omegadot x dr_cm =
 /// m g + F1 + F2 + F4 (the translational equation, checked through its
