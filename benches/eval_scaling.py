@@ -5,19 +5,22 @@
 The gull-wing with its mesh refined or coarsened (chordwise and spanwise
 counts of every surface scaled together) to about each size, quasi-steady
 lattice, one call of the Rust flight kernel (``_core.FlightKernel``) per
-evaluation from Python. Four cases, medians, in one process:
+evaluation from Python. Five cases, medians, in one process:
 
-- ``frozen``: the shape has not moved (superposition of 6 + n_joints unit
-  solutions: O(n) per evaluation);
-- ``new shape, mirrored``: the joints moved symmetrically (the wings of the
-  flattening): the lattice is refitted as two half systems and its seven unit
-  solutions made, once per shape, then superposed;
+- ``frozen``: the shape has not moved (the lattice loads from their
+  quadratic form in the 6 + n_joints unit coefficients: O(1) in n);
+- ``interpolated``: the joints moved along a straight path (the wings of
+  the flattening) whose segments are already solved: the shape's unit
+  solutions interpolated, then superposed (O(n));
+- ``new shape, mirrored``: the joints moved symmetrically, no interpolation
+  (``interpolate=False``): the lattice is refitted as two half systems and
+  its seven unit solutions made, once per shape, then superposed;
 - ``new shape``: the joints moved asymmetrically (the whole system refitted);
 - ``baseline``: the lattice posed, assembled, factored and solved from
   scratch (the reference of the flatten benchmark).
 
 A new shape serves two evaluations (the two stages of a Runge-Kutta half
-step), so its figure is per shape, and the baseline's per evaluation; the
+step), so its figures are per shape, and the baseline's per evaluation; the
 last column is baseline x 2 / new shape (mirrored).
 """
 
@@ -56,7 +59,7 @@ def median_time(fn, reps: int) -> float:
     return float(np.median(ts))
 
 
-def kernel(fm: FlightModel, reuse: bool):
+def kernel(fm: FlightModel, reuse: bool, interpolate: bool = False):
     lat = fm.lattice
     return _core.FlightKernel(
         fm.model,
@@ -64,6 +67,7 @@ def kernel(fm: FlightModel, reuse: bool):
         np.ascontiguousarray(lat._strips, dtype=np.int64),
         np.ascontiguousarray(lat._body, dtype=np.int64),
         reuse=reuse,
+        interpolate=interpolate,
     )
 
 
@@ -87,13 +91,20 @@ def measure(target: int) -> str:
             x[lay.q][wings] += 1e-4  # left and right wing joints mirror each other at equal q
             if not symmetric:
                 x[13] += 3e-5
-            x[lay.qdot] = 0.1
+            x[lay.qdot] = 0.0
+            x[lay.qdot][wings] = 0.1  # the rates along the path
             k.derivative(x, qdd, 1.1)
             x[7] += 1e-3
             k.derivative(x, qdd, 1.1)
 
         return step
 
+    ki, xi = kernel(fm, True, interpolate=True), x.copy()
+    along = new_shape(ki, xi, True)
+    for _ in range(5):  # the first segment along the path
+        along()
+    interpolated = median_time(along, 3 * reps)
+    assert ki.stats()["segments"] > 0 and ki.stats()["interpolated"] > 3 * reps, ki.stats()
     km = kernel(fm, True)
     mirrored = median_time(new_shape(km, x.copy(), True), reps)
     assert km.stats()["mirrored"] > 0, km.stats()
@@ -107,8 +118,8 @@ def measure(target: int) -> str:
 
     baseline = median_time(base, reps)
     return (
-        f"| {ac.n_panels} | {frozen * 1e6:.1f} us | {mirrored * 1e3:.2f} ms | {asym * 1e3:.2f} ms "
-        f"| {baseline * 1e3:.2f} ms | {2 * baseline / mirrored:.1f} |"
+        f"| {ac.n_panels} | {frozen * 1e6:.1f} us | {interpolated * 1e3:.3f} ms | {mirrored * 1e3:.2f} ms "
+        f"| {asym * 1e3:.2f} ms | {baseline * 1e3:.2f} ms | {2 * baseline / mirrored:.1f} |"
     )
 
 
@@ -116,8 +127,11 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=[100, 200, 400, 800, 1600, 3200])
     args = ap.parse_args()
-    print("| panels | frozen | new shape, mirrored | new shape | baseline | baseline x 2 / mirrored |")
-    print("|---|---|---|---|---|---|")
+    print(
+        "| panels | frozen | interpolated shape | new shape, mirrored | new shape | baseline "
+        "| baseline x 2 / mirrored |"
+    )
+    print("|---|---|---|---|---|---|---|")
     for target in args.sizes:
         print(measure(target))
     return 0

@@ -557,6 +557,17 @@ impl LoadTensor {
 /// to the largest rate (at least 1 rad/s or m/s), are not along the path.
 pub const RATE_TOLERANCE: f64 = 1e-12;
 
+/// The rate `u . qdot` along the unit direction `u`, if the joint rates lie
+/// along it (within [`RATE_TOLERANCE`]).
+fn rate_along(qd: &[f64], u: &[f64]) -> Option<f64> {
+    let rate: f64 = qd.iter().zip(u).map(|(a, b)| a * b).sum();
+    let size = qd.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+    qd.iter()
+        .zip(u)
+        .all(|(a, b)| (a - rate * b).abs() <= RATE_TOLERANCE * size)
+        .then_some(rate)
+}
+
 /// An interpolant with what it cost and what it served.
 #[derive(Debug)]
 struct Interpolant {
@@ -936,7 +947,7 @@ impl Flight {
         let same = self.opts.reuse
             && current
                 .is_some_and(|c| c == q || (tol > 0.0 && c.iter().zip(q).all(|(a, b)| (a - b).abs() <= tol)));
-        if !same && !self.along_line(q)? && !self.interpolate(q) {
+        if !same && !self.along_line(q, qd)? && !self.interpolate(q) {
             self.interpolated = None;
             self.new_shape(q)?;
             if self.opts.reuse {
@@ -1082,7 +1093,7 @@ impl Flight {
     /// Make the interpolant of a straight path at `q` the current shape, if
     /// `q` lies on a path met before; a part of the path not yet covered
     /// gets its segments first (exact shapes at their nodes).
-    fn along_line(&mut self, q: &[f64]) -> CoreResult<bool> {
+    fn along_line(&mut self, q: &[f64], qd: &[f64]) -> CoreResult<bool> {
         if !(self.opts.reuse && self.opts.interpolate) {
             return Ok(false);
         }
@@ -1095,6 +1106,9 @@ impl Flight {
         else {
             return Ok(false);
         };
+        if rate_along(qd, self.lines[li].line.direction()).is_none() {
+            return Ok(false);
+        }
         if !self.lines[li].segments.iter().any(|g| g.contains(s)) && !self.cover(li, s) {
             return Ok(false);
         }

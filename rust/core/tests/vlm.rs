@@ -260,6 +260,57 @@ fn multi_column_kernel_sum_matches_single() {
     }
 }
 
+/// The matrix-free sums, and the refitted solutions that use them, do not
+/// depend on the number of threads: bit for bit the same on one thread and
+/// on four (the cases of a sweep give the same numbers on any worker count).
+#[test]
+fn sums_are_the_same_on_any_thread_count() {
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let s = solver();
+            let lat = s.lattice();
+            let n = lat.len();
+            let gamma: Vec<f64> = (0..2 * n).map(|i| ((i * 37) % 11) as f64 - 5.0).collect();
+            let fp = lat.force_points();
+            let f: [Vec<f64>; 3] = [0, 1, 2].map(|k| fp.chunks(3).map(|p| p[k]).collect());
+            let mut out = vec![0.0; 6 * n];
+            morphwing_core::vlm::solver::induced_velocity_multi(
+                lat,
+                [&f[0], &f[1], &f[2]],
+                &gamma,
+                2,
+                &mut out,
+            );
+            let (c, strips) = wing(4, 10);
+            let moved: Vec<f64> = c
+                .iter()
+                .enumerate()
+                .map(|(i, v)| if i % 3 == 2 { v + 1e-3 } else { *v })
+                .collect();
+            let refit = s
+                .refit(Lattice::new(&moved, &strips, [-1.0, 0.0, 0.0]).unwrap())
+                .unwrap();
+            let oc = rigid_onset(
+                &refit.lattice().collocation_points(),
+                [-30.0, 1.0, -2.0],
+                [0.1, 0.2, 0.0],
+            );
+            let of = rigid_onset(
+                &refit.lattice().force_points(),
+                [-30.0, 1.0, -2.0],
+                [0.1, 0.2, 0.0],
+            );
+            out.extend(refit.solve(&oc, &of, 1.2).unwrap().force);
+            out
+        })
+    };
+    assert_eq!(run(1), run(4));
+}
+
 #[test]
 fn multi_rhs_solve_satisfies_the_system_and_checks_its_input() {
     let s = solver();

@@ -16,6 +16,9 @@ use std::sync::OnceLock;
 /// at 800 panels; see benches/README.md).
 const PARALLEL_MIN_PANELS: usize = 2000;
 
+/// Tasks of a matrix-free sum of induced velocities.
+const SUM_TASKS: usize = 16;
+
 fn par_for(n: usize) -> Par {
     if n >= PARALLEL_MIN_PANELS {
         Par::rayon(0)
@@ -184,8 +187,10 @@ pub fn induced_velocity_multi(lat: &Lattice, points: [&[f64]; 3], gamma: &[f64],
     }
     // Each task owns a range of horseshoes and sweeps all the points for
     // each (long vectorized columns, as the assembly), adding into its own
-    // accumulators; the tasks' sums are added in a fixed order.
-    let tasks = 2 * rayon::current_num_threads().max(1);
+    // accumulators; the tasks' sums are added in a fixed order. Their number
+    // is fixed too, so the sums do not depend on the thread count (a sweep's
+    // cases give the same numbers on one worker or several).
+    let tasks = SUM_TASKS;
     let per = n.div_ceil(tasks).max(1);
     let partials: Vec<Vec<f64>> = (0..n.div_ceil(per))
         .into_par_iter()
