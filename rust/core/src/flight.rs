@@ -437,6 +437,8 @@ struct LinePath {
     segments: Vec<Segment>,
     /// Length of the next segment up and down the path (rad or m).
     next_length: [f64; 2],
+    /// Segments rejected in a row.
+    rejected: usize,
 }
 
 /// Degree of the interpolant of a segment of a straight path
@@ -452,9 +454,11 @@ pub const SEGMENT_TOLERANCE: f64 = 1e-12;
 /// the error of the last.
 const FIRST_SEGMENT: f64 = 0.1;
 
-/// Paths kept, and segments per path.
+/// Paths kept, segments per path, and segments rejected in a row after
+/// which a path is given up.
 const MAX_LINES: usize = 2;
 const MAX_SEGMENTS: usize = 16;
+const MAX_REJECTED: usize = 3;
 
 /// A shape evaluated from an interpolant.
 #[derive(Debug)]
@@ -960,21 +964,12 @@ impl Flight {
             coef.extend_from_slice(&w);
             match &it.morph {
                 None => coef.extend_from_slice(qd),
-                Some(u) => {
-                    // Values along a straight path carry the morphing onset of
-                    // its direction alone: the joint rates must lie along it.
-                    let rate: f64 = qd.iter().zip(u).map(|(a, b)| a * b).sum();
-                    let size = qd.iter().fold(1.0f64, |m, x| m.max(x.abs()));
-                    if qd
-                        .iter()
-                        .zip(u)
-                        .all(|(a, b)| (a - rate * b).abs() <= RATE_TOLERANCE * size)
-                    {
-                        coef.push(rate);
-                    } else {
-                        coef.clear();
-                    }
-                }
+                // Values along a straight path carry the morphing onset of its
+                // direction alone: the joint rates must lie along it.
+                Some(u) => match rate_along(qd, u) {
+                    Some(rate) => coef.push(rate),
+                    None => coef.clear(),
+                },
             }
             if !coef.is_empty() {
                 check_finite("coefficients", &coef)?;
@@ -1127,12 +1122,13 @@ impl Flight {
     /// the path dropped) if a shape of a segment cannot be solved or the
     /// path has all its segments.
     fn cover(&mut self, li: usize, s: f64) -> bool {
-        let nj = self.model.n_joints();
+        // The blocks of a path's snapshot: seven units' circulations, their
+        // velocities, the bound legs, the force points.
         let n = self.n_panels();
-        let k = 6 + nj;
+        let k = 7;
         let mut blocks = vec![n; k];
         blocks.extend(std::iter::repeat_n(3 * n, k + 2));
-        for _ in 0..4 * MAX_SEGMENTS {
+        loop {
             let path = &self.lines[li];
             if path.segments.iter().any(|g| g.contains(s)) {
                 return true;
@@ -1181,12 +1177,19 @@ impl Flight {
             path.next_length[usize::from(!up)] = len * fit.min(2.0);
             if est <= SEGMENT_TOLERANCE {
                 path.segments.push(seg);
+                path.rejected = 0;
                 self.stats.segments += 1;
             } else {
                 self.stats.segments_rejected += 1;
+                path.rejected += 1;
+                if path.rejected >= MAX_REJECTED {
+                    // Shorter segments did not bring the estimate down: the
+                    // exact shapes' own noise is above the tolerance here.
+                    self.lines.remove(li);
+                    return false;
+                }
             }
         }
-        false
     }
 
     /// Make the interpolant's value at `q` the current shape, if `q` lies in
@@ -1245,6 +1248,7 @@ impl Flight {
                 line,
                 segments: Vec::new(),
                 next_length: [FIRST_SEGMENT; 2],
+                rejected: 0,
             });
             return Ok(());
         }
