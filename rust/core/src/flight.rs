@@ -460,6 +460,11 @@ const MAX_LINES: usize = 2;
 const MAX_SEGMENTS: usize = 16;
 const MAX_REJECTED: usize = 3;
 
+/// Numbers all segments of a kernel may hold (128 MiB): 70 segments of the
+/// 508-panel gull wing, 11 at 3200 panels; beyond it, shapes are solved
+/// exactly.
+const MAX_SEGMENT_VALUES: usize = 16 << 20;
+
 /// A shape evaluated from an interpolant.
 #[derive(Debug)]
 struct Interpolated {
@@ -1133,7 +1138,15 @@ impl Flight {
             if path.segments.iter().any(|g| g.contains(s)) {
                 return true;
             }
-            if path.segments.len() >= MAX_SEGMENTS {
+            let held: usize = self
+                .lines
+                .iter()
+                .flat_map(|l| &l.segments)
+                .map(Segment::len)
+                .sum();
+            if path.segments.len() >= MAX_SEGMENTS
+                || held + (SEGMENT_DEGREE + 1) * 34 * n > MAX_SEGMENT_VALUES
+            {
                 return false;
             }
             let covered = path.segments.iter().fold(None, |acc: Option<(f64, f64)>, g| {

@@ -332,6 +332,16 @@ impl Segment {
         (self.lo, self.hi)
     }
 
+    /// Numbers held (all nodes' values).
+    pub fn len(&self) -> usize {
+        self.values.iter().map(Vec::len).sum()
+    }
+
+    /// Whether the segment holds no values.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
     /// The largest of the last two Chebyshev coefficients relative to the
     /// largest value, per block of `blocks` (consecutive lengths summing to
     /// the values' length; all-zero blocks skipped): the interpolant's
