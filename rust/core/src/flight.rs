@@ -14,7 +14,7 @@
 //! attitude quaternion scalar first (4), V_f (3), omega (3), q (nj),
 //! qdot (nj).
 //!
-//! The lattice (quasi-steady, SPEC.md section 5) is reused four ways:
+//! The lattice (quasi-steady, SPEC.md section 5) is reused six ways:
 //!
 //! * while the shape stays put (q within `shape_tolerance` of the cached
 //!   shape), the onset `-(V_f + omega x x + sum_j x_j qdot_j)` is linear in
@@ -23,7 +23,15 @@
 //!   units (the six rigid motions and the morphing onset of the current
 //!   qdot, enough for the evaluations that share that qdot, as the two
 //!   stages of a Runge-Kutta half step do); from its third evaluation on
-//!   with another qdot it gets the full 6 + nj;
+//!   with another qdot it gets the full 6 + nj; from its fifth, when the
+//!   panel forces are not asked for, its loads are a quadratic form of the
+//!   coefficients (`LoadTensor`, O(k^2));
+//! * shapes between exact ones are interpolated (`crate::shapes`): on a
+//!   straight path of the joints met before (three exact shapes in a row
+//!   on a line of joint space), from exact shapes at the Chebyshev nodes of
+//!   segments of the path whose estimated error is below
+//!   [`SEGMENT_TOLERANCE`]; a settling shape off such a path, from a
+//!   quadratic through a stencil of exact shapes about it;
 //! * a new shape assembles its influence matrix and solves with the last
 //!   factorization as the preconditioner of the refinement
 //!   ([`SteadySolver::refit`]); once the borrowed factors need more than
