@@ -1260,7 +1260,10 @@ impl Flight {
             return Ok(());
         }
         let [a, b, c] = [0, 1, 2].map(|i| &self.history[i][..]);
-        if let Some(line) = Line::through(a, b, c, self.opts.shape_tolerance) {
+        // A new path, unless this shape is on one already kept (whose
+        // segments could not take it).
+        let known = self.lines.iter().any(|l| l.line.coordinate(c).is_some());
+        if let Some(line) = Line::through(a, b, c, self.opts.shape_tolerance).filter(|_| !known) {
             // Joints moving in proportion: interpolate along their path.
             if self.lines.len() >= MAX_LINES {
                 self.lines.remove(0);

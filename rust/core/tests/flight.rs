@@ -164,10 +164,11 @@ fn step_response(t: f64, w: f64, zeta: f64) -> (f64, f64) {
 /// Shapes interpolated from exact ones (`morphwing_core::shapes`) give
 /// what exact solutions of every shape give, to 1e-10 of each quantity's
 /// largest value (the interpolants' own error estimates are 1e-12): the
-/// derivative, the panel forces and the generalized forces, along a
-/// straight path of the joints (both wings folding in proportion, the
-/// segments along the path) and along a curved one (the wings on actuators
-/// of different bandwidth, the settling stencil).
+/// derivative, the panel forces and the generalized forces, along straight
+/// paths of the joints (both wings folding in proportion, as mirror images
+/// or not: the segments along the path, on the half systems or the whole)
+/// and along a curved one (the wings on actuators of different bandwidth,
+/// the settling stencil).
 #[test]
 fn interpolated_shapes_equal_exact_ones() {
     let (model, panels) = aircraft();
@@ -186,7 +187,10 @@ fn interpolated_shapes_equal_exact_ones() {
         shape_tolerance: 1e-12,
         ..options(true)
     };
-    for (w2, straight) in [(10.0, true), (14.0, false)] {
+    // (bandwidth of the right wing, its amplitude, straight path): the
+    // wings folding as mirror images, folding asymmetrically in proportion
+    // (the whole system solved), on actuators of different bandwidth.
+    for (w2, a2, straight) in [(10.0, 0.6, true), (10.0, 0.3, true), (14.0, 0.6, false)] {
         let mut fast = Flight::new(model.clone(), Some(panels.clone()), interp).unwrap();
         let mut slow = Flight::new(model.clone(), Some(panels.clone()), exact).unwrap();
         let mut worst: f64 = 0.0;
@@ -195,7 +199,7 @@ fn interpolated_shapes_equal_exact_ones() {
             let t = 0.0025 * i as f64;
             let (p1, r1) = step_response(t, 10.0, 0.8);
             let (p2, r2) = step_response(t, w2, 0.8);
-            let (q, qd) = ([0.6 * p1, -0.6 * p2], [0.6 * r1, -0.6 * r2]);
+            let (q, qd) = ([0.6 * p1, -a2 * p2], [0.6 * r1, -a2 * r2]);
             for k in 0..2 {
                 let x = state(q, qd, [40.0 + k as f64, 0.5, 2.0]);
                 let qdd = [1.0, -2.0];
