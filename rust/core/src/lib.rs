@@ -11,8 +11,8 @@
 //!   point kinematics, generalized actuator forces.
 //! * [`flight`]: the state derivative in flight in one call, with the
 //!   lattice reused while the shape stays put and refitted when it moves.
-//! * [`shapes`]: quadratic interpolation of the lattice's solutions over a
-//!   small neighbourhood of shapes (a settling shape).
+//! * [`shapes`]: interpolation of the lattice's solutions between exact
+//!   shapes (along a straight path of the joints, about a settling shape).
 #![deny(unsafe_code)]
 
 pub mod error;

@@ -1,15 +1,22 @@
-//! Quadratic interpolation of a lattice's solutions over a small
-//! neighbourhood of shapes.
+//! Interpolation of a lattice's solutions between exact shapes.
 //!
 //! Everything the flight kernel needs from the lattice of a shape (unit
 //! circulations, local velocities at the force points, bound legs, force
-//! points) is a smooth function of the joint coordinates q. Near a shape
-//! q_c, with the joints that move grouped into `d` directions (joints whose
-//! motion is the same, such as the two sides of a symmetric maneuver, share
-//! one), a shape is `q = q_c + h sum_k sigma_k u_k` with `|sigma_k| <= 1`.
-//! [`ShapeInterpolant`] holds the quadratic through the exact values at the
-//! stencil of [`stencil`]: the centre, `+-h` along each direction and
-//! `+-(h, h)` along each pair of directions, `1 + 2d + d(d - 1)` shapes:
+//! points) is an analytic function of the joint coordinates q (rotations of
+//! the panels, and the solution of a linear system that stays regular).
+//! Two interpolants use that:
+//!
+//! * along a straight path of joint space ([`Line`]: joints moving in
+//!   proportion), a [`Segment`] interpolates the values through exact ones
+//!   at its Chebyshev-Lobatto nodes, converging geometrically with the
+//!   degree, with an error estimate from its last Chebyshev coefficients;
+//! * about a shape `q_c` that is settling, with the joints that move
+//!   grouped into `d` directions (joints whose motion is the same, such as
+//!   the two sides of a symmetric maneuver, share one), a shape is `q = q_c
+//!   + h sum_k sigma_k u_k` with `|sigma_k| <= 1`. [`ShapeInterpolant`]
+//!   holds the quadratic through the exact values at the stencil of
+//!   [`stencil`]: the centre, `+-h` along each direction and `+-(h, h)`
+//!   along each pair of directions, `1 + 2d + d(d - 1)` shapes:
 //!
 //! ```text
 //! D(sigma) = D0 + sum_k sigma_k g_k + 1/2 sum_k sigma_k^2 H_kk
@@ -18,7 +25,7 @@
 //! H_kl = (D++kl + D--kl - 2 D0) / 2 - (H_kk + H_ll) / 2.
 //! ```
 //!
-//! The interpolant is exact for quadratics, so inside the stencil's cube its
+//! The quadratic is exact for quadratics, so inside the stencil's cube its
 //! error is of order `h^3 |D'''|`; the round-off of the stencil values enters
 //! with weights of order one (the differences are never divided by `h`).
 
