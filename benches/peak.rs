@@ -14,7 +14,10 @@
 //! * the cold solve (geometry to panel forces: both influence matrices, the
 //!   f32 factorization, the refined solve, the forces) against the time the
 //!   measured peak allows for its two assemblies at the f64 rate plus the
-//!   factorization (2/3 n^3) at the f32 rate.
+//!   factorization (2/3 n^3) at the f32 rate (the precision it is done in);
+//!   and, for reference, against the bound of a double-precision solve
+//!   (the factorization at the f64 rate), which the refined f32 solve
+//!   matches in accuracy.
 //!
 //! Medians of repeated runs; every ratio is printed.
 
@@ -108,8 +111,8 @@ fn main() {
     }
     println!("peak f32: gemm {:.1} Gflop/s measured", peak32 * 1e-9);
     println!();
-    println!("| panels | assembly per coefficient | assembly rate | of gemm peak | cold solve | peak-rate bound | cold / bound |");
-    println!("|---|---|---|---|---|---|---|");
+    println!("| panels | assembly per coefficient | assembly rate | of gemm peak | cold solve | peak-rate bound | cold / bound | f64 bound | cold / f64 bound |");
+    println!("|---|---|---|---|---|---|---|---|---|");
     for n in [200usize, 400, 800, 1600] {
         let (corners, strips) = rectangular_wing(n);
         let lat = Lattice::new(&corners, &strips, [-1.0, 0.0, 0.0]).expect("valid wing");
@@ -129,15 +132,19 @@ fn main() {
         // Two assemblies (normal wash, velocity at the force points) at the
         // f64 peak, the factorization at the f32 peak.
         let n3 = (n as f64).powi(3);
-        let bound = 2.0 * FLOPS_PER_COEFFICIENT * (n * n) as f64 / peak64 + 2.0 / 3.0 * n3 / peak32;
+        let assembly = 2.0 * FLOPS_PER_COEFFICIENT * (n * n) as f64 / peak64;
+        let bound = assembly + 2.0 / 3.0 * n3 / peak32;
+        let bound64 = assembly + 2.0 / 3.0 * n3 / peak64;
         println!(
-            "| {n} | {:.2} ns | {:.1} Gflop/s | {:.0}% | {:.2} ms | {:.2} ms | {:.2} |",
+            "| {n} | {:.2} ns | {:.1} Gflop/s | {:.0}% | {:.2} ms | {:.2} ms | {:.2} | {:.2} ms | {:.2} |",
             per * 1e9,
             rate * 1e-9,
             100.0 * rate / peak64,
             t_cold * 1e3,
             bound * 1e3,
-            t_cold / bound
+            t_cold / bound,
+            bound64 * 1e3,
+            t_cold / bound64
         );
     }
 }
