@@ -996,10 +996,9 @@ impl Flight {
                     let k = coef.len();
                     let values = &it.values;
                     let tensor = it.tensor.get_or_insert_with(|| {
-                        let (gamma, rest) = values.split_at(n * k);
-                        let (velocity, geometry) = rest.split_at(3 * n * k);
+                        let [gamma, velocity, bound, point] = snapshot_parts(values, n, k);
                         LoadTensor::new(gamma, velocity, n, k, |i| {
-                            let (l, x) = (&geometry[3 * i..], &geometry[3 * n + 3 * i..]);
+                            let (l, x) = (&bound[3 * i..], &point[3 * i..]);
                             ([l[0], l[1], l[2]], [x[0], x[1], x[2]])
                         })
                     });
@@ -1464,14 +1463,20 @@ fn snapshot(lat: &Lattice, basis: &OnsetBasis) -> Vec<f64> {
     out
 }
 
+/// The four parts of a [`snapshot`] of `n` panels and `k` units: unit
+/// circulations, unit velocities, bound legs, force points.
+fn snapshot_parts(values: &[f64], n: usize, k: usize) -> [&[f64]; 4] {
+    let (gamma, rest) = values.split_at(n * k);
+    let (velocity, rest) = rest.split_at(3 * n * k);
+    let (bound, force_point) = rest.split_at(3 * n);
+    [gamma, velocity, bound, force_point]
+}
+
 /// The onset `sum_u coefficients[u] * unit_u` on the `n` panels of a
 /// [`snapshot`]: circulations, local velocities and Kutta-Joukowski forces
 /// into `out`, and their loads about O.
 fn superpose(values: &[f64], n: usize, coefficients: &[f64], density: f64, out: &mut Solution) -> Loads {
-    let k = coefficients.len();
-    let (gamma, rest) = values.split_at(n * k);
-    let (velocity, rest) = rest.split_at(3 * n * k);
-    let (bound, force_point) = rest.split_at(3 * n);
+    let [gamma, velocity, bound, force_point] = snapshot_parts(values, n, coefficients.len());
     superpose_units(gamma, velocity, n, coefficients, out);
     out.force.clear();
     out.force.resize(3 * n, 0.0);

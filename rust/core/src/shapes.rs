@@ -157,16 +157,6 @@ impl ShapeInterpolant {
         }
     }
 
-    /// The centre shape.
-    pub fn center(&self) -> &[f64] {
-        &self.center
-    }
-
-    /// Number of directions.
-    pub fn n_directions(&self) -> usize {
-        self.groups.len()
-    }
-
     /// The direction coordinates `sigma` of shape `q`, if it lies in the
     /// interpolant's cube: every joint of a group moved alike (within the
     /// tolerance) by at most one step, every other joint stayed put.

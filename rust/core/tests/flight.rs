@@ -151,6 +151,25 @@ fn reuse_equals_the_from_scratch_baseline() {
     assert_eq!(slow.stats().mirrored, 0);
 }
 
+/// Air, thrust and no further loads.
+fn cruise() -> Surroundings {
+    Surroundings {
+        density: 1.1,
+        thrust: 40.0,
+        extra: Loads::default(),
+    }
+}
+
+/// The reusing kernel with interpolation between exact shapes, as shipped.
+fn interpolating() -> FlightOptions {
+    FlightOptions {
+        shape_tolerance: 1e-12,
+        interpolate: true,
+        interpolation_step: 1e-4,
+        ..options(true)
+    }
+}
+
 /// A damped step response from rest, `1 - e^(-zeta w t) (cos(wd t) +
 /// zeta w / wd sin(wd t))`, and its rate (SPEC.md section 4's actuator).
 fn step_response(t: f64, w: f64, zeta: f64) -> (f64, f64) {
@@ -172,17 +191,7 @@ fn step_response(t: f64, w: f64, zeta: f64) -> (f64, f64) {
 #[test]
 fn interpolated_shapes_equal_exact_ones() {
     let (model, panels) = aircraft();
-    let env = Surroundings {
-        density: 1.1,
-        thrust: 40.0,
-        extra: Loads::default(),
-    };
-    let interp = FlightOptions {
-        shape_tolerance: 1e-12,
-        interpolate: true,
-        interpolation_step: 1e-4,
-        ..options(true)
-    };
+    let (env, interp) = (cruise(), interpolating());
     let exact = FlightOptions {
         shape_tolerance: 1e-12,
         ..options(true)
@@ -237,17 +246,7 @@ fn interpolated_shapes_equal_exact_ones() {
 #[test]
 fn held_shapes_load_from_their_quadratic_form() {
     let (model, panels) = aircraft();
-    let env = Surroundings {
-        density: 1.1,
-        thrust: 40.0,
-        extra: Loads::default(),
-    };
-    let interp = FlightOptions {
-        shape_tolerance: 1e-12,
-        interpolate: true,
-        interpolation_step: 1e-4,
-        ..options(true)
-    };
+    let (env, interp) = (cruise(), interpolating());
     for opts in [interp, options(true)] {
         let mut fast = Flight::new(model.clone(), Some(panels.clone()), opts).unwrap();
         let mut slow = Flight::new(model.clone(), Some(panels.clone()), options(false)).unwrap();

@@ -237,6 +237,18 @@ fn coincident_panels_make_a_singular_system() {
     ));
 }
 
+/// Two circulation columns on `lat` and the velocities they induce at its
+/// force points, summed matrix-free (`3n` per column, component-major).
+fn two_column_sums(lat: &Lattice) -> (Vec<f64>, Vec<f64>) {
+    let n = lat.len();
+    let gamma: Vec<f64> = (0..2 * n).map(|i| ((i * 37) % 11) as f64 - 5.0).collect();
+    let fp = lat.force_points();
+    let f: [Vec<f64>; 3] = [0, 1, 2].map(|k| fp.chunks(3).map(|p| p[k]).collect());
+    let mut out = vec![0.0; 6 * n];
+    morphwing_core::vlm::solver::induced_velocity_multi(lat, [&f[0], &f[1], &f[2]], &gamma, 2, &mut out);
+    (gamma, out)
+}
+
 /// The chunked multi-column kernel sum equals the single-column summed
 /// kernel (two independent evaluations of the same Biot-Savart sums).
 #[test]
@@ -244,11 +256,8 @@ fn multi_column_kernel_sum_matches_single() {
     let s = solver();
     let lat = s.lattice();
     let n = lat.len();
-    let gamma: Vec<f64> = (0..2 * n).map(|i| ((i * 37) % 11) as f64 - 5.0).collect();
+    let (gamma, out) = two_column_sums(lat);
     let fp = lat.force_points();
-    let f: [Vec<f64>; 3] = [0, 1, 2].map(|k| fp.chunks(3).map(|p| p[k]).collect());
-    let mut out = vec![0.0; 6 * n];
-    morphwing_core::vlm::solver::induced_velocity_multi(lat, [&f[0], &f[1], &f[2]], &gamma, 2, &mut out);
     for c in 0..2 {
         let one = induced_velocity(lat, &fp, &gamma[c * n..(c + 1) * n]).unwrap();
         for i in 0..n {
@@ -272,19 +281,7 @@ fn sums_are_the_same_on_any_thread_count() {
             .unwrap();
         pool.install(|| {
             let s = solver();
-            let lat = s.lattice();
-            let n = lat.len();
-            let gamma: Vec<f64> = (0..2 * n).map(|i| ((i * 37) % 11) as f64 - 5.0).collect();
-            let fp = lat.force_points();
-            let f: [Vec<f64>; 3] = [0, 1, 2].map(|k| fp.chunks(3).map(|p| p[k]).collect());
-            let mut out = vec![0.0; 6 * n];
-            morphwing_core::vlm::solver::induced_velocity_multi(
-                lat,
-                [&f[0], &f[1], &f[2]],
-                &gamma,
-                2,
-                &mut out,
-            );
+            let (_, mut out) = two_column_sums(s.lattice());
             let (c, strips) = wing(4, 10);
             let moved: Vec<f64> = c
                 .iter()
