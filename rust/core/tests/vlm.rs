@@ -269,9 +269,10 @@ fn multi_column_kernel_sum_matches_single() {
     }
 }
 
-/// The matrix-free sums, and the refitted solutions that use them, do not
-/// depend on the number of threads: bit for bit the same on one thread and
-/// on four (the cases of a sweep give the same numbers on any worker count).
+/// The matrix-free sums, a new solver's first solution, and the refitted
+/// solutions that use the sums, do not depend on the number of threads: bit
+/// for bit the same on one thread and on four (the cases of a sweep give the
+/// same numbers on any worker count).
 #[test]
 fn sums_are_the_same_on_any_thread_count() {
     let run = |threads: usize| {
@@ -282,6 +283,18 @@ fn sums_are_the_same_on_any_thread_count() {
         pool.install(|| {
             let s = solver();
             let (_, mut out) = two_column_sums(s.lattice());
+            // a new solver's first solve (its velocity influence finished
+            // beside it)
+            let lat = s.lattice();
+            let (v, w) = ([-30.0, 1.0, -2.0], [0.1, 0.2, 0.0]);
+            let first = s
+                .solve(
+                    &rigid_onset(&lat.collocation_points(), v, w),
+                    &rigid_onset(&lat.force_points(), v, w),
+                    1.2,
+                )
+                .unwrap();
+            out.extend(first.force);
             let (c, strips) = wing(4, 10);
             let moved: Vec<f64> = c
                 .iter()
@@ -306,6 +319,53 @@ fn sums_are_the_same_on_any_thread_count() {
         })
     };
     assert_eq!(run(1), run(4));
+}
+
+/// A new solver finishes assembling its velocity influence during its first
+/// use: whichever use comes first (a solve, a basis, two solves at once from
+/// two threads), the solutions are the same bit for bit as those of a solver
+/// whose matrix is already whole (each column is the same kernel sum, so
+/// when it was assembled cannot matter), and the matrix agrees with the
+/// kernel summed directly (`local_velocity_and_forces_match_direct_sum`).
+#[test]
+fn first_uses_complete_the_velocity_influence_alike() {
+    let (v, w) = ([-28.0, 2.0, -1.0], [0.2, -0.1, 0.3]);
+    let solve = |s: &SteadySolver| {
+        let lat = s.lattice();
+        s.solve(
+            &rigid_onset(&lat.collocation_points(), v, w),
+            &rigid_onset(&lat.force_points(), v, w),
+            1.2,
+        )
+        .unwrap()
+    };
+    let warm = solver();
+    solve(&warm);
+    let reference = solve(&warm);
+    let fresh = solver();
+    let first = solve(&fresh);
+    assert_eq!(first.gamma, reference.gamma);
+    assert_eq!(first.force, reference.force);
+    assert_eq!(first.velocity, reference.velocity);
+    let shared = solver();
+    let (a, b) = std::thread::scope(|scope| {
+        let a = scope.spawn(|| solve(&shared));
+        let b = scope.spawn(|| solve(&shared));
+        (a.join().unwrap(), b.join().unwrap())
+    });
+    assert_eq!(a.force, reference.force);
+    assert_eq!(b.force, reference.force);
+    let by_basis = solver();
+    let lat = by_basis.lattice();
+    let unit = by_basis
+        .basis(
+            &rigid_onset(&lat.collocation_points(), v, w),
+            &rigid_onset(&lat.force_points(), v, w),
+            1,
+        )
+        .unwrap();
+    assert_eq!(unit.circulations(), &reference.gamma[..]);
+    assert_eq!(solve(&by_basis).force, reference.force);
 }
 
 #[test]

@@ -33,7 +33,8 @@ use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::lu::partial_pivoting::{factor, solve};
 use faer::perm::PermRef;
 use faer::{Accum, Conj, MatMut, MatRef, Par};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::ops::Range;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, OnceLock};
 
 /// Factorizations whose ratio of smallest to largest pivot magnitude is
@@ -66,27 +67,99 @@ struct Factors<T> {
 }
 
 fn factor<T: faer::traits::ComplexField + Copy>(mut lu: Vec<T>, n: usize) -> Factors<T> {
+    let fwd = lu_block(&mut lu, n, 0, n, n);
+    Factors::new(lu, fwd)
+}
+
+/// Below this order [`MixedLu::assemble`] assembles, then factors.
+const PIPELINE_MIN_ORDER: usize = 64;
+
+/// The column at which a blocked LU of order `n` splits its first step: the
+/// factorization's own choice (half the columns, rounded up to a multiple of
+/// 16), so the split factorization is the one-call factorization.
+fn split_column(n: usize) -> usize {
+    let half = n / 2;
+    half.next_multiple_of(16.min(half.next_power_of_two()))
+}
+
+/// LU with partial pivoting of the `rows x cols` block at `(off, off)` of
+/// the column-major `ld x ld` matrix `m` (rows >= cols), in place; the
+/// block's row permutation (`perm[i]`: the block row now at row `i`).
+fn lu_block<T: faer::traits::ComplexField + Copy>(
+    m: &mut [T],
+    ld: usize,
+    off: usize,
+    rows: usize,
+    cols: usize,
+) -> Vec<usize> {
     let par = Par::Seq;
-    let mut fwd = vec![0usize; n];
-    let mut bwd = vec![0usize; n];
+    let mut fwd = vec![0usize; rows];
+    let mut bwd = vec![0usize; rows];
     let mut buf = MemBuffer::new(factor::lu_in_place_scratch::<usize, T>(
-        n,
-        n,
+        rows,
+        cols,
         par,
         Default::default(),
     ));
     factor::lu_in_place(
-        MatMut::from_column_major_slice_mut(&mut lu, n, n),
+        MatMut::from_column_major_slice_with_stride_mut(&mut m[off + ld * off..], rows, cols, ld),
         &mut fwd,
         &mut bwd,
         par,
         MemStack::new(&mut buf),
         Default::default(),
     );
-    Factors { lu, fwd, bwd }
+    fwd
+}
+
+/// Permute rows `row0..row0 + perm.len()` of columns `cols` of the
+/// column-major matrix `m` (leading dimension `ld`) by `perm`.
+fn permute_rows<T: Copy>(m: &mut [T], ld: usize, row0: usize, perm: &[usize], cols: Range<usize>) {
+    let r = perm.len();
+    let mut tmp = Vec::with_capacity(r);
+    for j in cols {
+        let col = &mut m[row0 + ld * j..row0 + ld * j + r];
+        tmp.clear();
+        tmp.extend(perm.iter().map(|&p| col[p]));
+        col.copy_from_slice(&tmp);
+    }
+}
+
+/// The rest of an LU of order `n` whose left `n1` columns are factored
+/// (row permutation `p1`): permute the right columns, `U12 = L11^-1 A12`,
+/// the Schur complement `S = A22 - L21 U12`, its LU, and its permutation
+/// applied to `L21`. Returns the whole row permutation.
+fn finish_split_lu(m: &mut [f32], n: usize, n1: usize, p1: &[usize]) -> Vec<usize> {
+    permute_rows(m, n, 0, p1, n1..n);
+    {
+        let (left, right) = m.split_at_mut(n * n1);
+        let l = MatRef::from_column_major_slice(&*left, n, n1);
+        let r = MatMut::from_column_major_slice_mut(right, n, n - n1);
+        let (l11, l21) = l.split_at_row(n1);
+        let (mut u12, schur) = r.split_at_row_mut(n1);
+        faer::linalg::triangular_solve::solve_unit_lower_triangular_in_place(l11, u12.as_mut(), Par::Seq);
+        faer::linalg::matmul::matmul(schur, Accum::Add, l21, u12.as_ref(), -1.0f32, Par::Seq);
+    }
+    let p2 = lu_block(m, n, n1, n - n1, n - n1);
+    permute_rows(m, n, n1, &p2, 0..n1);
+    let mut fwd = p1.to_vec();
+    for (i, &p) in p2.iter().enumerate() {
+        fwd[n1 + i] = p1[n1 + p];
+    }
+    fwd
 }
 
 impl<T: faer::traits::ComplexField + Copy> Factors<T> {
+    /// Factors with row permutation `fwd` (`fwd[i]`: the row of the matrix
+    /// now at row `i`).
+    fn new(lu: Vec<T>, fwd: Vec<usize>) -> Self {
+        let mut bwd = vec![0usize; fwd.len()];
+        for (i, &f) in fwd.iter().enumerate() {
+            bwd[f] = i;
+        }
+        Self { lu, fwd, bwd }
+    }
+
     fn solve_in_place(&self, rhs: &mut [T], n: usize, k: usize) {
         let lu = MatRef::from_column_major_slice(&self.lu, n, n);
         let perm = PermRef::new_checked(&self.fwd, &self.bwd, n);
@@ -131,11 +204,13 @@ pub struct MixedLu {
     last_steps: AtomicUsize,
 }
 
-fn norm_inf(a: &[f64], n: usize) -> f64 {
+/// The infinity norm (largest absolute row sum) of the matrix with `n`
+/// rows whose columns are, in order, those of the column-major `parts`.
+fn norm_inf(parts: &[&[f64]], n: usize) -> f64 {
     let mut row_sums = vec![0.0f64; n];
-    for j in 0..n {
-        for i in 0..n {
-            row_sums[i] += a[i + n * j].abs();
+    for col in parts.iter().flat_map(|p| p.chunks_exact(n)) {
+        for (s, v) in row_sums.iter_mut().zip(col) {
+            *s += v.abs();
         }
     }
     row_sums.iter().fold(0.0f64, |m, s| m.max(*s))
@@ -150,10 +225,99 @@ impl MixedLu {
     /// [`Self::new`] with `buffer` (any length) as the storage of the f32
     /// factors, so a rebuilt system need not fault in fresh pages.
     pub fn new_in(a: Vec<f64>, n: usize, mut buffer: Vec<f32>) -> CoreResult<Self> {
-        let a_norm_inf = norm_inf(&a, n);
+        let a_norm_inf = norm_inf(&[&a], n);
         buffer.clear();
         buffer.extend(a.iter().map(|&x| x as f32));
         let single = factor(buffer, n);
+        Self::from_factors(a, n, a_norm_inf, single)
+    }
+
+    /// Assemble the `n x n` matrix and factor it, the factorization of its
+    /// left columns overlapping the assembly of the right ones, and the rest
+    /// of the factorization overlapping `beside` (other work of the caller).
+    ///
+    /// `fill(cols, a, s)` writes columns `cols` of the matrix into `a`
+    /// (column-major, `n` rows, `cols.len()` columns) and their f32 roundings
+    /// into `s`; it may run on all threads. `beside(factored)` is told, by
+    /// `factored` becoming true, when the factorization is done (work it
+    /// may leave for later then). The schedule, on two cores:
+    ///
+    /// ```text
+    /// fill(left)                          (all threads)
+    /// factor [A11; A21]  ||  fill(right), |A|_inf
+    /// U12, S = A22 - L21 U12, factor S  ||  beside()
+    /// ```
+    ///
+    /// The same blocked LU with partial pivoting as one call of the
+    /// factorization (its first recursion step, split at the same column):
+    /// the factors, and so the solves, are [`Self::new`]'s bit for bit.
+    pub fn assemble<R: Send>(
+        n: usize,
+        fill: impl Fn(Range<usize>, &mut [f64], &mut [f32]) + Sync,
+        beside: impl FnOnce(&AtomicBool) -> R + Send,
+    ) -> (CoreResult<Self>, R) {
+        Self::assemble_in(n, Vec::new(), Vec::new(), fill, beside)
+    }
+
+    /// [`Self::assemble`] into reused storage (any lengths) for the f64
+    /// matrix and the f32 factors.
+    pub fn assemble_in<R: Send>(
+        n: usize,
+        mut a: Vec<f64>,
+        mut s: Vec<f32>,
+        fill: impl Fn(Range<usize>, &mut [f64], &mut [f32]) + Sync,
+        beside: impl FnOnce(&AtomicBool) -> R + Send,
+    ) -> (CoreResult<Self>, R) {
+        let factored = AtomicBool::new(false);
+        let signal = |()| factored.store(true, Ordering::Release);
+        a.resize(n * n, 0.0);
+        s.resize(n * n, 0.0);
+        if n < PIPELINE_MIN_ORDER {
+            fill(0..n, &mut a, &mut s);
+            let (single, r) = rayon::join(
+                || {
+                    let single = factor(s, n);
+                    signal(());
+                    single
+                },
+                || beside(&factored),
+            );
+            let a_norm_inf = norm_inf(&[&a], n);
+            return (Self::from_factors(a, n, a_norm_inf, single), r);
+        }
+        let n1 = split_column(n);
+        {
+            let (a_left, _) = a.split_at_mut(n * n1);
+            let (s_left, _) = s.split_at_mut(n * n1);
+            fill(0..n1, a_left, s_left);
+        }
+        let (p1, a_norm_inf) = {
+            let (a_left, a_right) = a.split_at_mut(n * n1);
+            let (s_left, s_right) = s.split_at_mut(n * n1);
+            rayon::join(
+                || lu_block(s_left, n, 0, n, n1),
+                || {
+                    fill(n1..n, a_right, s_right);
+                    norm_inf(&[a_left, a_right], n)
+                },
+            )
+        };
+        let (fwd, r) = rayon::join(
+            || {
+                let fwd = finish_split_lu(&mut s, n, n1, &p1);
+                signal(());
+                fwd
+            },
+            || beside(&factored),
+        );
+        let single = Factors::new(s, fwd);
+        (Self::from_factors(a, n, a_norm_inf, single), r)
+    }
+
+    /// The system of `a` with its f32 factors `single`: checked for
+    /// singularity, and factored in f64 at once if single precision cannot
+    /// be trusted with it.
+    fn from_factors(a: Vec<f64>, n: usize, a_norm_inf: f64, single: Factors<f32>) -> CoreResult<Self> {
         let mut pivot_ratio = pivot_ratio_of(&single.lu, n, |x| f64::from(*x));
         let double = OnceLock::new();
         if pivot_ratio.is_nan() || pivot_ratio < SINGLE_PIVOT_RATIO_MIN {
@@ -210,7 +374,7 @@ impl MixedLu {
             });
         }
         check_finite("matrix", &a)?;
-        let a_norm_inf = norm_inf(&a, n);
+        let a_norm_inf = norm_inf(&[&a], n);
         Ok(Self {
             n,
             a,
@@ -445,5 +609,68 @@ mod tests {
             })
             .fold(0.0, f64::max);
         assert!(resid < 1e-12, "residual {resid}");
+    }
+
+    /// The pipelined factorization ([`MixedLu::assemble`]) is the one-call
+    /// factorization: the same blocked LU split at the same column, so the
+    /// f32 factors and the row permutation are equal bit for bit, below and
+    /// above the pipeline's threshold, with pivoting at work (random entries,
+    /// no dominant diagonal); `beside` is told when the factors are done; a
+    /// singular matrix is refused the same way.
+    #[test]
+    fn assembled_factorization_is_the_one_call_factorization() {
+        for n in [5, 63, 64, 100, 257] {
+            let mut seed = n as u64;
+            let a: Vec<f64> = (0..n * n).map(|_| lcg(&mut seed)).collect();
+            let fill = |cols: Range<usize>, out: &mut [f64], out32: &mut [f32]| {
+                let src = &a[n * cols.start..n * cols.end];
+                out.copy_from_slice(src);
+                for (s, v) in out32.iter_mut().zip(src) {
+                    *s = *v as f32;
+                }
+            };
+            let (lu, told) = MixedLu::assemble(n, fill, |factored| {
+                while !factored.load(Ordering::Acquire) {
+                    std::hint::spin_loop();
+                }
+                true
+            });
+            let lu = lu.unwrap();
+            assert!(told);
+            let one = factor(a.iter().map(|&x| x as f32).collect(), n);
+            assert_eq!(lu.single.lu, one.lu, "order {n}");
+            assert_eq!(lu.single.fwd, one.fwd, "order {n}");
+            assert_eq!(lu.single.bwd, one.bwd, "order {n}");
+            assert!(
+                one.fwd.iter().enumerate().any(|(i, &f)| i != f),
+                "order {n}: no pivoting"
+            );
+            assert_eq!(lu.matrix(), &a[..]);
+            let reference = MixedLu::new(a.clone(), n).unwrap();
+            assert_eq!(lu.a_norm_inf, reference.a_norm_inf);
+            let b: Vec<f64> = (0..n).map(|_| lcg(&mut seed)).collect();
+            let (mut x, mut y) = (b.clone(), b);
+            lu.solve_in_place(&mut x, 1);
+            reference.solve_in_place(&mut y, 1);
+            assert_eq!(x, y, "order {n}");
+        }
+        let n = 80;
+        let (lu, ()) = MixedLu::assemble(
+            n,
+            |cols, out, out32| {
+                for (c, j) in cols.enumerate() {
+                    // columns 60.. repeat columns 0..
+                    let v = |i: usize| {
+                        ((i * 7 + (j % 60) * 13) % 17) as f64 + if i == j % 60 { 9.0 } else { 0.0 }
+                    };
+                    for i in 0..n {
+                        out[c * n + i] = v(i);
+                        out32[c * n + i] = v(i) as f32;
+                    }
+                }
+            },
+            |_| (),
+        );
+        assert!(matches!(lu, Err(CoreError::SingularSystem { .. })));
     }
 }
