@@ -19,7 +19,12 @@
 //!   (the factorization at the f64 rate), which the refined f32 solve
 //!   matches in accuracy.
 //!
-//! Medians of repeated runs; every ratio is printed.
+//! The peak is re-measured for each size, in blocks with the cold solves
+//! (two products of each precision, 5 ms of untimed solves, five timed
+//! ones), so
+//! that each ratio compares times taken in the same state of a machine whose
+//! speed drifts (a shared VM: 30 to 50 % between minutes); a row shows the
+//! medians over its blocks, its ratios the median of the blocks' ratios.
 
 #![allow(clippy::expect_used)] // a benchmark may stop on a broken fixture
 
@@ -66,25 +71,46 @@ fn median(mut f: impl FnMut(), reps: usize) -> f64 {
     t[t.len() / 2]
 }
 
-fn gemm_rate<T: faer::traits::ComplexField + Copy + From<f32>>(n: usize) -> f64 {
-    let a: Vec<T> = (0..n * n).map(|i| T::from(((i % 7) as f32) * 0.1)).collect();
-    let b = a.clone();
-    let mut c = vec![T::from(0.0); n * n];
-    let t = median(
-        || {
-            faer::linalg::matmul::matmul(
-                MatMut::from_column_major_slice_mut(&mut c, n, n),
-                Accum::Replace,
-                MatRef::from_column_major_slice(&a, n, n),
-                MatRef::from_column_major_slice(&b, n, n),
-                T::from(1.0),
-                Par::rayon(0),
-            );
-            black_box(&c);
-        },
-        5,
-    );
-    2.0 * (n as f64).powi(3) / t
+/// One 1536^3 matrix product (faer gemm, all threads) of the element type
+/// `T`, timed repeatedly: [`Gemm::time`] is one product's seconds.
+struct Gemm<T> {
+    n: usize,
+    a: Vec<T>,
+    c: Vec<T>,
+}
+
+impl<T: faer::traits::ComplexField + Copy + From<f32>> Gemm<T> {
+    fn new(n: usize) -> Self {
+        let a: Vec<T> = (0..n * n).map(|i| T::from(((i % 7) as f32) * 0.1)).collect();
+        let c = vec![T::from(0.0); n * n];
+        let mut g = Self { n, a, c };
+        g.time(); // warm up
+        g
+    }
+
+    fn time(&mut self) -> f64 {
+        let n = self.n;
+        let t0 = Instant::now();
+        faer::linalg::matmul::matmul(
+            MatMut::from_column_major_slice_mut(&mut self.c, n, n),
+            Accum::Replace,
+            MatRef::from_column_major_slice(&self.a, n, n),
+            MatRef::from_column_major_slice(&self.a, n, n),
+            T::from(1.0),
+            Par::rayon(0),
+        );
+        black_box(&self.c);
+        t0.elapsed().as_secs_f64()
+    }
+
+    fn flops(&self) -> f64 {
+        2.0 * (self.n as f64).powi(3)
+    }
+}
+
+fn median_of(mut t: Vec<f64>) -> f64 {
+    t.sort_by(f64::total_cmp);
+    t[t.len() / 2]
 }
 
 fn clock_hz() -> Option<f64> {
@@ -96,23 +122,25 @@ fn clock_hz() -> Option<f64> {
 
 fn main() {
     let threads = rayon::current_num_threads();
-    let peak64 = gemm_rate::<f64>(1536);
-    let peak32 = gemm_rate::<f32>(1536);
+    let mut gemm64 = Gemm::<f64>::new(1536);
+    let mut gemm32 = Gemm::<f32>::new(1536);
     println!("machine: {threads} threads");
-    if let Some(hz) = clock_hz() {
-        let nominal = threads as f64 * hz * 32.0;
+    let nominal = clock_hz().map(|hz| (hz, threads as f64 * hz * 32.0));
+    if let Some((hz, nominal)) = nominal {
         println!(
-            "peak f64: gemm {:.1} Gflop/s measured, {:.1} Gflop/s nominal ({:.2} GHz x 32 flop/cycle x {threads}); gemm reaches {:.0}%",
-            peak64 * 1e-9,
+            "nominal peak f64: {:.1} Gflop/s ({:.2} GHz x 32 flop/cycle x {threads})",
             nominal * 1e-9,
-            hz * 1e-9,
-            100.0 * peak64 / nominal
+            hz * 1e-9
         );
     }
-    println!("peak f32: gemm {:.1} Gflop/s measured", peak32 * 1e-9);
+    println!(
+        "peak: a 1536^3 gemm on all threads, timed in blocks with the cold solves (the VM's \
+         speed drifts; each block's ratio is of its own medians, the median ratio shown)"
+    );
     println!();
-    println!("| panels | assembly per coefficient | assembly rate | of gemm peak | cold solve | peak-rate bound | cold / bound | f64 bound | cold / f64 bound |");
-    println!("|---|---|---|---|---|---|---|---|---|");
+    println!("| panels | assembly per coefficient | assembly rate | of gemm peak | cold solve | gemm f64 / f32 | peak-rate bound | cold / bound | f64 bound | cold / f64 bound |");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    let mut peaks64 = Vec::new();
     for n in [200usize, 400, 800, 1600] {
         let (corners, strips) = rectangular_wing(n);
         let lat = Lattice::new(&corners, &strips, [-1.0, 0.0, 0.0]).expect("valid wing");
@@ -122,29 +150,61 @@ fn main() {
         let per = t_asm / (n * n) as f64;
         let rate = FLOPS_PER_COEFFICIENT / per;
         let uc: Vec<f64> = (0..n).flat_map(|_| [-30.0, 0.0, -2.0]).collect();
-        let t_cold = median(
-            || {
-                let s = SteadySolver::new(lat.clone()).expect("solvable");
-                black_box(s.solve(&uc, &uc, 1.225).expect("solves"));
-            },
-            if n > 1000 { 5 } else { 15 },
-        );
-        // Two assemblies (normal wash, velocity at the force points) at the
-        // f64 peak, the factorization at the f32 peak.
+        let cold = || {
+            let t0 = Instant::now();
+            let s = SteadySolver::new(lat.clone()).expect("solvable");
+            black_box(s.solve(&uc, &uc, 1.225).expect("solves"));
+            t0.elapsed().as_secs_f64()
+        };
+        // Blocks of: two products of each precision, untimed solves (5 ms of
+        // them, at least one: after a product the solves run slower for a
+        // few ms, its caches and clock to recover), then timed solves; each
+        // block's ratio from its own medians.
+        let (blocks, solves) = if n > 1000 { (3, 3) } else { (5, 5) };
         let n3 = (n as f64).powi(3);
+        let (mut colds, mut p64s, mut p32s, mut ratios, mut ratios64) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        for _ in 0..blocks {
+            let peak64 = gemm64.flops() / median_of((0..2).map(|_| gemm64.time()).collect());
+            let peak32 = gemm32.flops() / median_of((0..2).map(|_| gemm32.time()).collect());
+            let mut warm = 0.0;
+            while warm < 5e-3 {
+                warm += cold();
+            }
+            let t = median_of((0..solves).map(|_| cold()).collect());
+            // Two assemblies (normal wash, velocity at the force points) at
+            // the f64 peak, the factorization at the f32 peak.
+            let assembly = 2.0 * FLOPS_PER_COEFFICIENT * (n * n) as f64 / peak64;
+            ratios.push(t / (assembly + 2.0 / 3.0 * n3 / peak32));
+            ratios64.push(t / (assembly + 2.0 / 3.0 * n3 / peak64));
+            colds.push(t);
+            p64s.push(peak64);
+            p32s.push(peak32);
+        }
+        let (t_cold, peak64, peak32) = (median_of(colds), median_of(p64s), median_of(p32s));
+        peaks64.push(peak64);
         let assembly = 2.0 * FLOPS_PER_COEFFICIENT * (n * n) as f64 / peak64;
         let bound = assembly + 2.0 / 3.0 * n3 / peak32;
         let bound64 = assembly + 2.0 / 3.0 * n3 / peak64;
         println!(
-            "| {n} | {:.2} ns | {:.1} Gflop/s | {:.0}% | {:.2} ms | {:.2} ms | {:.2} | {:.2} ms | {:.2} |",
+            "| {n} | {:.2} ns | {:.1} Gflop/s | {:.0}% | {:.2} ms | {:.1} / {:.1} Gflop/s | {:.2} ms | {:.2} | {:.2} ms | {:.2} |",
             per * 1e9,
             rate * 1e-9,
             100.0 * rate / peak64,
             t_cold * 1e3,
+            peak64 * 1e-9,
+            peak32 * 1e-9,
             bound * 1e3,
-            t_cold / bound,
+            median_of(ratios),
             bound64 * 1e3,
-            t_cold / bound64
+            median_of(ratios64)
+        );
+    }
+    if let Some((_, nominal)) = nominal {
+        println!();
+        println!(
+            "gemm reached {:.0}% of the nominal f64 peak (median over the sizes)",
+            100.0 * median_of(peaks64) / nominal
         );
     }
 }

@@ -3,7 +3,7 @@
 
 use morphwing_core::vlm::solver::MIRROR_TOLERANCE;
 use morphwing_core::vlm::{
-    induced_velocity, total_force_moment, trefftz_drag, Lattice, Mirror, SteadySolver,
+    assemble_normalwash, induced_velocity, total_force_moment, trefftz_drag, Lattice, Mirror, SteadySolver,
 };
 use morphwing_core::CoreError;
 use std::sync::Arc;
@@ -73,6 +73,37 @@ fn no_penetration_at_collocation_points() {
     let u = rigid_onset(&xc, v, w);
     let nrm = lat.normals();
     for i in 0..lat.len() {
+        let vn: f64 = (0..3)
+            .map(|k| (u[3 * i + k] + ind[3 * i + k]) * nrm[3 * i + k])
+            .sum();
+        assert!(vn.abs() < 1e-11 * 30.0, "panel {i}: normal velocity {vn}");
+    }
+}
+
+/// A lattice large enough for the pipelined factorization (its matrix
+/// assembled in two column blocks, the left block factored while the right
+/// one is assembled) holds the matrix assembled in one go, bit for bit, and
+/// its solution meets the no-penetration condition (SPEC.md section 5),
+/// checked with the summed kernel.
+#[test]
+fn pipelined_assembly_solves_the_whole_system() {
+    let (c, s) = wing(4, 80);
+    let solver = SteadySolver::new(Lattice::new(&c, &s, [-1.0, 0.0, 0.0]).unwrap()).unwrap();
+    let lat = solver.lattice();
+    let n = lat.len();
+    assert_eq!(n, 640);
+    let mut a = vec![0.0; n * n];
+    assemble_normalwash(lat, &mut a);
+    assert_eq!(solver.normalwash().unwrap(), &a[..]);
+    let (v, w) = ([30.0, -2.0, 1.5], [0.1, 0.2, -0.3]);
+    let xc = lat.collocation_points();
+    let u = rigid_onset(&xc, v, w);
+    let sol = solver
+        .solve(&u, &rigid_onset(&lat.force_points(), v, w), 1.2)
+        .unwrap();
+    let ind = induced_velocity(lat, &xc, &sol.gamma).unwrap();
+    let nrm = lat.normals();
+    for i in 0..n {
         let vn: f64 = (0..3)
             .map(|k| (u[3 * i + k] + ind[3 * i + k]) * nrm[3 * i + k])
             .sum();
@@ -269,10 +300,9 @@ fn multi_column_kernel_sum_matches_single() {
     }
 }
 
-/// The matrix-free sums, a new solver's first solution, and the refitted
-/// solutions that use the sums, do not depend on the number of threads: bit
-/// for bit the same on one thread and on four (the cases of a sweep give the
-/// same numbers on any worker count).
+/// The matrix-free sums, and the refitted solutions that use them, do not
+/// depend on the number of threads: bit for bit the same on one thread and
+/// on four (the cases of a sweep give the same numbers on any worker count).
 #[test]
 fn sums_are_the_same_on_any_thread_count() {
     let run = |threads: usize| {
@@ -283,18 +313,6 @@ fn sums_are_the_same_on_any_thread_count() {
         pool.install(|| {
             let s = solver();
             let (_, mut out) = two_column_sums(s.lattice());
-            // a new solver's first solve (its velocity influence finished
-            // beside it)
-            let lat = s.lattice();
-            let (v, w) = ([-30.0, 1.0, -2.0], [0.1, 0.2, 0.0]);
-            let first = s
-                .solve(
-                    &rigid_onset(&lat.collocation_points(), v, w),
-                    &rigid_onset(&lat.force_points(), v, w),
-                    1.2,
-                )
-                .unwrap();
-            out.extend(first.force);
             let (c, strips) = wing(4, 10);
             let moved: Vec<f64> = c
                 .iter()
@@ -319,53 +337,6 @@ fn sums_are_the_same_on_any_thread_count() {
         })
     };
     assert_eq!(run(1), run(4));
-}
-
-/// A new solver finishes assembling its velocity influence during its first
-/// use: whichever use comes first (a solve, a basis, two solves at once from
-/// two threads), the solutions are the same bit for bit as those of a solver
-/// whose matrix is already whole (each column is the same kernel sum, so
-/// when it was assembled cannot matter), and the matrix agrees with the
-/// kernel summed directly (`local_velocity_and_forces_match_direct_sum`).
-#[test]
-fn first_uses_complete_the_velocity_influence_alike() {
-    let (v, w) = ([-28.0, 2.0, -1.0], [0.2, -0.1, 0.3]);
-    let solve = |s: &SteadySolver| {
-        let lat = s.lattice();
-        s.solve(
-            &rigid_onset(&lat.collocation_points(), v, w),
-            &rigid_onset(&lat.force_points(), v, w),
-            1.2,
-        )
-        .unwrap()
-    };
-    let warm = solver();
-    solve(&warm);
-    let reference = solve(&warm);
-    let fresh = solver();
-    let first = solve(&fresh);
-    assert_eq!(first.gamma, reference.gamma);
-    assert_eq!(first.force, reference.force);
-    assert_eq!(first.velocity, reference.velocity);
-    let shared = solver();
-    let (a, b) = std::thread::scope(|scope| {
-        let a = scope.spawn(|| solve(&shared));
-        let b = scope.spawn(|| solve(&shared));
-        (a.join().unwrap(), b.join().unwrap())
-    });
-    assert_eq!(a.force, reference.force);
-    assert_eq!(b.force, reference.force);
-    let by_basis = solver();
-    let lat = by_basis.lattice();
-    let unit = by_basis
-        .basis(
-            &rigid_onset(&lat.collocation_points(), v, w),
-            &rigid_onset(&lat.force_points(), v, w),
-            1,
-        )
-        .unwrap();
-    assert_eq!(unit.circulations(), &reference.gamma[..]);
-    assert_eq!(solve(&by_basis).force, reference.force);
 }
 
 #[test]

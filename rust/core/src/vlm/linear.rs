@@ -34,7 +34,7 @@ use faer::linalg::lu::partial_pivoting::{factor, solve};
 use faer::perm::PermRef;
 use faer::{Accum, Conj, MatMut, MatRef, Par};
 use std::ops::Range;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, OnceLock};
 
 /// Factorizations whose ratio of smallest to largest pivot magnitude is
@@ -71,8 +71,11 @@ fn factor<T: faer::traits::ComplexField + Copy>(mut lu: Vec<T>, n: usize) -> Fac
     Factors::new(lu, fwd)
 }
 
-/// Below this order [`MixedLu::assemble`] assembles, then factors.
-const PIPELINE_MIN_ORDER: usize = 64;
+/// Below this order [`MixedLu::assemble`] assembles, then factors: its
+/// steps are too short to pay for handing work between threads (measured on
+/// the 2-core development machine, against assembling first: 0.1-0.2 ms
+/// slower at 200 and 400 panels, 0.3-0.5 ms faster at 800).
+const PIPELINE_MIN_ORDER: usize = 600;
 
 /// The column at which a blocked LU of order `n` splits its first step: the
 /// factorization's own choice (half the columns, rounded up to a multiple of
@@ -238,9 +241,9 @@ impl MixedLu {
     ///
     /// `fill(cols, a, s)` writes columns `cols` of the matrix into `a`
     /// (column-major, `n` rows, `cols.len()` columns) and their f32 roundings
-    /// into `s`; it may run on all threads. `beside(factored)` is told, by
-    /// `factored` becoming true, when the factorization is done (work it
-    /// may leave for later then). The schedule, on two cores:
+    /// into `s`; it may run on all threads, as may `beside`. The schedule,
+    /// on two cores (below [`PIPELINE_MIN_ORDER`]: fill, then the
+    /// factorization beside `beside`):
     ///
     /// ```text
     /// fill(left)                          (all threads)
@@ -254,7 +257,7 @@ impl MixedLu {
     pub fn assemble<R: Send>(
         n: usize,
         fill: impl Fn(Range<usize>, &mut [f64], &mut [f32]) + Sync,
-        beside: impl FnOnce(&AtomicBool) -> R + Send,
+        beside: impl FnOnce() -> R + Send,
     ) -> (CoreResult<Self>, R) {
         Self::assemble_in(n, Vec::new(), Vec::new(), fill, beside)
     }
@@ -266,23 +269,13 @@ impl MixedLu {
         mut a: Vec<f64>,
         mut s: Vec<f32>,
         fill: impl Fn(Range<usize>, &mut [f64], &mut [f32]) + Sync,
-        beside: impl FnOnce(&AtomicBool) -> R + Send,
+        beside: impl FnOnce() -> R + Send,
     ) -> (CoreResult<Self>, R) {
-        let factored = AtomicBool::new(false);
-        let signal = |()| factored.store(true, Ordering::Release);
         a.resize(n * n, 0.0);
         s.resize(n * n, 0.0);
         if n < PIPELINE_MIN_ORDER {
             fill(0..n, &mut a, &mut s);
-            let (single, r) = rayon::join(
-                || {
-                    let single = factor(s, n);
-                    signal(());
-                    single
-                },
-                || beside(&factored),
-            );
-            let a_norm_inf = norm_inf(&[&a], n);
+            let ((single, a_norm_inf), r) = rayon::join(|| (factor(s, n), norm_inf(&[&a], n)), beside);
             return (Self::from_factors(a, n, a_norm_inf, single), r);
         }
         let n1 = split_column(n);
@@ -302,14 +295,7 @@ impl MixedLu {
                 },
             )
         };
-        let (fwd, r) = rayon::join(
-            || {
-                let fwd = finish_split_lu(&mut s, n, n1, &p1);
-                signal(());
-                fwd
-            },
-            || beside(&factored),
-        );
+        let (fwd, r) = rayon::join(|| finish_split_lu(&mut s, n, n1, &p1), beside);
         let single = Factors::new(s, fwd);
         (Self::from_factors(a, n, a_norm_inf, single), r)
     }
@@ -615,11 +601,10 @@ mod tests {
     /// factorization: the same blocked LU split at the same column, so the
     /// f32 factors and the row permutation are equal bit for bit, below and
     /// above the pipeline's threshold, with pivoting at work (random entries,
-    /// no dominant diagonal); `beside` is told when the factors are done; a
-    /// singular matrix is refused the same way.
+    /// no dominant diagonal); a singular matrix is refused the same way.
     #[test]
     fn assembled_factorization_is_the_one_call_factorization() {
-        for n in [5, 63, 64, 100, 257] {
+        for n in [5, PIPELINE_MIN_ORDER - 1, PIPELINE_MIN_ORDER, 701] {
             let mut seed = n as u64;
             let a: Vec<f64> = (0..n * n).map(|_| lcg(&mut seed)).collect();
             let fill = |cols: Range<usize>, out: &mut [f64], out32: &mut [f32]| {
@@ -629,12 +614,7 @@ mod tests {
                     *s = *v as f32;
                 }
             };
-            let (lu, told) = MixedLu::assemble(n, fill, |factored| {
-                while !factored.load(Ordering::Acquire) {
-                    std::hint::spin_loop();
-                }
-                true
-            });
+            let (lu, told) = MixedLu::assemble(n, fill, || true);
             let lu = lu.unwrap();
             assert!(told);
             let one = factor(a.iter().map(|&x| x as f32).collect(), n);
@@ -654,23 +634,24 @@ mod tests {
             reference.solve_in_place(&mut y, 1);
             assert_eq!(x, y, "order {n}");
         }
-        let n = 80;
-        let (lu, ()) = MixedLu::assemble(
-            n,
-            |cols, out, out32| {
-                for (c, j) in cols.enumerate() {
-                    // columns 60.. repeat columns 0..
-                    let v = |i: usize| {
-                        ((i * 7 + (j % 60) * 13) % 17) as f64 + if i == j % 60 { 9.0 } else { 0.0 }
-                    };
-                    for i in 0..n {
-                        out[c * n + i] = v(i);
-                        out32[c * n + i] = v(i) as f32;
+        for n in [80, PIPELINE_MIN_ORDER + 20] {
+            let (lu, ()) = MixedLu::assemble(
+                n,
+                |cols, out, out32| {
+                    for (c, j) in cols.enumerate() {
+                        // columns 60.. repeat columns 0..
+                        let v = |i: usize| {
+                            ((i * 7 + (j % 60) * 13) % 17) as f64 + if i == j % 60 { 9.0 } else { 0.0 }
+                        };
+                        for i in 0..n {
+                            out[c * n + i] = v(i);
+                            out32[c * n + i] = v(i) as f32;
+                        }
                     }
-                }
-            },
-            |_| (),
-        );
-        assert!(matches!(lu, Err(CoreError::SingularSystem { .. })));
+                },
+                || (),
+            );
+            assert!(matches!(lu, Err(CoreError::SingularSystem { .. })), "order {n}");
+        }
     }
 }

@@ -7,9 +7,9 @@ use super::mirror::{Mirror, MirrorSystem};
 use crate::error::{check_finite, check_len, CoreError, CoreResult};
 use faer::{Accum, MatMut, MatRef, Par};
 use rayon::prelude::*;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
-use std::sync::{Mutex, OnceLock};
+use std::sync::OnceLock;
 
 /// Below this many panels dense kernels run on one thread (measured on the
 /// 2-core development machine: a threaded LU is slower than a sequential one
@@ -170,28 +170,6 @@ fn force_points(lat: &Lattice) -> [&[f64]; 3] {
     ]
 }
 
-/// The velocity influence of the lattice at its own force points (`3n x n`,
-/// column-major), its columns appended to `out` one at a time, in order,
-/// from the first one `out` lacks, until all are there or `stop` is set:
-/// storage written once (no zero fill), for work that fills the time
-/// another thread needs ([`SteadySolver::new`]).
-fn append_force_wash(lat: &Lattice, out: &mut Vec<f64>, stop: &AtomicBool) {
-    let n = lat.len();
-    let fp = force_points(lat);
-    let mut col = vec![0.0; 3 * n];
-    out.reserve_exact(3 * n * n - out.len());
-    while out.len() < 3 * n * n && !stop.load(Ordering::Acquire) {
-        let j = out.len() / (3 * n);
-        let (vx, rest) = col.split_at_mut(n);
-        let (vy, vz) = rest.split_at_mut(n);
-        crate::simd::dispatch(
-            #[inline(always)]
-            || horseshoe_column(lat, j, fp, vx, vy, vz),
-        );
-        out.extend_from_slice(&col);
-    }
-}
-
 /// Velocity induced at `points` (`m x 3`, row-major) by the lattice carrying
 /// circulations `gamma`, summed without forming a matrix.
 pub fn induced_velocity(lat: &Lattice, points: &[f64], gamma: &[f64]) -> CoreResult<Vec<f64>> {
@@ -294,57 +272,14 @@ pub struct SteadySolver {
     system: System,
     /// Velocity influence at the force points, column-major `3n x n`:
     /// assembled by [`Self::new`] (beside the factorization, for lattices
-    /// solved many times; columns the factorization left no time for are
-    /// assembled beside the first solve); a refitted or rebuilt lattice has
-    /// none and sums its induced velocities without a matrix (one kernel
-    /// evaluation per pair for all columns at once, the cost of assembling
-    /// it).
-    wash_force: ForceWash,
+    /// solved many times); a refitted or rebuilt lattice has none and sums
+    /// its induced velocities without a matrix (one kernel evaluation per
+    /// pair for all columns at once, the cost of assembling it).
+    wash_force: Option<Vec<f64>>,
     /// Solutions for the six unit rigid-body motions, made on the second
     /// rigid solve (a single analysis is cheaper solved directly).
     rigid: OnceLock<RigidBasis>,
     rigid_calls: AtomicUsize,
-}
-
-/// The velocity influence at the force points, whole or in part.
-#[derive(Debug, Default)]
-struct ForceWash {
-    /// The whole matrix, once there.
-    whole: OnceLock<Vec<f64>>,
-    /// Its first columns (whole columns, in order) until then.
-    part: Mutex<Option<Vec<f64>>>,
-}
-
-impl ForceWash {
-    fn part(columns: Vec<f64>) -> Self {
-        Self {
-            whole: OnceLock::new(),
-            part: Mutex::new(Some(columns)),
-        }
-    }
-
-    /// Whether the matrix is still held in part (columns may remain to be
-    /// assembled).
-    fn is_pending(&self) -> bool {
-        self.whole.get().is_none() && self.part.lock().map(|p| p.is_some()).unwrap_or(false)
-    }
-
-    /// The whole matrix, its missing columns assembled first (on the calling
-    /// thread only: nothing under the lock waits for other tasks), or None
-    /// for a solver without one.
-    fn get(&self, lat: &Lattice) -> Option<&[f64]> {
-        if let Some(w) = self.whole.get() {
-            return Some(w);
-        }
-        {
-            let mut part = self.part.lock().unwrap_or_else(|e| e.into_inner());
-            if let Some(mut w) = part.take() {
-                append_force_wash(lat, &mut w, &AtomicBool::new(false));
-                let _ = self.whole.set(w);
-            }
-        }
-        self.whole.get().map(|w| &w[..])
-    }
 }
 
 #[derive(Debug)]
@@ -422,16 +357,16 @@ impl SteadySolver {
         let (system, wash_force) = MixedLu::assemble(
             n,
             |cols, a, s| assemble_normalwash_columns(&lattice, cols, a, s),
-            |factored| {
-                let mut w = Vec::new();
-                append_force_wash(&lattice, &mut w, factored);
+            || {
+                let mut w = vec![0.0; 3 * n * n];
+                assemble_velocity(&lattice, force_points(&lattice), &mut w);
                 w
             },
         );
         Ok(Self {
             lattice,
             system: System::Full(system?),
-            wash_force: ForceWash::part(wash_force),
+            wash_force: Some(wash_force),
             rigid: OnceLock::new(),
             rigid_calls: AtomicUsize::new(0),
         })
@@ -473,7 +408,7 @@ impl SteadySolver {
                 let (a, buf) = lu.into_buffers();
                 let fill =
                     |cols, a: &mut [f64], s: &mut [f32]| assemble_normalwash_columns(&lattice, cols, a, s);
-                let (lu, ()) = MixedLu::assemble_in(n, a, buf, fill, |_| ());
+                let (lu, ()) = MixedLu::assemble_in(n, a, buf, fill, || ());
                 System::Full(lu?)
             }
             System::Mirror(mut m) => {
@@ -500,7 +435,7 @@ impl SteadySolver {
         Self {
             lattice,
             system,
-            wash_force: ForceWash::default(),
+            wash_force: None,
             rigid: OnceLock::new(),
             rigid_calls: AtomicUsize::new(0),
         }
@@ -551,29 +486,13 @@ impl SteadySolver {
         Ok(())
     }
 
-    /// Solve for `k` circulation columns in place (`n x k`, right-hand
-    /// sides in), and the velocity they induce at the force points
-    /// ([`Self::induced_at_force_points`]); velocity influence columns still
-    /// missing are assembled on another thread during the solve.
-    fn solve_and_induce(&self, gamma: &mut [f64], k: usize) -> Vec<f64> {
-        if self.wash_force.is_pending() {
-            rayon::join(
-                || self.system.solve_in_place(gamma, k),
-                || self.wash_force.get(&self.lattice),
-            );
-        } else {
-            self.system.solve_in_place(gamma, k);
-        }
-        self.induced_at_force_points(gamma, k)
-    }
-
     /// Velocity induced at the force points by `k` circulation columns
     /// (`n x k`), as `3n x k` (x, y, z blocks per column): one product with
     /// the velocity influence matrix.
     fn induced_at_force_points(&self, gamma: &[f64], k: usize) -> Vec<f64> {
         let n = self.lattice.len();
         let mut induced = vec![0.0; 3 * n * k];
-        if let Some(w) = self.wash_force.get(&self.lattice) {
+        if let Some(w) = &self.wash_force {
             faer::linalg::matmul::matmul(
                 MatMut::from_column_major_slice_mut(&mut induced, 3 * n, k),
                 Accum::Replace,
@@ -586,12 +505,7 @@ impl SteadySolver {
             mirrored_induced(&self.lattice, &m.mirror, gamma, k, &mut induced);
         } else {
             let lat = &self.lattice;
-            let fp = [
-                &lat.force_point[0][..],
-                &lat.force_point[1][..],
-                &lat.force_point[2][..],
-            ];
-            induced_velocity_multi(lat, fp, gamma, k, &mut induced);
+            induced_velocity_multi(lat, force_points(lat), gamma, k, &mut induced);
         }
         induced
     }
@@ -656,7 +570,8 @@ impl SteadySolver {
             let u = &onset_collocation[3 * i..3 * i + 3];
             out.gamma[i] = -(u[0] * lat.normal[0][i] + u[1] * lat.normal[1][i] + u[2] * lat.normal[2][i]);
         }
-        let induced = self.solve_and_induce(&mut out.gamma, 1);
+        self.solve_gamma_in_place(&mut out.gamma);
+        let induced = self.induced_at_force_points(&out.gamma, 1);
         self.panel_forces(onset_force, &induced, density, out);
         Ok(())
     }
@@ -722,7 +637,8 @@ impl SteadySolver {
                     gamma[(3 + k) * n + i] = xn[k];
                 }
             }
-            let induced = self.solve_and_induce(&mut gamma, 6);
+            self.system.solve_in_place(&mut gamma, 6);
+            let induced = self.induced_at_force_points(&gamma, 6);
             RigidBasis { gamma, induced }
         })
     }
@@ -817,7 +733,8 @@ impl SteadySolver {
                     -(o[0] * lat.normal[0][i] + o[1] * lat.normal[1][i] + o[2] * lat.normal[2][i]);
             }
         }
-        let induced = self.solve_and_induce(&mut gamma, k);
+        self.system.solve_in_place(&mut gamma, k);
+        let induced = self.induced_at_force_points(&gamma, k);
         // local velocity per unit: onset + induced, stored n x 3 per unit
         let mut velocity = vec![0.0; 3 * n * k];
         for u in 0..k {
@@ -1092,52 +1009,4 @@ pub fn trefftz_drag(lat: &Lattice, gamma: &[f64], density: f64) -> CoreResult<f6
         drag += density * g[s] * (f[0] * d[0] + f[1] * d[1] + f[2] * d[2]);
     }
     Ok(drag)
-}
-
-#[cfg(test)]
-mod tests {
-    #![allow(clippy::unwrap_used)]
-    use super::*;
-
-    /// A flat rectangular wing of `ns x 3` panels with some twist.
-    fn lattice(ns: usize) -> Lattice {
-        let mut corners = Vec::new();
-        let mut strips = Vec::new();
-        for j in 0..ns {
-            let (ya, yb) = (j as f64 - ns as f64 / 2.0, j as f64 + 1.0 - ns as f64 / 2.0);
-            for i in 0..3 {
-                let (xl, xt) = (-(i as f64) / 3.0, -(i as f64 + 1.0) / 3.0);
-                let z = |x: f64, y: f64| 0.05 * x * y;
-                for (x, y) in [(xl, ya), (xl, yb), (xt, ya), (xt, yb)] {
-                    corners.extend_from_slice(&[x, y, z(x, y)]);
-                }
-                strips.push(j);
-            }
-        }
-        Lattice::new(&corners, &strips, [-1.0, 0.0, 0.0]).unwrap()
-    }
-
-    /// The velocity influence appended column by column, stopped part way
-    /// (as the factorization's end stops it in `SteadySolver::new`) and
-    /// completed on first use, is the matrix assembled in one go, bit for
-    /// bit; a stop before the first column leaves it empty.
-    #[test]
-    fn velocity_influence_completed_later_is_the_whole_matrix() {
-        let lat = lattice(9);
-        let n = lat.len();
-        let mut whole = vec![0.0; 3 * n * n];
-        assemble_velocity(&lat, force_points(&lat), &mut whole);
-        let mut none = Vec::new();
-        append_force_wash(&lat, &mut none, &AtomicBool::new(true));
-        assert!(none.is_empty());
-        for columns in [0, 1, 13, n] {
-            let mut part = whole.clone();
-            part.truncate(3 * n * columns);
-            let wash = ForceWash::part(part);
-            assert!(wash.is_pending());
-            assert_eq!(wash.get(&lat).unwrap(), &whole[..], "{columns} columns first");
-            assert!(!wash.is_pending());
-        }
-        assert!(ForceWash::default().get(&lat).is_none());
-    }
 }
