@@ -64,7 +64,7 @@ pub struct Configuration<'a> {
 /// Pose of every body and the current axis and origin of every joint.
 #[derive(Debug, Clone)]
 pub struct Poses {
-    /// x = rot[b] x0 + trans[b] maps body b's points from q = 0 to q.
+    /// `x = rot[b] x0 + trans[b]` maps body b's points from q = 0 to q.
     pub rot: Vec<[[f64; 3]; 3]>,
     pub trans: Vec<V3>,
     /// Current unit axis s_j and axis point c_j of each joint, in F.

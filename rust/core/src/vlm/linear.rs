@@ -27,6 +27,16 @@
 //! to the same backward error as a fresh factorization; when it stops
 //! converging fast (more than [`BORROWED_MAX_REFINEMENTS`] steps, or a step
 //! that does not halve the error) the new matrix is factored after all.
+//!
+//! A matrix assembled column by column can be factored while it is being
+//! assembled ([`MixedLu::assemble`]): the blocked LU's first step factors
+//! the left half of the columns, which need nothing of the right half, so
+//! on two cores one factors the left half while the other assembles the
+//! right; the rest of the factorization (the right half's rows permuted,
+//! `U12 = L11^-1 A12`, `S = A22 - L21 U12`, the LU of `S`) overlaps whatever
+//! else the caller has to assemble. It is the same arithmetic as the
+//! one-call factorization, split where that one splits, so the factors are
+//! equal bit for bit.
 
 use crate::error::{check_finite, CoreError, CoreResult};
 use faer::dyn_stack::{MemBuffer, MemStack};
@@ -242,7 +252,7 @@ impl MixedLu {
     /// `fill(cols, a, s)` writes columns `cols` of the matrix into `a`
     /// (column-major, `n` rows, `cols.len()` columns) and their f32 roundings
     /// into `s`; it may run on all threads, as may `beside`. The schedule,
-    /// on two cores (below [`PIPELINE_MIN_ORDER`]: fill, then the
+    /// on two cores (below order `PIPELINE_MIN_ORDER`, 600: fill, then the
     /// factorization beside `beside`):
     ///
     /// ```text
