@@ -6,7 +6,8 @@
 //! * the peak: the rate of a large matrix product (faer's gemm, 1536^3, on
 //!   all threads) in f64 and f32, the fastest dense kernel this machine
 //!   runs, beside the nominal rate (cores x clock x 32 f64 flops per cycle
-//!   for two AVX-512 FMA units; the clock from /proc/cpuinfo);
+//!   for two AVX-512 FMA units, 64 f32; the clock from /proc/cpuinfo), the
+//!   bounds also printed at the nominal rate;
 //! * the assembly of the normal-wash matrix: time per influence
 //!   coefficient, and its rate counting [`FLOPS_PER_COEFFICIENT`] per
 //!   horseshoe (square roots and the division counted as one flop each,
@@ -141,6 +142,7 @@ fn main() {
     println!("| panels | assembly per coefficient | assembly rate | of gemm peak | cold solve | gemm f64 / f32 | peak-rate bound | cold / bound | f64 bound | cold / f64 bound |");
     println!("|---|---|---|---|---|---|---|---|---|---|");
     let mut peaks64 = Vec::new();
+    let mut colds = Vec::new();
     for n in [200usize, 400, 800, 1600] {
         let (corners, strips) = rectangular_wing(n);
         let lat = Lattice::new(&corners, &strips, [-1.0, 0.0, 0.0]).expect("valid wing");
@@ -162,7 +164,7 @@ fn main() {
         // block's ratio from its own medians.
         let (blocks, solves) = if n > 1000 { (3, 3) } else { (5, 5) };
         let n3 = (n as f64).powi(3);
-        let (mut colds, mut p64s, mut p32s, mut ratios, mut ratios64) =
+        let (mut block_colds, mut p64s, mut p32s, mut ratios, mut ratios64) =
             (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
         for _ in 0..blocks {
             let peak64 = gemm64.flops() / median_of((0..2).map(|_| gemm64.time()).collect());
@@ -177,12 +179,13 @@ fn main() {
             let assembly = 2.0 * FLOPS_PER_COEFFICIENT * (n * n) as f64 / peak64;
             ratios.push(t / (assembly + 2.0 / 3.0 * n3 / peak32));
             ratios64.push(t / (assembly + 2.0 / 3.0 * n3 / peak64));
-            colds.push(t);
+            block_colds.push(t);
             p64s.push(peak64);
             p32s.push(peak32);
         }
-        let (t_cold, peak64, peak32) = (median_of(colds), median_of(p64s), median_of(p32s));
+        let (t_cold, peak64, peak32) = (median_of(block_colds), median_of(p64s), median_of(p32s));
         peaks64.push(peak64);
+        colds.push((n, t_cold));
         let assembly = 2.0 * FLOPS_PER_COEFFICIENT * (n * n) as f64 / peak64;
         let bound = assembly + 2.0 / 3.0 * n3 / peak32;
         let bound64 = assembly + 2.0 / 3.0 * n3 / peak64;
@@ -206,5 +209,22 @@ fn main() {
             "gemm reached {:.0}% of the nominal f64 peak (median over the sizes)",
             100.0 * median_of(peaks64) / nominal
         );
+        // The same bounds at the nominal rates (f32: twice the f64 lanes).
+        println!();
+        println!("| panels | cold solve | nominal bound, f32 factorization | cold / bound | nominal bound, f64 factorization | cold / bound |");
+        println!("|---|---|---|---|---|---|");
+        for (n, t) in colds {
+            let assembly = 2.0 * FLOPS_PER_COEFFICIENT * (n * n) as f64 / nominal;
+            let lu = 2.0 / 3.0 * (n as f64).powi(3) / nominal;
+            let (b32, b64) = (assembly + 0.5 * lu, assembly + lu);
+            println!(
+                "| {n} | {:.2} ms | {:.2} ms | {:.2} | {:.2} ms | {:.2} |",
+                t * 1e3,
+                b32 * 1e3,
+                t / b32,
+                b64 * 1e3,
+                t / b64
+            );
+        }
     }
 }
