@@ -349,9 +349,10 @@ impl SteadySolver {
     /// Assemble and factor. Fails if the system is singular.
     ///
     /// The mixed-precision factorization of the normal-wash matrix overlaps
-    /// its assembly ([`MixedLu::assemble`]: the left columns factored while
-    /// the right ones are assembled), and the rest of the factorization
-    /// overlaps the assembly of the velocity influence at the force points.
+    /// its assembly ([`MixedLu::assemble`]: from 600 panels, the left
+    /// columns factored while the right ones are assembled), and the rest
+    /// of the factorization overlaps the assembly of the velocity influence
+    /// at the force points.
     pub fn new(lattice: Lattice) -> CoreResult<Self> {
         let n = lattice.len();
         let (system, wash_force) = MixedLu::assemble(
