@@ -59,17 +59,18 @@ fn rectangular_wing(n: usize) -> (Vec<f64>, Vec<usize>) {
     (corners, strips)
 }
 
+/// Median seconds of `reps` runs of `f`, after one untimed run.
 fn median(mut f: impl FnMut(), reps: usize) -> f64 {
     f();
-    let mut t: Vec<f64> = (0..reps)
-        .map(|_| {
-            let t0 = Instant::now();
-            f();
-            t0.elapsed().as_secs_f64()
-        })
-        .collect();
-    t.sort_by(f64::total_cmp);
-    t[t.len() / 2]
+    median_of(
+        (0..reps)
+            .map(|_| {
+                let t0 = Instant::now();
+                f();
+                t0.elapsed().as_secs_f64()
+            })
+            .collect(),
+    )
 }
 
 /// One 1536^3 matrix product (faer gemm, all threads) of the element type
