@@ -191,7 +191,8 @@ def _run_parser(sub: argparse._SubParsersAction) -> None:
         description=(
             "Trim the aircraft (if the maneuver has a [trim] table), fly the maneuver through "
             "the actuators with the vortex lattice at every evaluation, and write result.nc "
-            "(NetCDF), result.csv, summary.json, summary.txt and the figures (PNG) to --out. "
+            "(compressed NetCDF-4; result.csv too with --format nc,csv), summary.json, summary.txt "
+            "and the figures (PNG) to --out. "
             f"Shipped maneuvers: {', '.join(shipped_maneuvers())}; or give a maneuver TOML file "
             "(docs/maneuver-format.md)."
         ),
@@ -201,6 +202,19 @@ def _run_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", type=Path, help="output folder (default: results/<maneuver>)")
     p.add_argument("--dt", type=float, help="RK4 step, s (default: the maneuver's, else 0.005)")
     p.add_argument("--t-end", type=float, help="duration, s (default: the maneuver's)")
+    p.add_argument(
+        "--output-dt",
+        type=float,
+        help="spacing of the recorded times, s (default 0.01, the multiple of --dt nearest it; "
+        "--output-dt equal to --dt records every step)",
+    )
+    p.add_argument(
+        "--format",
+        default="nc",
+        help="result files, comma-separated: nc (compressed NetCDF-4, the default), csv (one column "
+        "per component), e.g. nc,csv",
+    )
+    p.add_argument("--no-plots", action="store_true", help="write no figures")
     p.add_argument(
         "--aero",
         choices=("quasi-steady", "quasi-unsteady", "none"),
@@ -338,18 +352,15 @@ def _summary_text(s: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _write_figures(result, out: Path, aircraft=None) -> list[Path]:
-    import matplotlib.pyplot as plt
+def _write_figures(result, out: Path, aircraft=None, workers=None) -> list[Path]:
+    """The result's figures, drawn by ``workers`` (a started
+    :class:`~morphwing.plotting.FigureWorkers`) or by new ones."""
+    from .plotting import FigureWorkers
 
-    from .plotting import result_figures
-
-    paths = []
-    for stem, fig in result_figures(result, aircraft).items():
-        path = out / f"{stem}.png"
-        fig.savefig(path, dpi=130)
-        plt.close(fig)
-        paths.append(path)
-    return paths
+    if workers is not None:
+        return workers.write(result, out, aircraft)
+    with FigureWorkers() as pool:
+        return pool.write(result, out, aircraft)
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -358,32 +369,51 @@ def _run(args: argparse.Namespace) -> int:
     from .io.maneuver import load_maneuver
     from .simulation.run import simulate
 
+    formats = [f.strip() for f in args.format.split(",") if f.strip()]
+    bad = [f for f in formats if f not in ("nc", "csv")]
+    if bad or not formats:
+        raise InputError(f"--format {args.format!r} is invalid: give nc, csv or nc,csv")
     aircraft = load_aircraft(args.aircraft) if args.aircraft else gull_wing()
     maneuver = load_maneuver(args.maneuver)
     out = args.out or Path("results") / maneuver.name
-    out.mkdir(parents=True, exist_ok=True)
     failed = None
+    workers = None
+    if not args.no_plots:  # started now, they import matplotlib while the flight is simulated
+        from .plotting import FigureWorkers
+
+        workers = FigureWorkers()
     try:
         result = simulate(
             aircraft,
             maneuver,
             t_end=args.t_end,
             dt=args.dt,
+            output_dt=args.output_dt,
             aero=args.aero,
             method=args.method,
             progress=False if args.no_progress else None,
         )
     except SimulationError as e:
         result, failed = e.result, e
-    result.save(out / "result.nc")
-    result.save(out / "result.csv")
+    except BaseException:
+        if workers is not None:
+            workers.terminate()
+        raise
+    out.mkdir(parents=True, exist_ok=True)
+    # The figures are drawn in the worker processes while the files are written here.
+    figures_done = workers.submit(result, out, aircraft) if workers is not None else None
+    written = [result.save(out / f"result.{f}").name for f in formats]
     summary = _summary(result)
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
     text = _summary_text(summary)
     (out / "summary.txt").write_text(text, encoding="utf-8")
-    figures = _write_figures(result, out, aircraft)
+    written += ["summary.json", "summary.txt"]
+    figures = []
+    if workers is not None and figures_done is not None:
+        with workers:
+            figures = figures_done()
     print(text, end="")
-    print(f"wrote {out}/result.nc, result.csv, summary.json, summary.txt and {len(figures)} figures")
+    print(f"wrote {out}/{', '.join(written)}" + (f" and {len(figures)} figures" if figures else ""))
     if failed is not None:
         print(f"morphwing run: error: {failed}", file=sys.stderr)
         return 3

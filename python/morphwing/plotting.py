@@ -109,44 +109,197 @@ def _deg(x):
     return np.degrees(x)
 
 
+# --- time histories -------------------------------------------------------
+#
+# Drawn for speed as well as for reading: fixed margins (no layout engine,
+# which measured most of a figure's time), legends at a fixed place, y
+# limits set from the data with a floor so that round-off is not magnified,
+# and the zoomed views drawn by re-limiting a figure already built.
+
+_MARGINS = {"left": 0.85, "right": 0.2, "bottom": 0.55, "top": 0.75}  # inches
+
+
+def _figure(rows: int, cols: int, width: float, row_height: float, *, sharex: bool = True):
+    height = rows * row_height + _MARGINS["bottom"] + _MARGINS["top"]
+    fig, axes = plt.subplots(rows, cols, figsize=(width, height), sharex=sharex, squeeze=False)
+    fig.subplots_adjust(
+        left=_MARGINS["left"] / width,
+        right=1.0 - _MARGINS["right"] / width,
+        bottom=_MARGINS["bottom"] / height,
+        top=1.0 - _MARGINS["top"] / height,
+        hspace=0.32,
+        wspace=0.22 if cols > 1 else 0.0,
+    )
+    return fig, axes
+
+
+def joint_styles(names) -> list[dict]:
+    """Line styles per joint: one colour per joint pair (``left_X`` and
+    ``right_X`` share it), the left joint a wide pale solid line, the right
+    one a narrow dashed line on top, so that identical left and right curves
+    both stay visible."""
+    bases: list[str] = []
+    styles = []
+    for name in names:
+        side, _, rest = name.partition("_")
+        base = rest if side in ("left", "right") and rest else name
+        if base not in bases:
+            bases.append(base)
+        color = f"C{bases.index(base) % 10}"
+        if side == "left" and rest:
+            styles.append({"color": color, "lw": 2.4, "alpha": 0.45, "ls": "-"})
+        elif side == "right" and rest:
+            styles.append({"color": color, "lw": 1.1, "ls": (0, (4, 2))})
+        else:
+            styles.append({"color": color, "lw": 1.3, "ls": "-"})
+    return styles
+
+
+def command_events(result, tol: float = 1e-12) -> list[float]:
+    """The times at which the joint commands start to change (a step, or the
+    start of a ramp), read from the recorded commands."""
+    qc = np.asarray(result.q_command)
+    t = np.asarray(result.time)
+    if len(t) < 2:
+        return []
+    scale = tol * (1.0 + np.abs(qc[:-1]))
+    changing = np.any(np.abs(np.diff(qc, axis=0)) > scale, axis=1)
+    starts = np.flatnonzero(changing & ~np.concatenate([[False], changing[:-1]]))
+    return [float(t[i + 1]) for i in starts]  # the first time with the new command
+
+
+def zoom_windows(result, settle: float = 0.01, before: float = 0.2) -> list[tuple[float, float]]:
+    """A time window per command event (:func:`command_events`): from
+    ``before`` s ahead of it to 0.5 s after the joints settle (every |qdot_j|
+    below ``settle`` of its peak until the next event), at least 1.5 s long
+    and not past the next event or the end of the run."""
+    t = np.asarray(result.time)
+    qd = np.abs(np.asarray(result.qdot))
+    events = command_events(result)
+    out = []
+    for k, te in enumerate(events):
+        stop = events[k + 1] if k + 1 < len(events) else float(t[-1])
+        w = (t >= te) & (t < stop)
+        if not w.any():
+            continue
+        peak = qd[w].max(axis=0)
+        moving = np.any(qd[w] > settle * np.where(peak > 0, peak, np.inf), axis=1)
+        last = float(t[w][np.flatnonzero(moving)[-1]]) if moving.any() else te
+        t1 = min(max(last + 0.5, te + 1.5), stop if k + 1 < len(events) else float(t[-1]))
+        out.append((max(float(t[0]), te - before), t1))
+    return out
+
+
+def _phases_shaded(result) -> list[tuple[str, float, float]]:
+    """The declared phases that are shaded: every one but a first that
+    starts the run (the trimmed flight before any command)."""
+    phases = [(str(p[0]), float(p[1]), float(p[2])) for p in result.attrs.get("phases", []) or [] if p]
+    if len(phases) > 1 and phases[0][1] <= float(result.time[0]):
+        phases = phases[1:]
+    return phases
+
+
+def _shade_phases(ax, result) -> None:
+    """Light bands over the shaded phases, alternately darker and lighter."""
+    for k, (_, t0, t1) in enumerate(_phases_shaded(result)):
+        ax.axvspan(t0, t1, color="0.45" if k % 2 == 0 else "0.75", alpha=0.12, lw=0, zorder=0)
+
+
+def _set_limits(fig, t0: float, t1: float) -> None:
+    """x limits [t0, t1] on every axes of a time-history figure and y limits
+    from the lines' data inside them, padded 5 %, spanning at least the
+    axes' ``morphwing_min_span`` (so that a constant or round-off-sized
+    signal is drawn flat, not magnified)."""
+    for ax in fig.axes:
+        lo, hi = np.inf, -np.inf
+        for line in ax.get_lines():
+            x, y = line.get_data()
+            x = np.asarray(x, dtype=float)
+            y = np.asarray(y, dtype=float)
+            if x.size == 0:
+                continue
+            k = (x >= t0) & (x <= t1) & np.isfinite(y)
+            if k.any():
+                lo, hi = min(lo, float(y[k].min())), max(hi, float(y[k].max()))
+        ax.set_xlim(t0, t1)
+        if not np.isfinite(lo):
+            continue
+        span = max(hi - lo, getattr(ax, "morphwing_min_span", 0.0), 1e-300)
+        mid = 0.5 * (lo + hi)
+        ax.set_ylim(mid - 0.55 * span, mid + 0.55 * span)
+
+
+def _finish(fig, axes, result, title: str, min_spans=None) -> None:
+    for k, ax in enumerate(np.ravel(axes)):
+        if not ax.get_visible():
+            continue
+        ax.grid(alpha=0.3)
+        ax.morphwing_min_span = min_spans[k] if isinstance(min_spans, list | tuple) else (min_spans or 0.0)
+        _shade_phases(ax, result)
+    for ax in np.atleast_2d(axes)[-1]:
+        ax.set_xlabel("time, s")
+    fig.suptitle(title, fontsize=11, y=1.0 - 0.12 * _MARGINS["top"] / fig.get_figheight(), va="top")
+    fig.morphwing_title = title
+    phases = _phases_shaded(result)
+    if phases:
+        bands = ", ".join(f"{name} {t0:g}-{t1:g} s" for name, t0, t1 in phases)
+        top = 1.0 - 0.5 * _MARGINS["top"] / fig.get_figheight()
+        fig.text(
+            0.5,
+            top,
+            f"shaded (darker, lighter alternately): {bands}",
+            ha="center",
+            va="top",
+            fontsize=7.5,
+            color="0.3",
+        )
+    _set_limits(fig, float(result.time[0]), float(result.time[-1]))
+
+
+def _span_floor(arrays, rel: float = 1e-3, floor: float = 1e-9) -> float:
+    peak = max((float(np.nanmax(np.abs(a))) for a in arrays if np.size(a)), default=0.0)
+    return max(rel * peak, floor)
+
+
 def plot_joint_angles(result) -> Figure:
-    """Joint angles and their commands against time (the paper's Figs. 3, 13)."""
-    fig, ax = plt.subplots(figsize=(8.0, 4.5), constrained_layout=True)
-    for k, name in enumerate(result.joint_names):
-        (line,) = ax.plot(result.time, _deg(result.q[:, k]), label=name)
-        ax.plot(result.time, _deg(result.q_command[:, k]), ls=":", color=line.get_color(), lw=0.9)
-    ax.set_xlabel("time, s")
+    """Joint angles and their commands against time (the paper's Figs. 3, 13):
+    one colour per joint pair, left solid and wide, right dashed on top,
+    the commands dotted."""
+    fig, axes = _figure(1, 1, 9.0, 3.6)
+    ax = axes[0, 0]
+    for k, (name, st) in enumerate(zip(result.joint_names, joint_styles(result.joint_names), strict=True)):
+        ax.plot(result.time, _deg(result.q[:, k]), label=name, **st)
+        ax.plot(result.time, _deg(result.q_command[:, k]), ls=":", color=st["color"], lw=0.9)
     ax.set_ylabel("joint angle, deg (dotted: command)")
-    ax.set_title(f"{result.attrs.get('maneuver', '')}: joint angles")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, ncol=2)
+    ax.legend(fontsize=7, ncol=3, loc="upper right")
+    _finish(fig, axes, result, f"{result.attrs.get('maneuver', '')}: joint angles", 0.5)
     return fig
 
 
 def plot_state(result) -> Figure:
     """Pitch rate, altitude, airspeed, angle of attack, pitch and roll
-    angles against time (the paper's Figs. 5, 15)."""
-    fig, axes = plt.subplots(3, 2, figsize=(10.0, 8.0), sharex=True, constrained_layout=True)
+    angles against time (the paper's Figs. 5, 15); the y scales span at
+    least 0.5 deg/s, 1 m, 0.5 m/s, 0.2 deg, 0.5 deg and 0.2 deg, so that a
+    signal at round-off level (the sideslip of a symmetric maneuver) is drawn
+    flat."""
+    fig, axes = _figure(3, 2, 10.0, 2.2)
     panels = [
-        (_deg(result.omega_body), ("p", "q", "r"), "body rates, deg/s"),
-        (result.altitude, None, "altitude, m"),
-        (result.airspeed, None, "airspeed, m/s"),
-        (_deg(result.alpha), None, "angle of attack, deg"),
-        (_deg(result.euler_angles[:, :2]), ("roll", "pitch"), "attitude, deg"),
-        (_deg(result.beta), None, "sideslip, deg"),
+        (_deg(result.omega_body), ("p", "q", "r"), "body rates, deg/s", 0.5),
+        (result.altitude, None, "altitude, m", 1.0),
+        (result.airspeed, None, "airspeed, m/s", 0.5),
+        (_deg(result.alpha), None, "angle of attack, deg", 0.2),
+        (_deg(result.euler_angles[:, :2]), ("roll", "pitch"), "attitude, deg", 0.5),
+        (_deg(result.beta), None, "sideslip, deg", 0.2),
     ]
-    for ax, (y, labels, ylabel) in zip(axes.ravel(), panels, strict=True):
+    for ax, (y, labels, ylabel, _) in zip(axes.ravel(), panels, strict=True):
         if labels is None:
-            ax.plot(result.time, y)
+            ax.plot(result.time, y, lw=1.2)
         else:
             for i, lab in enumerate(labels):
-                ax.plot(result.time, y[:, i], label=lab)
-            ax.legend(fontsize=8)
+                ax.plot(result.time, y[:, i], lw=1.2, label=lab)
+            ax.legend(fontsize=7, loc="upper right")
         ax.set_ylabel(ylabel)
-        ax.grid(alpha=0.3)
-    for ax in axes[-1]:
-        ax.set_xlabel("time, s")
-    fig.suptitle(f"{result.attrs.get('maneuver', '')}: aircraft state")
+    _finish(fig, axes, result, f"{result.attrs.get('maneuver', '')}: aircraft state", [p[3] for p in panels])
     return fig
 
 
@@ -155,24 +308,27 @@ def plot_morphing_moments(result, t_range: tuple[float, float] | None = None) ->
     the morphing moments M1..M4 (pitch components, N m; the paper's Figs.
     6, 7), and the morphing forces F1..F4 (x and z)."""
     t = result.time
-    k = np.ones(t.size, dtype=bool) if t_range is None else (t >= t_range[0]) & (t <= t_range[1])
-    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8.0, 7.0), sharex=True, constrained_layout=True)
+    fig, axes = _figure(2, 1, 9.0, 2.8)
+    ax1, ax2 = axes[:, 0]
     aero = result.aero_moment_body[:, 1] - result.aero_moment_body[0, 1]
-    ax1.plot(t[k], aero[k], color="k", lw=1.6, label="aerodynamic (change from trim)")
-    for i in range(1, 5):
-        ax1.plot(t[k], getattr(result, f"morphing_moment_m{i}")[k, 1], label=f"M{i}")
+    ax1.plot(t, aero, color="k", lw=1.6, label="aerodynamic (change from trim)")
+    moments = [getattr(result, f"morphing_moment_m{i}")[:, 1] for i in range(1, 5)]
+    for i, m in enumerate(moments, start=1):
+        ax1.plot(t, m, lw=1.1, label=f"M{i}")
     ax1.set_ylabel("pitching moment about O, N m")
-    ax1.legend(fontsize=8)
-    ax1.grid(alpha=0.3)
+    ax1.legend(fontsize=7, ncol=5, loc="upper right")
+    forces = []
     for i in range(1, 5):
         f = getattr(result, f"morphing_force_f{i}")
-        ax2.plot(t[k], f[k, 0], label=f"F{i} x")
-        ax2.plot(t[k], f[k, 2], ls="--", label=f"F{i} z")
+        forces += [f[:, 0], f[:, 2]]
+        ax2.plot(t, f[:, 0], color=f"C{i}", lw=1.1, label=f"F{i} x")
+        ax2.plot(t, f[:, 2], color=f"C{i}", lw=1.1, ls="--", label=f"F{i} z")
     ax2.set_ylabel("morphing force, N (body axes)")
-    ax2.set_xlabel("time, s")
-    ax2.legend(fontsize=8, ncol=2)
-    ax2.grid(alpha=0.3)
-    fig.suptitle(f"{result.attrs.get('maneuver', '')}: morphing moments and forces")
+    ax2.legend(fontsize=7, ncol=4, loc="upper right")
+    spans = [_span_floor([aero, *moments]), _span_floor(forces)]
+    _finish(fig, axes, result, f"{result.attrs.get('maneuver', '')}: morphing moments and forces", spans)
+    if t_range is not None:
+        _set_limits(fig, *t_range)
     return fig
 
 
@@ -186,8 +342,8 @@ def plot_trajectory(result, aircraft=None, snapshots: int = 7) -> Figure:
 
     from .flight.model import quaternion_to_matrix
 
-    fig = plt.figure(figsize=(10.0, 6.5), constrained_layout=True)
-    ax = fig.add_subplot(projection="3d")
+    fig = plt.figure(figsize=(10.0, 6.5))
+    ax = fig.add_axes((0.0, 0.0, 1.0, 0.93), projection="3d")
     p = result.position_ned
     north, east, up = p[:, 0], p[:, 1], -p[:, 2]
     rn = max(float(np.ptp(north)), 1.0)
@@ -249,64 +405,118 @@ PAPER_LABELS = {
 }
 
 
-def _joint_grid(result, title: str):
+def _mirror_pairs(result, names: list[str], rtol: float = 1e-10) -> dict[int, int]:
+    """Right joints whose every named history equals their left twin's to
+    ``rtol`` of the largest of them: {right index: left index} (drawn once,
+    titled for both)."""
+    idx = {n: k for k, n in enumerate(result.joint_names)}
+    pairs = {}
+    for n, k in idx.items():
+        kl = idx.get(f"left_{n[6:]}") if n.startswith("right_") else None
+        if kl is None:
+            continue
+        scale = max(float(np.abs(result.data[name][:, [kl, k]]).max()) for name in names)
+        if all(
+            np.abs(result.data[name][:, kl] - result.data[name][:, k]).max() <= rtol * scale for name in names
+        ):
+            pairs[k] = kl
+    return pairs
+
+
+def _joint_grid(result, names: list[str], row_height: float = 2.3):
+    """Axes for the joints (left joints in column 0, right in column 1; a
+    right joint identical to its left twin shares its axes), the unused
+    cells hidden. Returns (fig, axes, [(ax, joint index, title)])."""
     n = len(result.joint_names)
-    cols = 2 if n > 1 else 1
-    rows = (n + cols - 1) // cols
-    # gull-wing order (left joints, then right): show left in column 0, right in column 1
-    fig, axes = plt.subplots(
-        rows, cols, figsize=(11.0, 2.8 * rows + 0.6), sharex=True, squeeze=False, constrained_layout=True
-    )
-    fig.suptitle(title)
-    order = list(range(n))
-    if n % 2 == 0 and all(a.startswith("left") for a in result.joint_names[: n // 2]):
-        order = [k for pair in zip(range(n // 2), range(n // 2, n), strict=True) for k in pair]
-    return fig, [(axes.ravel()[i], k) for i, k in enumerate(order)], axes
+    twins = _mirror_pairs(result, names)
+    shown = [k for k in range(n) if k not in twins]
+    titles = {
+        k: result.joint_names[k]
+        + "".join(f" = {result.joint_names[r]} (identical)" for r, kl in twins.items() if kl == k)
+        for k in shown
+    }
+    names = result.joint_names
+    cols = 2 if len(shown) > 1 else 1
+    # Joints drawn for both sides first (in pairs of cells), then each left
+    # joint beside its right twin, then the rest.
+    merged = [k for k in shown if any(kl == k for kl in twins.values())]
+    order = merged + ([-1] if len(merged) % 2 and cols == 2 else [])
+    placed = set(merged)
+    for k in shown:
+        if k in placed or not names[k].startswith("left_"):
+            continue
+        twin = names.index(f"right_{names[k][5:]}") if f"right_{names[k][5:]}" in names else None
+        order += [k, twin if twin is not None and twin in shown else -1] if cols == 2 else [k]
+        placed.update({k, twin})
+    order += [k for k in shown if k not in placed]
+    rows = (len(order) + cols - 1) // cols
+    fig, axes = _figure(rows, cols, 11.0, row_height)
+    cells = []
+    for i, ax in enumerate(axes.ravel()):
+        k = order[i] if i < len(order) else -1
+        if k < 0:
+            ax.set_visible(False)
+            continue
+        cells.append((ax, k, titles[k]))
+    for c in range(cols):  # x tick labels on each column's lowest drawn axes
+        visible = [r for r in range(rows) if axes[r, c].get_visible()]
+        if visible and visible[-1] < rows - 1:
+            axes[visible[-1], c].xaxis.set_tick_params(labelbottom=True)
+            axes[visible[-1], c].set_xlabel("time, s")
+    return fig, axes, cells
 
 
 def plot_joint_moments(result, view: str = "exact", t_range: tuple[float, float] | None = None) -> Figure:
     """Per joint, the actuator moment split by term (the paper's Figs. 8, 16,
     17): ``view="exact"`` shows the exact terms that sum to Q_j;
-    ``view="paper"`` the paper's Eqs. 27-30 beside the exact total."""
+    ``view="paper"`` the paper's Eqs. 27-30 beside the exact total. A right
+    joint whose history equals its left twin's is drawn once."""
     t = result.time
-    k = np.ones(t.size, dtype=bool) if t_range is None else (t >= t_range[0]) & (t <= t_range[1])
     labels = EXACT_LABELS if view == "exact" else PAPER_LABELS
     what = "exact terms" if view == "exact" else "the paper's Eqs. 27-30"
-    fig, cells, axes = _joint_grid(result, f"{result.attrs.get('maneuver', '')}: joint moments, {what}")
-    for ax, j in cells:
-        ax.plot(t[k], result.joint_moment[k, j], color="k", lw=1.8, label="total (exact)")
+    keys = ["joint_moment"] + (["joint_moment_paper"] if view == "paper" else [])
+    keys += [f"joint_moment_{term}" for term in labels]
+    fig, axes, cells = _joint_grid(result, keys)
+    floor = _span_floor([result.data[key] for key in keys])
+    for ax, j, title in cells:
+        ax.plot(t, result.joint_moment[:, j], color="k", lw=1.8, label="total (exact)")
         if view == "paper":
-            ax.plot(t[k], result.joint_moment_paper[k, j], color="0.5", lw=1.2, ls="--", label="paper total")
+            ax.plot(t, result.joint_moment_paper[:, j], color="0.5", lw=1.2, ls="--", label="paper total")
         for term, lab in labels.items():
-            key = f"joint_moment_{term}"
-            ax.plot(t[k], getattr(result, key)[k, j], lw=1.0, label=lab)
-        ax.set_title(result.joint_names[j], fontsize=10)
+            ax.plot(t, result.data[f"joint_moment_{term}"][:, j], lw=1.0, label=lab)
+        ax.set_title(title, fontsize=9)
         ax.set_ylabel("N m")
-        ax.grid(alpha=0.3)
-    for ax in axes[-1]:
-        ax.set_xlabel("time, s")
-    cells[0][0].legend(fontsize=7, ncol=3)
+    cells[0][0].legend(fontsize=7, ncol=3, loc="upper right")
+    _finish(fig, axes, result, f"{result.attrs.get('maneuver', '')}: joint moments, {what}", floor)
+    if t_range is not None:
+        _set_limits(fig, *t_range)
     return fig
 
 
 def plot_joint_power(result, t_range: tuple[float, float] | None = None) -> Figure:
     """Per joint, the actuator power Q_j qdot_j (W; Eq. 35; the paper's
     Figs. 9, 10; > 0 drawn by the actuator, < 0 returned to it) and the
-    energy drawn and returned (J, both positive)."""
+    energy drawn and returned (J, both positive). One colour per joint pair,
+    left wide and pale, right dashed; in the energy panel solid is drawn,
+    dotted returned."""
     t = result.time
-    k = np.ones(t.size, dtype=bool) if t_range is None else (t >= t_range[0]) & (t <= t_range[1])
-    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(9.0, 7.0), sharex=True, constrained_layout=True)
-    for j, name in enumerate(result.joint_names):
-        (line,) = ax1.plot(t[k], result.joint_power[k, j], label=name)
-        ax2.plot(t[k], result.joint_energy_drawn[k, j], color=line.get_color(), label=f"{name} drawn")
-        ax2.plot(t[k], result.joint_energy_returned[k, j], color=line.get_color(), ls="--")
+    fig, axes = _figure(2, 1, 9.0, 2.8)
+    ax1, ax2 = axes[:, 0]
+    styles = joint_styles(result.joint_names)
+    for j, (name, st) in enumerate(zip(result.joint_names, styles, strict=True)):
+        ax1.plot(t, result.joint_power[:, j], label=name, **st)
+        ax2.plot(t, result.joint_energy_drawn[:, j], **st)
+        ax2.plot(t, result.joint_energy_returned[:, j], color=st["color"], lw=1.0, ls=":")
     ax1.set_ylabel("actuator power, W")
-    ax1.legend(fontsize=8, ncol=2)
-    ax1.grid(alpha=0.3)
-    ax2.set_ylabel("energy, J (solid drawn, dashed returned)")
-    ax2.set_xlabel("time, s")
-    ax2.grid(alpha=0.3)
-    fig.suptitle(f"{result.attrs.get('maneuver', '')}: actuator power and energy")
+    ax1.legend(fontsize=7, ncol=3, loc="upper right")
+    ax2.set_ylabel("energy, J (solid/dashed drawn, dotted returned)")
+    floors = [
+        _span_floor([result.joint_power], floor=1e-3),
+        _span_floor([result.joint_energy_drawn, result.joint_energy_returned], floor=1e-3),
+    ]
+    _finish(fig, axes, result, f"{result.attrs.get('maneuver', '')}: actuator power and energy", floors)
+    if t_range is not None:
+        _set_limits(fig, *t_range)
     return fig
 
 
@@ -372,25 +582,136 @@ def plot_modes_along(along, title: str | None = None) -> Figure:
     return fig
 
 
-def result_figures(result, aircraft=None) -> dict[str, Figure]:
-    """Every figure of a simulation result, by file stem (``aircraft``: for
-    the snapshots along the trajectory)."""
-    figs = {
-        "joint_angles": plot_joint_angles(result),
-        "state": plot_state(result),
-        "morphing_moments": plot_morphing_moments(result),
-        "trajectory": plot_trajectory(result, aircraft),
-    }
-    if "joint_moment" in result.data:
-        figs["joint_moments"] = plot_joint_moments(result, "exact")
-        figs["joint_moments_paper"] = plot_joint_moments(result, "paper")
-        figs["joint_power"] = plot_joint_power(result)
-    phases = [p for p in result.attrs.get("phases", []) if p and p[0] != "trimmed"]
-    if phases:
-        t0 = float(phases[0][1])
-        zoom = (t0 - 0.2, t0 + 2.0)
-        figs["morphing_moments_zoom"] = plot_morphing_moments(result, zoom)
-        if "joint_moment" in result.data:
-            figs["joint_moments_zoom"] = plot_joint_moments(result, "exact", zoom)
-            figs["joint_power_zoom"] = plot_joint_power(result, zoom)
-    return figs
+def result_figures(result, aircraft=None, stems=None):
+    """Every figure of a simulation result as ``(file stem, figure)`` pairs,
+    drawn one after the other (``aircraft``: for the snapshots along the
+    trajectory). After each time history with a zoomed view (morphing
+    moments, joint moments, joint power) come its zooms, one per command
+    event (:func:`zoom_windows`), ``<stem>_zoom`` for the first and
+    ``<stem>_zoom2``, ... for the others: the same figure re-limited, so
+    save (or copy) each pair before asking for the next. ``stems``: only the
+    figures (with their zooms) of these stems."""
+    windows = zoom_windows(result) if "q_command" in result.data else []
+    has_loads = "joint_moment" in result.data
+    makers = [
+        ("joint_angles", lambda: plot_joint_angles(result), False),
+        ("state", lambda: plot_state(result), False),
+        ("morphing_moments", lambda: plot_morphing_moments(result), True),
+        ("trajectory", lambda: plot_trajectory(result, aircraft), False),
+    ]
+    if has_loads:
+        makers += [
+            ("joint_moments", lambda: plot_joint_moments(result, "exact"), True),
+            ("joint_moments_paper", lambda: plot_joint_moments(result, "paper"), False),
+            ("joint_power", lambda: plot_joint_power(result), True),
+        ]
+    for stem, make, zoomed in makers:
+        if stems is not None and stem not in stems:
+            continue
+        fig = make()
+        yield stem, fig
+        if zoomed:
+            title = getattr(fig, "morphwing_title", "")
+            for k, (t0, t1) in enumerate(windows):
+                _set_limits(fig, t0, t1)
+                fig._suptitle.set_text(f"{title} ({t0:g}-{t1:g} s)")
+                yield f"{stem}_zoom" + (str(k + 1) if k else ""), fig
+        plt.close(fig)
+
+
+def write_result_figures(result, out, aircraft=None, dpi: int = 110, stems=None) -> list:
+    """Write :func:`result_figures` (of ``stems``, if given) as PNGs into the
+    folder ``out``; returns their paths."""
+    from pathlib import Path
+
+    out = Path(out)
+    paths = []
+    for stem, fig in result_figures(result, aircraft, stems):
+        path = out / f"{stem}.png"
+        fig.savefig(path, dpi=dpi)
+        paths.append(path)
+    return paths
+
+
+# The figures of :func:`result_figures` in their order, with their relative
+# drawing times (zooms included), for sharing them among processes.
+_COST = {
+    "joint_angles": 0.4,
+    "state": 1.0,
+    "morphing_moments": 1.7,
+    "trajectory": 0.8,
+    "joint_moments": 2.4,
+    "joint_moments_paper": 1.2,
+    "joint_power": 1.2,
+}
+
+
+def _warm_up() -> None:
+    """A figure process's start: matplotlib imported and its fonts loaded."""
+    fig = plt.figure(figsize=(1, 1))
+    fig.text(0.5, 0.5, "0")
+    fig.canvas.draw()
+    plt.close(fig)
+
+
+def _draw_group(result, out: str, aircraft, dpi: int, stems: list[str]) -> list[str]:
+    return [str(p) for p in write_result_figures(result, out, aircraft, dpi, stems)]
+
+
+class FigureWorkers:
+    """Processes that draw a result's figures in parallel
+    (:func:`write_result_figures` split by figure). Started ahead of the
+    work that makes the result, they import matplotlib meanwhile; use as a
+    context manager, or call :meth:`close`."""
+
+    def __init__(self, processes: int | None = None) -> None:
+        import multiprocessing
+        import os
+
+        self.processes = max(1, processes or min(2, os.cpu_count() or 1))
+        ctx = multiprocessing.get_context("spawn")
+        self._pool = ctx.Pool(self.processes, initializer=_warm_up)
+
+    def write(self, result, out, aircraft=None, dpi: int = 110) -> list:
+        """The figures of ``result`` as PNGs in ``out``, drawn in the
+        processes; returns their paths in the order of :func:`result_figures`."""
+        return self.submit(result, out, aircraft, dpi)()
+
+    def submit(self, result, out, aircraft=None, dpi: int = 110):
+        """:meth:`write` without waiting: returns a function that waits for
+        the figures and returns their paths (or raises a process's error)."""
+        from pathlib import Path
+
+        groups: list[list[str]] = [[] for _ in range(self.processes)]
+        load = [0.0] * self.processes
+        for stem in sorted(_COST, key=_COST.__getitem__, reverse=True):
+            k = load.index(min(load))
+            groups[k].append(stem)
+            load[k] += _COST[stem]
+        jobs = [
+            self._pool.apply_async(_draw_group, (result, str(out), aircraft, dpi, g)) for g in groups if g
+        ]
+        rank = {stem: i for i, stem in enumerate(_COST)}
+
+        def wait() -> list:
+            paths = [Path(p) for job in jobs for p in job.get()]
+            return sorted(paths, key=lambda p: (rank.get(p.stem.split("_zoom")[0], len(rank)), p.stem))
+
+        return wait
+
+    def close(self) -> None:
+        self._pool.close()
+        self._pool.join()
+
+    def terminate(self) -> None:
+        self._pool.terminate()
+        self._pool.join()
+
+    def __enter__(self) -> FigureWorkers:
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        if exc_type is None:
+            self.close()
+        else:
+            self.terminate()

@@ -171,8 +171,13 @@ def run_case(aircraft_data: dict, maneuver_data: dict, parameters: dict[str, flo
     started = time.perf_counter()
     aircraft = parse_aircraft(ac_data, f"aircraft (sweep case {parameters})")
     maneuver = parse_maneuver(man_data, f"maneuver (sweep case {parameters})")
+    opts = dict(options)
+    if opts.get("output_dt") is None:
+        # The table holds peaks and energies: record every step, so that
+        # they are those of the integration grid (the record costs no file).
+        opts["output_dt"] = opts.get("dt") or maneuver.dt or 0.005
     try:
-        result = simulate(aircraft, maneuver, progress=False, raise_on_failure=False, **options)
+        result = simulate(aircraft, maneuver, progress=False, raise_on_failure=False, **opts)
         metrics = _metrics(result)
     except MorphwingError as e:
         metrics = {"status": "failed", "failure_reason": f"{type(e).__name__}: {e}"}

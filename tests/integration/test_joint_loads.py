@@ -73,6 +73,7 @@ def test_exact_q_equals_the_lagrangian_along_a_trajectory(gull):
         None,
         t_end=0.4,
         dt=1e-3,
+        output_dt=1e-3,  # every step: the differences are taken along the recorded times
         aero="none",
         commands=lambda t: q0 + amp * math.sin(6.0 * t),
         initial={"velocity_body": [6.0, 0.5, -0.4], "omega_body": [0.4, -0.3, 0.5], "altitude": 100.0},
@@ -196,6 +197,7 @@ def test_energy_over_a_maneuver_equals_actuator_work_plus_gravity_work(gull):
             ac,
             man,
             dt=dt,
+            output_dt=dt,  # the trapezoid of the records is the integral under test
             aero="none",
             initial={"velocity_body": [20.0, 0.0, 0.0], "omega_body": [0.0, 0.3, 0.1], "altitude": 200.0},
             progress=False,

@@ -349,7 +349,7 @@ def test_cli_run_writes_result_summary_and_figures_that_load_back(tmp_path):
         encoding="utf-8",
     )
     out = tmp_path / "out"
-    assert main(["run", str(man), "--out", str(out), "--no-progress"]) == 0
+    assert main(["run", str(man), "--out", str(out), "--no-progress", "--format", "nc,csv"]) == 0
     for name in (
         "result.nc",
         "result.csv",
@@ -367,6 +367,16 @@ def test_cli_run_writes_result_summary_and_figures_that_load_back(tmp_path):
     assert main(["plot", str(out / "result.csv"), "--out", str(tmp_path / "again")]) == 0
     assert (tmp_path / "again" / "joint_angles.png").exists()
     assert main(["run", str(tmp_path / "missing.toml"), "--out", str(out)]) == 2
+    lean = tmp_path / "lean"
+    assert (
+        main(["run", str(man), "--out", str(lean), "--no-progress", "--no-plots", "--output-dt", "0.02"]) == 0
+    )
+    assert sorted(p.name for p in lean.iterdir()) == ["result.nc", "summary.json", "summary.txt"]
+    assert len(mw.load_result(lean / "result.nc")) == 16  # 0.3 s every 20 ms
+    assert main(["run", str(man), "--out", str(lean), "--format", "nc,hdf"]) == 2
+    assert not (tmp_path / "never").exists()
+    assert main(["run", str(man), "--out", str(tmp_path / "never"), "--output-dt", "-1"]) == 2
+    assert not (tmp_path / "never").exists()  # a refused run leaves no folder behind
 
 
 def test_recorded_coefficients_equal_the_steady_analysis_in_trim(gull):

@@ -370,6 +370,12 @@ class Aircraft:
             hi.append(lim[1] * u if lim else math.inf)
         return np.array(lo), np.array(hi)
 
+    def __getstate__(self) -> dict:
+        """Pickled without the compiled Rust model (a cache, rebuilt on use)."""
+        state = dict(self.__dict__)
+        state.pop("_model", None)
+        return state
+
     def compile(self) -> _core.MultibodyModel:
         """The frozen Rust model of the tree (cached)."""
         cached = self.__dict__.get("_model")

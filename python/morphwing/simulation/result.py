@@ -3,9 +3,11 @@ every state, the accelerations, the morphing forces F1..F4 and moments
 M1..M4, the aerodynamic, drag and thrust loads, the aerodynamic coefficients
 and the derived flight variables, each with its unit.
 
-``save(path)`` writes NetCDF (``.nc``, via xarray; the variables, their units
-and the run's attributes) or CSV (``.csv``, one column per component,
-``name[unit]`` headers); :func:`load_result` reads either back.
+``save(path)`` writes NetCDF-4 (``.nc``, via xarray and netCDF4: the
+variables, their units and the run's attributes, compressed losslessly) or
+CSV (``.csv``, one column per component, ``name[unit]`` headers);
+:func:`load_result` reads either back (and the uncompressed NetCDF-3 files
+of earlier versions).
 """
 
 from __future__ import annotations
@@ -64,6 +66,15 @@ class SimulationResult:
         if data is not None and name in data:
             return data[name]
         raise AttributeError(name)
+
+    def __repr__(self) -> str:
+        t = self.time
+        span = f"{t[0]:g}-{t[-1]:g} s" if t.size else "empty"
+        state = self.status if self.status != "failed" else f"failed at {self.failure_time:g} s"
+        return (
+            f"SimulationResult({self.attrs.get('aircraft', '')!r}, {self.attrs.get('maneuver', '')!r}, "
+            f"{span}, {t.size} times, {len(self.data)} outputs, joints {list(self.joint_names)}, {state})"
+        )
 
     def unit(self, name: str) -> str:
         return VARIABLES[name][0] if name in VARIABLES else self.attrs.get("units", {}).get(name, "")
@@ -126,7 +137,14 @@ class SimulationResult:
                 coords[dim] = (dim, list(labels))
                 variables[name] = (("time", dim), arr, attrs)
         attrs = {
-            k: (json.dumps(v) if not isinstance(v, str | int | float) else v) for k, v in self.attrs.items()
+            k: (
+                v.item()
+                if isinstance(v, np.generic)
+                else v
+                if isinstance(v, str | int | float)
+                else json.dumps(v)
+            )
+            for k, v in self.attrs.items()
         }
         attrs.update(
             status=self.status,
@@ -135,12 +153,56 @@ class SimulationResult:
         )
         return xr.Dataset(variables, coords=coords, attrs=attrs)
 
+    def _write_netcdf(self, path: Path) -> None:
+        """NetCDF-4 with the layout of :meth:`to_dataset` (xarray reads it
+        back as that Dataset), written with netCDF4 directly: losslessly
+        compressed (zlib after the byte shuffle, which groups the float64s'
+        exponent bytes; level 1 compresses nearly as well as 9, faster)."""
+        import netCDF4
+
+        packed = {"zlib": True, "complevel": 1, "shuffle": True}
+        with netCDF4.Dataset(path, "w", format="NETCDF4") as nc:
+            nc.createDimension("time", len(self.time))
+            tv = nc.createVariable("time", "f8", ("time",), **packed)
+            tv[:] = self.time
+            tv.units = "s"
+            labels: dict[str, tuple[str, ...]] = {"joint": tuple(self.joint_names)}
+            for name, arr in self.data.items():
+                comps = self._components(name)
+                if arr.ndim == 1:
+                    dims: tuple[str, ...] = ("time",)
+                elif comps is not None and comps == self.joint_names:
+                    dims = ("time", "joint")
+                else:
+                    dim = f"{name}_component"
+                    labels[dim] = comps or tuple(str(i) for i in range(arr.shape[1]))
+                    dims = ("time", dim)
+                for dim in dims[1:]:
+                    if dim not in nc.dimensions:
+                        nc.createDimension(dim, len(labels[dim]))
+                        lv = nc.createVariable(dim, str, (dim,))
+                        for i, label in enumerate(labels[dim]):
+                            lv[i] = label
+                v = nc.createVariable(name, "f8", dims, **packed)
+                v[:] = arr
+                v.units = self.unit(name)
+                if name in OUTPUTS:
+                    v.long_name = OUTPUTS[name].description
+            attrs = {k: (v.item() if isinstance(v, np.generic) else v) for k, v in self.attrs.items()}
+            attrs = {k: (v if isinstance(v, str | int | float) else json.dumps(v)) for k, v in attrs.items()}
+            attrs.update(
+                status=self.status,
+                failure_time=float("nan") if self.failure_time is None else self.failure_time,
+                failure_reason=self.failure_reason or "",
+            )
+            nc.setncatts(attrs)
+
     def save(self, path: str | Path) -> Path:
         """Write the result to ``path``: ``.nc`` (NetCDF) or ``.csv``."""
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
         if path.suffix == ".nc":
-            self.to_dataset().to_netcdf(path, engine="scipy")
+            self._write_netcdf(path)
         elif path.suffix == ".csv":
             df = self.to_dataframe()
             units = df.attrs["units"]
@@ -239,16 +301,27 @@ def load_result(path: str | Path) -> SimulationResult:
         return _csv_result(path)
     if path.suffix != ".nc":
         raise InputError(f"path = {str(path)!r} is invalid: the suffix must be .nc or .csv")
-    import xarray as xr
+    import netCDF4
+
+    def labels(var) -> tuple[str, ...]:
+        values = var[:]
+        if getattr(values, "ndim", 1) == 2:  # a NetCDF-3 character array
+            values = netCDF4.chartostring(values)
+        return tuple(str(v) for v in values)
 
     try:
-        with xr.open_dataset(path, engine="scipy") as ds:
-            ds.load()
-            time = ds["time"].to_numpy()
-            joints = tuple(str(j) for j in ds["joint"].to_numpy())
-            data = {name: ds[name].to_numpy() for name in ds.data_vars}
-            attrs = dict(ds.attrs)
-    except (OSError, ValueError, TypeError, KeyError) as e:
+        with netCDF4.Dataset(path, "r") as nc:
+            nc.set_auto_mask(False)
+            time = np.asarray(nc["time"][:], dtype=float)
+            joints = labels(nc["joint"])
+            skip = {"time", "joint"} | {d for d in nc.dimensions if d.endswith("_component")}
+            data = {
+                name: np.asarray(var[:], dtype=float)
+                for name, var in nc.variables.items()
+                if name not in skip and name not in nc.dimensions
+            }
+            attrs = {k: nc.getncattr(k) for k in nc.ncattrs()}
+    except (OSError, ValueError, TypeError, KeyError, IndexError) as e:
         raise InputError(
             f"{path}: not a morphwing result file (NetCDF with time, joint and the outputs): {e}"
         ) from None
@@ -256,6 +329,8 @@ def load_result(path: str | Path) -> SimulationResult:
     ft = float(attrs.pop("failure_time", math.nan))
     fr = str(attrs.pop("failure_reason", "")) or None
     for k, v in list(attrs.items()):
+        if isinstance(v, np.generic):  # the file's scalars as Python numbers
+            attrs[k] = v = v.item()
         if isinstance(v, str) and v[:1] in "[{":
             try:
                 attrs[k] = json.loads(v)

@@ -56,6 +56,16 @@ from .result import SimulationResult
 
 Vector = NDArray[np.float64]
 
+#: The default spacing of the recorded times, s: 10 ms resolves the
+#: actuators (natural frequency 10 rad/s on the shipped aircraft: 63 samples
+#: per period) and the faster flight modes, and keeps a 60-s run's NetCDF at
+#: a few MB. The shipped maneuvers step at 10 ms, so it records every step;
+#: with a 5-ms step (every second one recorded) the shipped ``flatten``'s
+#: peak |Q_j| is unchanged (it falls on a command instant, an output time),
+#: its peak |P_j| within 0.6 % and its energies within 0.4 % of those of
+#: every step (``docs/outputs.md``). ``output_dt = dt`` records every step.
+OUTPUT_DT = 0.01
+
 _INITIAL_KEYS = ("attitude", "velocity_body", "omega_body", "q", "qdot", "position_ned", "altitude")
 
 
@@ -128,8 +138,10 @@ def simulate(
         commands: joint commands replacing the maneuver's: a callable of t or
             (t, state) returning q_c, or a mapping joint -> schedule/constant.
         method: ``"rk4"`` or a ``solve_ivp`` method name.
-        output_dt: spacing of the recorded times (default dt; for RK4 a
-            multiple of dt).
+        output_dt: spacing of the recorded times, s (default
+            :data:`OUTPUT_DT`, 10 ms; for RK4 a multiple of dt, the multiple
+            nearest 10 ms by default, and ``output_dt = dt`` records every
+            step).
         alpha_limit_deg: stop when |alpha| exceeds this, deg.
         progress: show a progress bar (default: on a terminal).
         raise_on_failure: raise SimulationError on failure (else return the
@@ -150,6 +162,19 @@ def simulate(
     dt = float(dt if dt is not None else (man.dt if man is not None and man.dt else 0.005))
     if not (math.isfinite(dt) and 0 < dt <= t_end):
         raise InputError(f"dt = {dt!r} is invalid: it must be > 0 s and <= t_end = {t_end:g} s")
+    if output_dt is None:
+        output_dt = dt * max(1, round(OUTPUT_DT / dt)) if method == "rk4" else OUTPUT_DT
+    else:
+        given = output_dt
+        try:
+            output_dt = float(given)
+        except (TypeError, ValueError):
+            output_dt = math.nan
+        if not (math.isfinite(output_dt) and 0 < output_dt <= t_end):
+            raise InputError(
+                f"output_dt = {given!r} is invalid: it must be a number of seconds > 0 and "
+                f"<= t_end = {t_end:g} s"
+            )
     aero = aero if aero is not None else (man.aero if man is not None and man.aero else "quasi-steady")
     if method not in INTEGRATORS:
         raise InputError(f"method = {method!r} is invalid: choose one of {', '.join(INTEGRATORS)}")
@@ -238,6 +263,7 @@ def simulate(
         "aero": aero if isinstance(aero, str) else aero.mode,
         "method": method,
         "dt": dt,
+        "output_dt": output_dt,
         "t_end": t_end,
         "gravity": int(bool(gravity)),
         "hessian": int(bool(hessian)),
