@@ -25,13 +25,12 @@ computed from those for all output times at once.
 `morphwing run --output-dt`): by default 10 ms (for the fixed-step RK4, the
 multiple of the step nearest it), which resolves the actuators (a natural
 frequency of 10 rad/s is sampled 63 times per period) and the flight modes.
-The shipped maneuvers step at 10 ms, so by default every step is recorded.
-With a finer step, say 5 ms, every second step is recorded: for the shipped
-`flatten` the peak |Q_j| is unchanged (it falls on a command instant, which
-is an output time), the peak |P_j| is within 0.6 % and the energies drawn
-and returned within 0.4 % of those of a record of every step
-(`output_dt = dt`). Peaks and energies in summaries and `energy_by_phase`
-are those of the recorded times; `morphwing sweep` records every step.
+The shipped maneuvers step at 5 ms, so every second step is recorded: for
+`flatten` the peak |Q_j| is the same as in a record of every step
+(`output_dt = dt`; it falls on a command instant, which is an output time),
+the peak |P_j| within 0.6 % and the energies drawn and returned within 0.4 %.
+Peaks and energies in summaries and `energy_by_phase` are those of the
+recorded times; `morphwing sweep` records every step.
 
 **Files.** `result.nc` is NetCDF-4, compressed losslessly (zlib after the
 byte shuffle): 4.2 MB for the 60-s `flatten` (6001 times);

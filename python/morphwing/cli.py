@@ -28,6 +28,21 @@ from .aero.steady import RHO_SEA_LEVEL, AeroModel, OperatingPoint, SteadyResult
 from .errors import InputError, MorphwingError
 from .io.aircraft_file import load_aircraft
 
+#: Aircraft the commands know by name (``--aircraft gull-wing``).
+SHIPPED_AIRCRAFT = ("gull-wing",)
+
+
+def _aircraft(value):
+    """The aircraft an argument names: a shipped name (``gull-wing``) or a
+    TOML file; None for none given."""
+    if value is None:
+        return None
+    if str(value) in SHIPPED_AIRCRAFT:
+        from .io.aircraft_file import gull_wing
+
+        return gull_wing()
+    return load_aircraft(Path(value))
+
 
 def _aero_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
@@ -40,7 +55,7 @@ def _aero_parser(sub: argparse._SubParsersAction) -> None:
             "x forward, y right, z down."
         ),
     )
-    p.add_argument("aircraft", type=Path, help="aircraft TOML file (docs/aircraft-format.md)")
+    p.add_argument("aircraft", help="aircraft TOML file (docs/aircraft-format.md), or gull-wing")
     p.add_argument("--speed", type=float, required=True, help="airspeed V, m/s")
     p.add_argument("--alpha-deg", type=float, default=0.0, help="angle of attack, deg (default 0)")
     p.add_argument("--beta-deg", type=float, default=0.0, help="sideslip angle, deg (default 0)")
@@ -94,7 +109,7 @@ def _print_table(name: str, n_panels: int, r: SteadyResult) -> None:
 
 
 def _aero(args: argparse.Namespace) -> int:
-    aircraft = load_aircraft(args.aircraft)
+    aircraft = _aircraft(args.aircraft)
     op = OperatingPoint(
         speed=args.speed,
         alpha_deg=args.alpha_deg,
@@ -160,7 +175,7 @@ def _plot_aircraft_parser(sub: argparse._SubParsersAction) -> None:
         description="Draw the aircraft's panels (coloured by body), joint axes and body CMs at a "
         "configuration and save the picture.",
     )
-    p.add_argument("aircraft", type=Path, help="aircraft TOML file")
+    p.add_argument("aircraft", help="aircraft TOML file, or gull-wing")
     p.add_argument(
         "--q-deg",
         type=float,
@@ -169,13 +184,14 @@ def _plot_aircraft_parser(sub: argparse._SubParsersAction) -> None:
         help="joint angles, deg (m for prismatic), in the file's joint order; default q0",
     )
     p.add_argument("-o", "--output", type=Path, required=True, help="output image (PNG, PDF, SVG)")
+    p.add_argument("--title", help="the picture's title (default: the aircraft's name)")
 
 
 def _plot_aircraft(args: argparse.Namespace) -> int:
-    aircraft = load_aircraft(args.aircraft)
+    aircraft = _aircraft(args.aircraft)
     from .plotting import plot_aircraft
 
-    fig = plot_aircraft(aircraft, _q_from_degrees(aircraft, args.q_deg))
+    fig = plot_aircraft(aircraft, _q_from_degrees(aircraft, args.q_deg), title=args.title)
     args.output.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(args.output, dpi=150)
     print(f"wrote {args.output}")
@@ -198,7 +214,7 @@ def _run_parser(sub: argparse._SubParsersAction) -> None:
         ),
     )
     p.add_argument("maneuver", help="a shipped maneuver name or a maneuver TOML file")
-    p.add_argument("--aircraft", type=Path, help="aircraft TOML file (default: the paper's gull-wing)")
+    p.add_argument("--aircraft", help="aircraft TOML file, or gull-wing (the default: the paper's gull-wing)")
     p.add_argument("--out", type=Path, help="output folder (default: results/<maneuver>)")
     p.add_argument("--dt", type=float, help="RK4 step, s (default: the maneuver's, else 0.005)")
     p.add_argument("--t-end", type=float, help="duration, s (default: the maneuver's)")
@@ -373,7 +389,7 @@ def _run(args: argparse.Namespace) -> int:
     bad = [f for f in formats if f not in ("nc", "csv")]
     if bad or not formats:
         raise InputError(f"--format {args.format!r} is invalid: give nc, csv or nc,csv")
-    aircraft = load_aircraft(args.aircraft) if args.aircraft else gull_wing()
+    aircraft = _aircraft(args.aircraft) or gull_wing()
     maneuver = load_maneuver(args.maneuver)
     out = args.out or Path("results") / maneuver.name
     failed = None
@@ -442,7 +458,7 @@ def _sweep_parser(sub: argparse._SubParsersAction) -> None:
         metavar="KEY=VALUES",
         help="a key and its values: start:stop:count or a comma list (repeat for a grid)",
     )
-    p.add_argument("--aircraft", type=Path, help="aircraft TOML file (default: the paper's gull-wing)")
+    p.add_argument("--aircraft", help="aircraft TOML file, or gull-wing (the default: the paper's gull-wing)")
     p.add_argument("--out", type=Path, help="output folder (default: results/sweep-<maneuver>)")
     p.add_argument("--workers", type=int, help="local worker processes (default: one per core)")
     p.add_argument("--dask", metavar="ADDRESS", help="run on the Dask scheduler at ADDRESS instead")
@@ -473,7 +489,7 @@ def _sweep(args: argparse.Namespace) -> int:
         if not sep:
             raise InputError(f"--set {item!r} is invalid: write KEY=VALUES")
         params[key.strip()] = parse_values(values)
-    aircraft = load_aircraft(args.aircraft) if args.aircraft else gull_wing()
+    aircraft = _aircraft(args.aircraft) or gull_wing()
     maneuver = load_maneuver(args.maneuver)
     out = args.out or Path("results") / f"sweep-{maneuver.name}"
     options = {
@@ -562,7 +578,7 @@ def _plot(args: argparse.Namespace) -> int:
     out = args.out or args.result.parent
     out.mkdir(parents=True, exist_ok=True)
     if args.aircraft:
-        aircraft = load_aircraft(args.aircraft)
+        aircraft = _aircraft(args.aircraft)
     else:
         aircraft = gull_wing() if result.attrs.get("aircraft") == "gull-wing" else None
     if aircraft is not None and len(aircraft.joint_names) != len(result.joint_names):
@@ -591,9 +607,9 @@ def _load_named_aircraft(args: argparse.Namespace):
     if args.aircraft is not None and args.aircraft_option is not None:
         raise InputError("give the aircraft once: as AIRCRAFT or as --aircraft, not both")
     name = args.aircraft if args.aircraft is not None else args.aircraft_option
-    if name is None or name == "gull-wing":
+    if name is None or name in SHIPPED_AIRCRAFT:
         return gull_wing(), True
-    return load_aircraft(Path(name)), False
+    return _aircraft(name), False
 
 
 def _flight_condition(args: argparse.Namespace, shipped: bool) -> tuple[float, float]:

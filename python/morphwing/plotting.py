@@ -119,18 +119,53 @@ def _deg(x):
 _MARGINS = {"left": 0.85, "right": 0.2, "bottom": 0.55, "top": 0.75}  # inches
 
 
-def _figure(rows: int, cols: int, width: float, row_height: float, *, sharex: bool = True):
-    height = rows * row_height + _MARGINS["bottom"] + _MARGINS["top"]
+def _figure(
+    rows: int,
+    cols: int,
+    width: float,
+    row_height: float,
+    *,
+    sharex: bool = True,
+    right: float | None = None,
+    top: float | None = None,
+):
+    """A grid of axes with fixed margins (inches; ``right`` wider for legends
+    beside the axes, ``top`` taller for a legend above them)."""
+    right = _MARGINS["right"] if right is None else right
+    top = _MARGINS["top"] if top is None else top
+    height = rows * row_height + _MARGINS["bottom"] + top
     fig, axes = plt.subplots(rows, cols, figsize=(width, height), sharex=sharex, squeeze=False)
     fig.subplots_adjust(
         left=_MARGINS["left"] / width,
-        right=1.0 - _MARGINS["right"] / width,
+        right=1.0 - right / width,
         bottom=_MARGINS["bottom"] / height,
-        top=1.0 - _MARGINS["top"] / height,
+        top=1.0 - top / height,
         hspace=0.32,
         wspace=0.22 if cols > 1 else 0.0,
     )
     return fig, axes
+
+
+_LEGEND_RIGHT = 1.75  # inches beside single-column time histories, for their legends
+
+
+def _legend_beside(ax, **kw) -> None:
+    """The axes' legend to the right of it, outside the data."""
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, **kw)
+
+
+def _legend_above(fig, ax, ncol: int) -> None:
+    """The legend of ``ax``'s labelled lines in the figure's top margin,
+    above every axes (for a grid whose cells share it)."""
+    top = fig.subplotpars.top
+    fig.legend(
+        *ax.get_legend_handles_labels(),
+        loc="lower center",
+        bbox_to_anchor=(0.5, top + 0.27 / fig.get_figheight()),  # above the axes titles
+        ncol=ncol,
+        fontsize=7,
+        frameon=False,
+    )
 
 
 def joint_styles(names) -> list[dict]:
@@ -229,6 +264,12 @@ def _set_limits(fig, t0: float, t1: float) -> None:
         ax.set_ylim(mid - 0.55 * span, mid + 0.55 * span)
 
 
+def _zoom_to(fig, t0: float, t1: float) -> None:
+    """The figure limited to [t0, t1], its title saying so."""
+    _set_limits(fig, t0, t1)
+    fig._suptitle.set_text(f"{getattr(fig, 'morphwing_title', '')} ({t0:g}-{t1:g} s)")
+
+
 def _finish(fig, axes, result, title: str, min_spans=None) -> None:
     for k, ax in enumerate(np.ravel(axes)):
         if not ax.get_visible():
@@ -265,13 +306,13 @@ def plot_joint_angles(result) -> Figure:
     """Joint angles and their commands against time (the paper's Figs. 3, 13):
     one colour per joint pair, left solid and wide, right dashed on top,
     the commands dotted."""
-    fig, axes = _figure(1, 1, 9.0, 3.6)
+    fig, axes = _figure(1, 1, 10.0, 3.6, right=_LEGEND_RIGHT)
     ax = axes[0, 0]
     for k, (name, st) in enumerate(zip(result.joint_names, joint_styles(result.joint_names), strict=True)):
         ax.plot(result.time, _deg(result.q[:, k]), label=name, **st)
         ax.plot(result.time, _deg(result.q_command[:, k]), ls=":", color=st["color"], lw=0.9)
     ax.set_ylabel("joint angle, deg (dotted: command)")
-    ax.legend(fontsize=7, ncol=3, loc="upper right")
+    _legend_beside(ax)
     _finish(fig, axes, result, f"{result.attrs.get('maneuver', '')}: joint angles", 0.5)
     return fig
 
@@ -308,15 +349,15 @@ def plot_morphing_moments(result, t_range: tuple[float, float] | None = None) ->
     the morphing moments M1..M4 (pitch components, N m; the paper's Figs.
     6, 7), and the morphing forces F1..F4 (x and z)."""
     t = result.time
-    fig, axes = _figure(2, 1, 9.0, 2.8)
+    fig, axes = _figure(2, 1, 10.0, 2.8, right=_LEGEND_RIGHT)
     ax1, ax2 = axes[:, 0]
     aero = result.aero_moment_body[:, 1] - result.aero_moment_body[0, 1]
-    ax1.plot(t, aero, color="k", lw=1.6, label="aerodynamic (change from trim)")
+    ax1.plot(t, aero, color="k", lw=1.6, label="aerodynamic\n(change from trim)")
     moments = [getattr(result, f"morphing_moment_m{i}")[:, 1] for i in range(1, 5)]
     for i, m in enumerate(moments, start=1):
         ax1.plot(t, m, lw=1.1, label=f"M{i}")
     ax1.set_ylabel("pitching moment about O, N m")
-    ax1.legend(fontsize=7, ncol=5, loc="upper right")
+    _legend_beside(ax1)
     forces = []
     for i in range(1, 5):
         f = getattr(result, f"morphing_force_f{i}")
@@ -324,11 +365,11 @@ def plot_morphing_moments(result, t_range: tuple[float, float] | None = None) ->
         ax2.plot(t, f[:, 0], color=f"C{i}", lw=1.1, label=f"F{i} x")
         ax2.plot(t, f[:, 2], color=f"C{i}", lw=1.1, ls="--", label=f"F{i} z")
     ax2.set_ylabel("morphing force, N (body axes)")
-    ax2.legend(fontsize=7, ncol=4, loc="upper right")
+    _legend_beside(ax2, ncol=2)
     spans = [_span_floor([aero, *moments]), _span_floor(forces)]
     _finish(fig, axes, result, f"{result.attrs.get('maneuver', '')}: morphing moments and forces", spans)
     if t_range is not None:
-        _set_limits(fig, *t_range)
+        _zoom_to(fig, *t_range)
     return fig
 
 
@@ -450,7 +491,7 @@ def _joint_grid(result, names: list[str], row_height: float = 2.3):
         placed.update({k, twin})
     order += [k for k in shown if k not in placed]
     rows = (len(order) + cols - 1) // cols
-    fig, axes = _figure(rows, cols, 11.0, row_height)
+    fig, axes = _figure(rows, cols, 11.0, row_height, top=1.15)
     cells = []
     for i, ax in enumerate(axes.ravel()):
         k = order[i] if i < len(order) else -1
@@ -486,10 +527,10 @@ def plot_joint_moments(result, view: str = "exact", t_range: tuple[float, float]
             ax.plot(t, result.data[f"joint_moment_{term}"][:, j], lw=1.0, label=lab)
         ax.set_title(title, fontsize=9)
         ax.set_ylabel("N m")
-    cells[0][0].legend(fontsize=7, ncol=3, loc="upper right")
+    _legend_above(fig, cells[0][0], ncol=9)
     _finish(fig, axes, result, f"{result.attrs.get('maneuver', '')}: joint moments, {what}", floor)
     if t_range is not None:
-        _set_limits(fig, *t_range)
+        _zoom_to(fig, *t_range)
     return fig
 
 
@@ -500,7 +541,7 @@ def plot_joint_power(result, t_range: tuple[float, float] | None = None) -> Figu
     left wide and pale, right dashed; in the energy panel solid is drawn,
     dotted returned."""
     t = result.time
-    fig, axes = _figure(2, 1, 9.0, 2.8)
+    fig, axes = _figure(2, 1, 10.0, 2.8, right=_LEGEND_RIGHT)
     ax1, ax2 = axes[:, 0]
     styles = joint_styles(result.joint_names)
     for j, (name, st) in enumerate(zip(result.joint_names, styles, strict=True)):
@@ -508,15 +549,18 @@ def plot_joint_power(result, t_range: tuple[float, float] | None = None) -> Figu
         ax2.plot(t, result.joint_energy_drawn[:, j], **st)
         ax2.plot(t, result.joint_energy_returned[:, j], color=st["color"], lw=1.0, ls=":")
     ax1.set_ylabel("actuator power, W")
-    ax1.legend(fontsize=7, ncol=3, loc="upper right")
-    ax2.set_ylabel("energy, J (solid/dashed drawn, dotted returned)")
+    _legend_beside(ax1)
+    ax2.set_ylabel("energy, J")
+    ax2.plot([], [], color="0.3", lw=1.4, label="drawn")
+    ax2.plot([], [], color="0.3", lw=1.0, ls=":", label="returned")
+    _legend_beside(ax2)
     floors = [
         _span_floor([result.joint_power], floor=1e-3),
         _span_floor([result.joint_energy_drawn, result.joint_energy_returned], floor=1e-3),
     ]
     _finish(fig, axes, result, f"{result.attrs.get('maneuver', '')}: actuator power and energy", floors)
     if t_range is not None:
-        _set_limits(fig, *t_range)
+        _zoom_to(fig, *t_range)
     return fig
 
 
@@ -611,10 +655,8 @@ def result_figures(result, aircraft=None, stems=None):
         fig = make()
         yield stem, fig
         if zoomed:
-            title = getattr(fig, "morphwing_title", "")
             for k, (t0, t1) in enumerate(windows):
-                _set_limits(fig, t0, t1)
-                fig._suptitle.set_text(f"{title} ({t0:g}-{t1:g} s)")
+                _zoom_to(fig, t0, t1)
                 yield f"{stem}_zoom" + (str(k + 1) if k else ""), fig
         plt.close(fig)
 
@@ -628,7 +670,7 @@ def write_result_figures(result, out, aircraft=None, dpi: int = 110, stems=None)
     paths = []
     for stem, fig in result_figures(result, aircraft, stems):
         path = out / f"{stem}.png"
-        fig.savefig(path, dpi=dpi)
+        fig.savefig(path, dpi=dpi, pil_kwargs={"compress_level": 1})  # 7 % larger, faster
         paths.append(path)
     return paths
 

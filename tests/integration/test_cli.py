@@ -111,3 +111,16 @@ def test_modes_at_trim_and_along_a_path(tmp_path, capsys):
     assert "FROM:TO:N" in capsys.readouterr().err
     assert main(["modes", "--along", "nose=0:10:3", "--out", str(tmp_path)]) == 2
     assert "'nose' is not a joint" in capsys.readouterr().err
+
+
+def test_the_shipped_aircraft_is_named_on_every_command(tmp_path, capsys):
+    """`gull-wing` names the shipped aircraft wherever an aircraft file is
+    accepted: the same numbers as the file it is built from."""
+    assert main(["aero", "gull-wing", "--speed", "70", "--alpha-deg", "2", "--json"]) == 0
+    by_name = json.loads(capsys.readouterr().out)
+    r = mw.analyze(mw.gull_wing(), mw.OperatingPoint(70.0, 2.0))
+    assert by_name["CL"] == r.CL
+    assert main(["plot-aircraft", "gull-wing", "-o", str(tmp_path / "g.png")]) == 0
+    assert (tmp_path / "g.png").stat().st_size > 0
+    assert main(["stability", "--aircraft", "gull-wing"]) == 0
+    assert main(["aero", "no-such-aircraft", "--speed", "70", "--alpha-deg", "2"]) == 2

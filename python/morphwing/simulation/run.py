@@ -59,11 +59,11 @@ Vector = NDArray[np.float64]
 #: The default spacing of the recorded times, s: 10 ms resolves the
 #: actuators (natural frequency 10 rad/s on the shipped aircraft: 63 samples
 #: per period) and the faster flight modes, and keeps a 60-s run's NetCDF at
-#: a few MB. The shipped maneuvers step at 10 ms, so it records every step;
-#: with a 5-ms step (every second one recorded) the shipped ``flatten``'s
-#: peak |Q_j| is unchanged (it falls on a command instant, an output time),
-#: its peak |P_j| within 0.6 % and its energies within 0.4 % of those of
-#: every step (``docs/outputs.md``). ``output_dt = dt`` records every step.
+#: a few MB. The shipped maneuvers step at 5 ms, so every second step is
+#: recorded: for ``flatten`` the peak |Q_j| is that of a record of every step
+#: (it falls on a command instant, an output time), the peak |P_j| within
+#: 0.6 % and the energies within 0.4 % (``docs/outputs.md``).
+#: ``output_dt = dt`` records every step.
 OUTPUT_DT = 0.01
 
 _INITIAL_KEYS = ("attitude", "velocity_body", "omega_body", "q", "qdot", "position_ned", "altitude")
