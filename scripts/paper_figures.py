@@ -42,9 +42,12 @@ COPIES = {
     "flatten_state.png": "flatten/state.png",
     "flatten_trajectory.png": "flatten/trajectory.png",
     "flatten_morphing_moments_zoom.png": "flatten/morphing_moments_zoom.png",
+    "flatten_morphing_moments_zoom2.png": "flatten/morphing_moments_zoom2.png",
     "flatten_joint_moments_zoom.png": "flatten/joint_moments_zoom.png",
     "flatten_joint_power_zoom.png": "flatten/joint_power_zoom.png",
+    "flatten_joint_power_zoom2.png": "flatten/joint_power_zoom2.png",
     "flatten_slow_joint_power_zoom.png": "flatten-slow/joint_power_zoom.png",
+    "flatten_slow_joint_power_zoom2.png": "flatten-slow/joint_power_zoom2.png",
     "peak_power_vs_bandwidth.png": "sweep-flatten/peak_power.png",
     "turn_shape.png": "turn_shape.png",
     "turn_joint_angles.png": "turn/joint_angles.png",
@@ -53,6 +56,7 @@ COPIES = {
     "turn_joint_moments.png": "turn/joint_moments.png",
     "turn_joint_moments_45s.png": "turn/joint_moments_45s.png",
     "turn_joint_moments_zoom.png": "turn/joint_moments_zoom.png",
+    "turn_joint_moments_zoom2.png": "turn/joint_moments_zoom2.png",
 }
 
 
@@ -78,12 +82,14 @@ def commands(out: Path) -> None:
     )
     shutil.rmtree(out / "sweep-flatten" / "cases", ignore_errors=True)  # no cases kept from an older run
     run(out, "sweep-flatten", f"sweep flatten --set {SWEEP} --workers 2 --out", out / "sweep-flatten")
-    run(out, "gull_wing", "plot-aircraft", GULL, "-o", out / "gull_wing.png")
+    args = ("--title", "gull-wing, reference gull configuration")
+    run(out, "gull_wing", "plot-aircraft", GULL, *args, "-o", out / "gull_wing.png")
     # The turn's shape: the trim (ruddervons deflected) with the left wing and winglet flat.
     trim = json.loads((out / "turn" / "summary.json").read_text())["trim"]
     flat = ("left_wing", "left_winglet")
     shape = [0.0 if n in flat else q for n, q in zip(mw.gull_wing().joint_names, trim["q_deg"], strict=True)]
-    run(out, "turn_shape", "plot-aircraft", GULL, "--q-deg", *shape, "-o", out / "turn_shape.png")
+    args = ("--title", "gull-wing, left wing lowered flat (the turn)", "--q-deg", *shape)
+    run(out, "turn_shape", "plot-aircraft", GULL, *args, "-o", out / "turn_shape.png")
     turn = mw.load_result(out / "turn" / "result.nc")
     fig = plot_joint_moments(turn, "exact", t_range=(0, 45))
     fig.savefig(out / "turn" / "joint_moments_45s.png", dpi=110)

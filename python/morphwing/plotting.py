@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING
 
 import matplotlib
@@ -220,7 +221,9 @@ def zoom_windows(result, settle: float = 0.01, before: float = 0.2) -> list[tupl
         peak = qd[w].max(axis=0)
         moving = np.any(qd[w] > settle * np.where(peak > 0, peak, np.inf), axis=1)
         last = float(t[w][np.flatnonzero(moving)[-1]]) if moving.any() else te
-        t1 = min(max(last + 0.5, te + 1.5), stop if k + 1 < len(events) else float(t[-1]))
+        t1 = math.ceil(10.0 * max(last + 0.5, te + 1.5)) / 10.0  # a round end, 0.1 s
+        # short of the next event (whose window starts ``before`` ahead of it) and the run's end
+        t1 = min(t1, stop - before if k + 1 < len(events) else float(t[-1]))
         out.append((max(float(t[0]), te - before), t1))
     return out
 
@@ -264,10 +267,21 @@ def _set_limits(fig, t0: float, t1: float) -> None:
         ax.set_ylim(mid - 0.55 * span, mid + 0.55 * span)
 
 
+def _phases_line(phases, t0: float, t1: float) -> str:
+    """The line under a figure's title naming the shaded phases in view."""
+    shown = [(n, max(a, t0), min(b, t1)) for n, a, b in phases if b > t0 and a < t1]
+    if not shown:
+        return ""
+    return "shaded (darker, lighter alternately): " + ", ".join(f"{n} {a:g}-{b:g} s" for n, a, b in shown)
+
+
 def _zoom_to(fig, t0: float, t1: float) -> None:
-    """The figure limited to [t0, t1], its title saying so."""
+    """The figure limited to [t0, t1], its titles saying so."""
     _set_limits(fig, t0, t1)
     fig._suptitle.set_text(f"{getattr(fig, 'morphwing_title', '')} ({t0:g}-{t1:g} s)")
+    line = getattr(fig, "morphwing_phases", None)
+    if line is not None:
+        line[0].set_text(_phases_line(line[1], t0, t1))
 
 
 def _finish(fig, axes, result, title: str, min_spans=None) -> None:
@@ -283,17 +297,10 @@ def _finish(fig, axes, result, title: str, min_spans=None) -> None:
     fig.morphwing_title = title
     phases = _phases_shaded(result)
     if phases:
-        bands = ", ".join(f"{name} {t0:g}-{t1:g} s" for name, t0, t1 in phases)
         top = 1.0 - 0.5 * _MARGINS["top"] / fig.get_figheight()
-        fig.text(
-            0.5,
-            top,
-            f"shaded (darker, lighter alternately): {bands}",
-            ha="center",
-            va="top",
-            fontsize=7.5,
-            color="0.3",
-        )
+        text = fig.text(0.5, top, "", ha="center", va="top", fontsize=7.5, color="0.3")
+        text.set_text(_phases_line(phases, float(result.time[0]), float(result.time[-1])))
+        fig.morphwing_phases = (text, phases)
     _set_limits(fig, float(result.time[0]), float(result.time[-1]))
 
 
@@ -704,7 +711,9 @@ class FigureWorkers:
     """Processes that draw a result's figures in parallel
     (:func:`write_result_figures` split by figure). Started ahead of the
     work that makes the result, they import matplotlib meanwhile; use as a
-    context manager, or call :meth:`close`."""
+    context manager, or call :meth:`close`. The processes are spawned (they
+    re-import the calling script), so a script creates them under
+    ``if __name__ == "__main__":``, as for any process pool."""
 
     def __init__(self, processes: int | None = None) -> None:
         import multiprocessing
