@@ -696,7 +696,8 @@ _COST = {
 
 
 def _warm_up() -> None:
-    """A figure process's start: matplotlib imported and its fonts loaded."""
+    """A figure process's start (after ``_background.start`` has lowered its
+    priority): matplotlib imported (with this module) and its fonts loaded."""
     fig = plt.figure(figsize=(1, 1))
     fig.text(0.5, 0.5, "0")
     fig.canvas.draw()
@@ -721,7 +722,11 @@ class FigureWorkers:
 
         self.processes = max(1, processes or min(2, os.cpu_count() or 1))
         ctx = multiprocessing.get_context("spawn")
-        self._pool = ctx.Pool(self.processes, initializer=_warm_up)
+        from . import _background
+
+        self._pool = ctx.Pool(
+            self.processes, initializer=_background.start, initargs=("morphwing.plotting", "_warm_up")
+        )
 
     def write(self, result, out, aircraft=None, dpi: int = 110) -> list:
         """The figures of ``result`` as PNGs in ``out``, drawn in the

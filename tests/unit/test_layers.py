@@ -13,7 +13,7 @@ PACKAGE = Path(morphwing.__file__).parent
 
 #: Layers from the bottom up; a module may import its own layer and those below.
 LAYERS = (
-    ("_core", "errors", "_validate"),
+    ("_core", "errors", "_validate", "_background"),
     ("description",),
     ("io",),
     ("aero",),
