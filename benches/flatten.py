@@ -42,7 +42,13 @@ def main() -> int:
     for name, kw in configs:
         t0 = time.perf_counter()
         runs[name] = mw.simulate(
-            ac, "flatten", t_end=args.t_end, dt=args.dt, aero=LatticeOptions(**kw), progress=False
+            ac,
+            "flatten",
+            t_end=args.t_end,
+            dt=args.dt,
+            output_dt=args.dt,  # loads recorded at every step
+            aero=LatticeOptions(**kw),
+            progress=False,
         )
         times[name] = time.perf_counter() - t0
         print(f"{name:<10s} {times[name]:8.2f} s wall for {args.t_end:g} s of flight ({ac.n_panels} panels)")

@@ -4,8 +4,8 @@
 
 1. The command itself, timed from the shell's side (a new process each
    time, as a user runs it): median wall time, and the size of what it wrote.
-2. Its phases in one process, in the order the command runs them: start-up
-   (Python and the package), simulate (trim, integration, recording),
+2. Its phases in one process, in the order the command runs them: imports
+   (the package, after the interpreter's own start), simulate (trim, integration, recording),
    write (the compressed NetCDF, the summary), plot (the figures, drawn by
    the figure processes started before the simulation). Each as a share of
    their sum.
@@ -51,7 +51,7 @@ def _phases(repeat: int) -> None:
         "t0 = time.perf_counter()\n"
         "import morphwing as mw\n"
         "from morphwing.cli import _summary\n"
-        "from morphwing.plotting import FigureWorkers\n"
+        "from morphwing.figure_workers import FigureWorkers\n"
         "def main(out):\n"
         "    t1 = time.perf_counter()\n"
         "    workers = FigureWorkers()\n"
@@ -65,7 +65,7 @@ def _phases(repeat: int) -> None:
         "    with workers:\n"
         "        n = len(done())\n"
         "    t4 = time.perf_counter()\n"
-        "    print(json.dumps({'start-up': t1 - t0, 'simulate': t2 - t1, 'write': t3 - t2,\n"
+        "    print(json.dumps({'imports': t1 - t0, 'simulate': t2 - t1, 'write': t3 - t2,\n"
         "                      'plot (after write)': t4 - t3, 'figures': n}))\n"
         "if __name__ == '__main__':\n"
         "    main(sys.argv[1])\n"

@@ -2,7 +2,7 @@
 
 - ``morphwing run MANEUVER|FILE.toml [--aircraft FILE] [--out DIR]`` flies a
   maneuver (default aircraft: the paper's gull-wing) and writes the result
-  (NetCDF and CSV), a summary and the figures.
+  (compressed NetCDF-4, CSV on request), a summary and the figures.
 - ``morphwing sweep MANEUVER --set KEY=VALUES ...`` runs a parameter sweep
   (local processes or ``--dask ADDRESS``) and writes one table.
 - ``morphwing plot RESULT`` redraws the figures of a saved result.
@@ -206,9 +206,9 @@ def _run_parser(sub: argparse._SubParsersAction) -> None:
         help="fly a maneuver and write the result, a summary and figures",
         description=(
             "Trim the aircraft (if the maneuver has a [trim] table), fly the maneuver through "
-            "the actuators with the vortex lattice at every evaluation, and write result.nc "
-            "(compressed NetCDF-4; result.csv too with --format nc,csv), summary.json, summary.txt "
-            "and the figures (PNG) to --out. "
+            "the actuators with the vortex lattice at every evaluation, and write the result "
+            "(result.nc, compressed NetCDF-4, and/or result.csv: --format), summary.json, "
+            "summary.txt and the figures (PNG) to --out. "
             f"Shipped maneuvers: {', '.join(shipped_maneuvers())}; or give a maneuver TOML file "
             "(docs/maneuver-format.md)."
         ),
@@ -221,8 +221,8 @@ def _run_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--output-dt",
         type=float,
-        help="spacing of the recorded times, s (default 0.01, the multiple of --dt nearest it; "
-        "--output-dt equal to --dt records every step)",
+        help="spacing of the recorded times, s (default 0.01; for rk4 the multiple of --dt "
+        "nearest it, and --output-dt equal to --dt records every step)",
     )
     p.add_argument(
         "--format",
@@ -368,19 +368,19 @@ def _summary_text(s: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _write_figures(result, out: Path, aircraft=None, workers=None) -> list[Path]:
-    """The result's figures, drawn by ``workers`` (a started
-    :class:`~morphwing.plotting.FigureWorkers`) or by new ones."""
-    from .plotting import FigureWorkers
+def _write_figures(result, out: Path, aircraft=None) -> list[Path]:
+    """The result's figures, drawn by figure processes."""
+    from .figure_workers import FigureWorkers
 
-    if workers is not None:
-        return workers.write(result, out, aircraft)
     with FigureWorkers() as pool:
         return pool.write(result, out, aircraft)
 
 
 def _run(args: argparse.Namespace) -> int:
+    import contextlib
+
     from .errors import SimulationError
+    from .figure_workers import FigureWorkers
     from .io.aircraft_file import gull_wing
     from .io.maneuver import load_maneuver
     from .simulation.run import simulate
@@ -392,48 +392,50 @@ def _run(args: argparse.Namespace) -> int:
     aircraft = _aircraft(args.aircraft) or gull_wing()
     maneuver = load_maneuver(args.maneuver)
     out = args.out or Path("results") / maneuver.name
-    failed = None
-    workers = None
-    if not args.no_plots:  # started now, they import matplotlib while the flight is simulated
-        from .plotting import FigureWorkers
-
-        workers = FigureWorkers()
-    try:
-        result = simulate(
-            aircraft,
-            maneuver,
-            t_end=args.t_end,
-            dt=args.dt,
-            output_dt=args.output_dt,
-            aero=args.aero,
-            method=args.method,
-            progress=False if args.no_progress else None,
-        )
-    except SimulationError as e:
-        result, failed = e.result, e
-    except BaseException:
-        if workers is not None:
-            workers.terminate()
-        raise
-    out.mkdir(parents=True, exist_ok=True)
-    # The figures are drawn in the worker processes while the files are written here.
-    figures_done = workers.submit(result, out, aircraft) if workers is not None else None
-    written = [result.save(out / f"result.{f}").name for f in formats]
-    summary = _summary(result)
-    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
-    text = _summary_text(summary)
-    (out / "summary.txt").write_text(text, encoding="utf-8")
-    written += ["summary.json", "summary.txt"]
-    figures = []
-    if workers is not None and figures_done is not None:
-        with workers:
-            figures = figures_done()
+    failed = figure_error = None
+    figures: list[Path] = []
+    with contextlib.ExitStack() as stack:
+        # Started now, the figure processes import matplotlib while the flight is
+        # simulated; stopped on any error (and joined at the end).
+        workers = None if args.no_plots else stack.enter_context(FigureWorkers())
+        try:
+            result = simulate(
+                aircraft,
+                maneuver,
+                t_end=args.t_end,
+                dt=args.dt,
+                output_dt=args.output_dt,
+                aero=args.aero,
+                method=args.method,
+                progress=False if args.no_progress else None,
+            )
+        except SimulationError as e:
+            result, failed = e.result, e
+        out.mkdir(parents=True, exist_ok=True)
+        # The figures are drawn in the figure processes while the files are written here.
+        figures_done = workers.submit(result, out, aircraft) if workers is not None and len(result) else None
+        written = [result.save(out / f"result.{f}").name for f in formats]
+        summary = _summary(result)
+        (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
+        text = _summary_text(summary)
+        (out / "summary.txt").write_text(text, encoding="utf-8")
+        written += ["summary.json", "summary.txt"]
+        if figures_done is not None:
+            try:
+                figures = figures_done()
+            except Exception as e:  # the results are written; say what failed
+                figure_error = e
     print(text, end="")
     print(f"wrote {out}/{', '.join(written)}" + (f" and {len(figures)} figures" if figures else ""))
+    if figure_error is not None:
+        print(
+            f"morphwing run: the figures failed: {type(figure_error).__name__}: {figure_error}",
+            file=sys.stderr,
+        )
     if failed is not None:
         print(f"morphwing run: error: {failed}", file=sys.stderr)
         return 3
-    return 0
+    return 1 if figure_error is not None else 0
 
 
 def _sweep_parser(sub: argparse._SubParsersAction) -> None:
@@ -564,9 +566,8 @@ def _plot_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", type=Path, help="folder for the PNGs (default: beside the result)")
     p.add_argument(
         "--aircraft",
-        type=Path,
-        help="aircraft file, for the snapshots along the trajectory (default: the gull-wing "
-        "if the result is of it, else none)",
+        help="aircraft file or gull-wing, for the snapshots along the trajectory (default: the "
+        "gull-wing if the result is of it, else none)",
     )
 
 

@@ -192,45 +192,61 @@ def joint_styles(names) -> list[dict]:
 
 
 def command_events(result, tol: float = 1e-12) -> list[float]:
-    """The times at which the joint commands start to change (a step, or the
-    start of a ramp), read from the recorded commands."""
+    """The times at which the joint commands start to change, read from the
+    recorded commands: the first recorded time with a new command (for a
+    ramp, one output interval after its start), and the start of the run if
+    the joints begin away from their commands."""
     qc = np.asarray(result.q_command)
     t = np.asarray(result.time)
-    if len(t) < 2:
+    if len(t) == 0 or qc.ndim != 2 or qc.shape[1] == 0:
         return []
-    scale = tol * (1.0 + np.abs(qc[:-1]))
-    changing = np.any(np.abs(np.diff(qc, axis=0)) > scale, axis=1)
-    starts = np.flatnonzero(changing & ~np.concatenate([[False], changing[:-1]]))
-    return [float(t[i + 1]) for i in starts]  # the first time with the new command
+    events = []
+    if np.any(np.abs(qc[0] - np.asarray(result.q)[0]) > tol * (1.0 + np.abs(qc[0]))):
+        events.append(float(t[0]))
+    if len(t) > 1:
+        changing = np.any(np.abs(np.diff(qc, axis=0)) > tol * (1.0 + np.abs(qc[:-1])), axis=1)
+        starts = np.flatnonzero(changing & ~np.concatenate([[False], changing[:-1]]))
+        events += [float(t[i + 1]) for i in starts]
+    return events
+
+
+#: At most this many zoomed views per figure (the first command events).
+MAX_ZOOMS = 6
 
 
 def zoom_windows(result, settle: float = 0.01, before: float = 0.2) -> list[tuple[float, float]]:
-    """A time window per command event (:func:`command_events`): from
-    ``before`` s ahead of it to 0.5 s after the joints settle (every |qdot_j|
-    below ``settle`` of its peak until the next event), at least 1.5 s long
-    and not past the next event or the end of the run."""
+    """A time window per command event (:func:`command_events`; events less
+    than 1.5 s apart share one), for the first :data:`MAX_ZOOMS`: from
+    ``before`` s ahead of the event to 0.5 s after the joints settle (every
+    |qdot_j| below ``settle`` of its peak until the next event), at least
+    1.5 s, rounded up to 0.1 s, and ending ``before`` s ahead of the next
+    event (where its own window starts) or at the end of the run."""
     t = np.asarray(result.time)
     qd = np.abs(np.asarray(result.qdot))
-    events = command_events(result)
+    events: list[float] = []
+    for te in command_events(result):
+        if not events or te - events[-1] >= 1.5:
+            events.append(te)
     out = []
-    for k, te in enumerate(events):
-        stop = events[k + 1] if k + 1 < len(events) else float(t[-1])
+    for k, te in enumerate(events[:MAX_ZOOMS]):
+        last_event = k + 1 == len(events)
+        stop = float(t[-1]) if last_event else events[k + 1]
         w = (t >= te) & (t < stop)
         if not w.any():
             continue
         peak = qd[w].max(axis=0)
         moving = np.any(qd[w] > settle * np.where(peak > 0, peak, np.inf), axis=1)
         last = float(t[w][np.flatnonzero(moving)[-1]]) if moving.any() else te
-        t1 = math.ceil(10.0 * max(last + 0.5, te + 1.5)) / 10.0  # a round end, 0.1 s
-        # short of the next event (whose window starts ``before`` ahead of it) and the run's end
-        t1 = min(t1, stop - before if k + 1 < len(events) else float(t[-1]))
+        t1 = math.ceil(10.0 * max(last + 0.5, te + 1.5)) / 10.0
+        t1 = min(t1, float(t[-1]) if last_event else stop - before)
         out.append((max(float(t[0]), te - before), t1))
     return out
 
 
 def _phases_shaded(result) -> list[tuple[str, float, float]]:
-    """The declared phases that are shaded: every one but a first that
-    starts the run (the trimmed flight before any command)."""
+    """The declared phases that are shaded: all of them, but the first
+    where there are several and it starts the run (the trimmed flight
+    before any command)."""
     phases = [(str(p[0]), float(p[1]), float(p[2])) for p in result.attrs.get("phases", []) or [] if p]
     if len(phases) > 1 and phases[0][1] <= float(result.time[0]):
         phases = phases[1:]
@@ -472,9 +488,10 @@ def _mirror_pairs(result, names: list[str], rtol: float = 1e-10) -> dict[int, in
 
 
 def _joint_grid(result, names: list[str], row_height: float = 2.3):
-    """Axes for the joints (left joints in column 0, right in column 1; a
-    right joint identical to its left twin shares its axes), the unused
-    cells hidden. Returns (fig, axes, [(ax, joint index, title)])."""
+    """Axes for the joints: a right joint identical to its left twin shares
+    its axes (those come first, two per row), then each left joint beside
+    its right twin, then the rest; unused cells hidden. Returns (fig, axes,
+    [(ax, joint index, title)])."""
     n = len(result.joint_names)
     twins = _mirror_pairs(result, names)
     shown = [k for k in range(n) if k not in twins]
@@ -545,8 +562,8 @@ def plot_joint_power(result, t_range: tuple[float, float] | None = None) -> Figu
     """Per joint, the actuator power Q_j qdot_j (W; Eq. 35; the paper's
     Figs. 9, 10; > 0 drawn by the actuator, < 0 returned to it) and the
     energy drawn and returned (J, both positive). One colour per joint pair,
-    left wide and pale, right dashed; in the energy panel solid is drawn,
-    dotted returned."""
+    left wide and pale, right dashed; in the energy panel the drawn energy
+    in the joints' styles, the returned energy dotted."""
     t = result.time
     fig, axes = _figure(2, 1, 10.0, 2.8, right=_LEGEND_RIGHT)
     ax1, ax2 = axes[:, 0]
@@ -642,30 +659,34 @@ def result_figures(result, aircraft=None, stems=None):
     ``<stem>_zoom2``, ... for the others: the same figure re-limited, so
     save (or copy) each pair before asking for the next. ``stems``: only the
     figures (with their zooms) of these stems."""
+    from .figure_workers import FIGURES
+
     windows = zoom_windows(result) if "q_command" in result.data else []
-    has_loads = "joint_moment" in result.data
-    makers = [
-        ("joint_angles", lambda: plot_joint_angles(result), False),
-        ("state", lambda: plot_state(result), False),
-        ("morphing_moments", lambda: plot_morphing_moments(result), True),
-        ("trajectory", lambda: plot_trajectory(result, aircraft), False),
-    ]
+    joints = len(result.joint_names) > 0
+    has_loads = joints and "joint_moment" in result.data
+    makers = {
+        "state": lambda: plot_state(result),
+        "morphing_moments": lambda: plot_morphing_moments(result),
+        "trajectory": lambda: plot_trajectory(result, aircraft),
+    }
+    if joints:
+        makers["joint_angles"] = lambda: plot_joint_angles(result)
     if has_loads:
-        makers += [
-            ("joint_moments", lambda: plot_joint_moments(result, "exact"), True),
-            ("joint_moments_paper", lambda: plot_joint_moments(result, "paper"), False),
-            ("joint_power", lambda: plot_joint_power(result), True),
-        ]
-    for stem, make, zoomed in makers:
-        if stems is not None and stem not in stems:
+        makers["joint_moments"] = lambda: plot_joint_moments(result, "exact")
+        makers["joint_moments_paper"] = lambda: plot_joint_moments(result, "paper")
+        makers["joint_power"] = lambda: plot_joint_power(result)
+    for stem, (_, zoomed) in FIGURES.items():
+        if stem not in makers or (stems is not None and stem not in stems):
             continue
-        fig = make()
-        yield stem, fig
-        if zoomed:
-            for k, (t0, t1) in enumerate(windows):
-                _zoom_to(fig, t0, t1)
-                yield f"{stem}_zoom" + (str(k + 1) if k else ""), fig
-        plt.close(fig)
+        fig = makers[stem]()
+        try:
+            yield stem, fig
+            if zoomed:
+                for k, (t0, t1) in enumerate(windows):
+                    _zoom_to(fig, t0, t1)
+                    yield f"{stem}_zoom" + (str(k + 1) if k else ""), fig
+        finally:
+            plt.close(fig)
 
 
 def write_result_figures(result, out, aircraft=None, dpi: int = 110, stems=None) -> list:
@@ -680,94 +701,3 @@ def write_result_figures(result, out, aircraft=None, dpi: int = 110, stems=None)
         fig.savefig(path, dpi=dpi, pil_kwargs={"compress_level": 1})  # 7 % larger, faster
         paths.append(path)
     return paths
-
-
-# The figures of :func:`result_figures` in their order, with their relative
-# drawing times (zooms included), for sharing them among processes.
-_COST = {
-    "joint_angles": 0.4,
-    "state": 1.0,
-    "morphing_moments": 1.7,
-    "trajectory": 0.8,
-    "joint_moments": 2.4,
-    "joint_moments_paper": 1.2,
-    "joint_power": 1.2,
-}
-
-
-def _warm_up() -> None:
-    """A figure process's start (after ``_background.start`` has lowered its
-    priority): matplotlib imported (with this module) and its fonts loaded."""
-    fig = plt.figure(figsize=(1, 1))
-    fig.text(0.5, 0.5, "0")
-    fig.canvas.draw()
-    plt.close(fig)
-
-
-def _draw_group(result, out: str, aircraft, dpi: int, stems: list[str]) -> list[str]:
-    return [str(p) for p in write_result_figures(result, out, aircraft, dpi, stems)]
-
-
-class FigureWorkers:
-    """Processes that draw a result's figures in parallel
-    (:func:`write_result_figures` split by figure). Started ahead of the
-    work that makes the result, they import matplotlib meanwhile; use as a
-    context manager, or call :meth:`close`. The processes are spawned (they
-    re-import the calling script), so a script creates them under
-    ``if __name__ == "__main__":``, as for any process pool."""
-
-    def __init__(self, processes: int | None = None) -> None:
-        import multiprocessing
-        import os
-
-        self.processes = max(1, processes or min(2, os.cpu_count() or 1))
-        ctx = multiprocessing.get_context("spawn")
-        from . import _background
-
-        self._pool = ctx.Pool(
-            self.processes, initializer=_background.start, initargs=("morphwing.plotting", "_warm_up")
-        )
-
-    def write(self, result, out, aircraft=None, dpi: int = 110) -> list:
-        """The figures of ``result`` as PNGs in ``out``, drawn in the
-        processes; returns their paths in the order of :func:`result_figures`."""
-        return self.submit(result, out, aircraft, dpi)()
-
-    def submit(self, result, out, aircraft=None, dpi: int = 110):
-        """:meth:`write` without waiting: returns a function that waits for
-        the figures and returns their paths (or raises a process's error)."""
-        from pathlib import Path
-
-        groups: list[list[str]] = [[] for _ in range(self.processes)]
-        load = [0.0] * self.processes
-        for stem in sorted(_COST, key=_COST.__getitem__, reverse=True):
-            k = load.index(min(load))
-            groups[k].append(stem)
-            load[k] += _COST[stem]
-        jobs = [
-            self._pool.apply_async(_draw_group, (result, str(out), aircraft, dpi, g)) for g in groups if g
-        ]
-        rank = {stem: i for i, stem in enumerate(_COST)}
-
-        def wait() -> list:
-            paths = [Path(p) for job in jobs for p in job.get()]
-            return sorted(paths, key=lambda p: (rank.get(p.stem.split("_zoom")[0], len(rank)), p.stem))
-
-        return wait
-
-    def close(self) -> None:
-        self._pool.close()
-        self._pool.join()
-
-    def terminate(self) -> None:
-        self._pool.terminate()
-        self._pool.join()
-
-    def __enter__(self) -> FigureWorkers:
-        return self
-
-    def __exit__(self, exc_type, exc, tb) -> None:
-        if exc_type is None:
-            self.close()
-        else:
-            self.terminate()

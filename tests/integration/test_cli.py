@@ -120,7 +120,14 @@ def test_the_shipped_aircraft_is_named_on_every_command(tmp_path, capsys):
     by_name = json.loads(capsys.readouterr().out)
     r = mw.analyze(mw.gull_wing(), mw.OperatingPoint(70.0, 2.0))
     assert by_name["CL"] == r.CL
-    assert main(["plot-aircraft", "gull-wing", "-o", str(tmp_path / "g.png")]) == 0
+    assert main(["plot-aircraft", "gull-wing", "-o", str(tmp_path / "g.png"), "--title", "T"]) == 0
     assert (tmp_path / "g.png").stat().st_size > 0
-    assert main(["stability", "--aircraft", "gull-wing"]) == 0
+    man = tmp_path / "m.toml"
+    man.write_text('name = "m"\nt_end = 0.05\ndt = 0.01\n[trim]\nspeed = 70.0\naltitude = 1000.0\n')
+    out = tmp_path / "run"
+    assert main(["run", str(man), "--aircraft", "gull-wing", "--out", str(out), "--no-progress"]) == 0
+    assert mw.load_result(out / "result.nc").attrs["aircraft"] == "gull-wing"
+    assert (
+        main(["plot", str(out / "result.nc"), "--aircraft", "gull-wing", "--out", str(tmp_path / "p")]) == 0
+    )
     assert main(["aero", "no-such-aircraft", "--speed", "70", "--alpha-deg", "2"]) == 2

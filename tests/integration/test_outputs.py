@@ -3,11 +3,14 @@ figures and their zoom windows."""
 
 from __future__ import annotations
 
+import multiprocessing
+
 import numpy as np
 import pytest
 
 import morphwing as mw
 from morphwing import plotting
+from morphwing.figure_workers import FIGURES, FigureWorkers
 from morphwing.io.maneuver import Command, Maneuver
 
 
@@ -48,9 +51,9 @@ def test_an_invalid_output_interval_is_refused_by_name(gull, value):
 
 def test_the_shipped_step_is_converged():
     """RK4's error falls as dt^4: the shipped maneuvers' 5-ms step gives the
-    joint moments of a 2.5-ms run over the flattening and its settling to
-    below 1e-7 of their peak (7e-9 measured over the whole 60 s) and the body
-    rates to 1e-6 of theirs (9e-8 measured)."""
+    joint moments of a 2.5-ms run over the trim and the first 1.5 s of the
+    flattening to below 1e-7 of their peak (7e-9 measured over the whole
+    60 s) and the body rates to 1e-6 of theirs (9e-8 measured)."""
     ac = mw.gull_wing()
     man = mw.load_maneuver("flatten")
     assert man.dt == pytest.approx(0.005)
@@ -95,36 +98,45 @@ def test_uncompressed_netcdf3_files_still_load(gull, tmp_path):
     path = tmp_path / "old.nc"
     r.to_dataset().to_netcdf(path, engine="scipy")
     back = mw.load_result(path)
-    assert back.joint_names == r.joint_names
-    np.testing.assert_array_equal(back.joint_moment, r.joint_moment)
+    assert back.joint_names == r.joint_names and back.attrs["maneuver"] == "short"
+    for key, arr in r.data.items():
+        np.testing.assert_array_equal(back.data[key], arr, err_msg=key)
 
 
 def test_command_events_and_zoom_windows_come_from_the_commands(gull):
-    """A step at 0.1 s and a ramp from 0.5 s are two events; each zoom
-    window starts 0.2 s ahead of its event and ends before the next one."""
+    """A step at 0.1 s and a ramp from 2.0 s are two events (the ramp seen at
+    the first record with a new command, 2.01 s); the first window runs from
+    the run's start to 1.6 s (1.5 s after its event, the joints settled
+    before), the second from 0.2 s ahead of its event to 0.5 s after the
+    joints settle, rounded up to 0.1 s. Events closer than 1.5 s share one
+    window."""
     man = Maneuver(
         "two",
-        1.5,
+        4.0,
         (
             Command(("left_wing", "right_wing"), "step", 0.1, 0.0),
-            Command(("left_winglet",), "ramp", 0.5, 0.0, 0.8),
+            Command(("left_winglet",), "ramp", 2.0, 0.0, 2.3),
         ),
         mw.TrimSpec(70.0, 1000.0),
     )
     r = mw.simulate(gull, man, progress=False)
-    events = plotting.command_events(r)
-    assert events == pytest.approx([0.1, 0.51])
-    windows = plotting.zoom_windows(r)
-    assert len(windows) == 2
-    assert windows[0][0] == pytest.approx(0.0) and windows[0][1] <= 0.51
-    assert windows[1][0] == pytest.approx(0.31) and windows[1][1] <= 1.5
+    assert plotting.command_events(r) == pytest.approx([0.1, 2.01])
+    (a0, a1), (b0, b1) = plotting.zoom_windows(r)
+    assert (a0, a1) == pytest.approx((0.0, 1.6))
+    k = r.time >= 2.01
+    qd = np.abs(r.qdot[k])
+    moving = np.any(qd > 0.01 * np.where(qd.max(axis=0) > 0, qd.max(axis=0), np.inf), axis=1)
+    settled = r.time[k][np.flatnonzero(moving)[-1]]
+    assert b0 == pytest.approx(1.81) and b1 == pytest.approx(np.ceil(10 * max(settled + 0.5, 3.51)) / 10)
+    near = Maneuver("near", 2.0, (*man.commands[:1], Command(("left_winglet",), "step", 0.6, 0.0)), man.trim)
+    assert len(plotting.zoom_windows(mw.simulate(gull, near, progress=False))) == 1
 
 
 def test_joint_styles_keep_identical_left_and_right_curves_visible():
     names = ("left_wing", "left_tip", "right_wing", "right_tip", "fin")
     st = plotting.joint_styles(names)
     assert st[0]["color"] == st[2]["color"] and st[1]["color"] == st[3]["color"]
-    assert st[0]["color"] != st[1]["color"] != st[4]["color"]
+    assert len({st[0]["color"], st[1]["color"], st[4]["color"]}) == 3
     assert st[0]["ls"] == "-" and st[2]["ls"] != "-" and st[0]["lw"] > st[2]["lw"]
 
 
@@ -135,10 +147,10 @@ def test_figures_of_a_symmetric_run(gull, tmp_path):
     processes write the same files as one process does."""
     man = Maneuver(
         "sym",
-        1.2,
+        2.5,
         (
             Command(("left_wing", "right_wing", "left_winglet", "right_winglet"), "step", 0.1, 0.0),
-            Command(("left_wing", "right_wing", "left_winglet", "right_winglet"), "step", 0.6, "start"),
+            Command(("left_wing", "right_wing", "left_winglet", "right_winglet"), "step", 1.7, "start"),
         ),
         mw.TrimSpec(70.0, 1000.0),
     )
@@ -151,11 +163,28 @@ def test_figures_of_a_symmetric_run(gull, tmp_path):
     state = plotting.plot_state(r)
     lo, hi = state.axes[5].get_ylim()
     assert hi - lo >= 0.2
+    assert all(ax.has_data() for ax in fig.axes if ax.get_visible())
     (tmp_path / "one").mkdir()
     serial = plotting.write_result_figures(r, tmp_path / "one")
-    names = sorted(p.name for p in serial)
-    assert "joint_moments_zoom.png" in names and "joint_moments_zoom2.png" in names
+    assert len(plotting.command_events(r)) == 2
+    zoomed = [s for s, (_, z) in FIGURES.items() if z]
+    expected = [[s] + ([f"{s}_zoom", f"{s}_zoom2"] if s in zoomed else []) for s in FIGURES]
+    assert [p.stem for p in serial] == [s for group in expected for s in group]
     (tmp_path / "two").mkdir()
-    with plotting.FigureWorkers(2) as workers:
+    with FigureWorkers(2) as workers:
         parallel = workers.write(r, tmp_path / "two")
-    assert sorted(p.name for p in parallel) == names
+    assert [p.name for p in parallel] == [p.name for p in serial]
+    assert multiprocessing.active_children() == []
+
+
+def test_a_failed_run_keeps_its_last_accepted_state_between_output_times(gull):
+    """Recording every second step, a run that fails keeps the state of the
+    last step it accepted (one step before the failure time), not only the
+    last output time."""
+    init = {"velocity_body": [40.0, 0.0, 5.0], "omega_body": [0.0, 3.0, 0.0], "altitude": 500.0}
+    r = mw.simulate(
+        gull, None, t_end=5.0, dt=0.005, initial=init, thrust=False, progress=False, raise_on_failure=False
+    )
+    assert r.status == "failed" and r.attrs["output_dt"] == pytest.approx(0.01)
+    assert r.time[-1] == pytest.approx(r.failure_time - 0.005)
+    assert np.all(np.diff(r.time) > 0)

@@ -374,7 +374,6 @@ def test_cli_run_writes_result_summary_and_figures_that_load_back(tmp_path):
     assert sorted(p.name for p in lean.iterdir()) == ["result.nc", "summary.json", "summary.txt"]
     assert len(mw.load_result(lean / "result.nc")) == 16  # 0.3 s every 20 ms
     assert main(["run", str(man), "--out", str(lean), "--format", "nc,hdf"]) == 2
-    assert not (tmp_path / "never").exists()
     assert main(["run", str(man), "--out", str(tmp_path / "never"), "--output-dt", "-1"]) == 2
     assert not (tmp_path / "never").exists()  # a refused run leaves no folder behind
 

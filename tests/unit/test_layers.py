@@ -21,7 +21,7 @@ LAYERS = (
     ("integrate",),
     ("simulation",),
     ("sweep",),
-    ("plotting",),
+    ("plotting", "figure_workers"),
     ("cli",),
 )
 RANK = {name: k for k, names in enumerate(LAYERS) for name in names}

@@ -74,9 +74,11 @@ def run_rk4(flight, recorder, x0, t_end, *, dt, output_dt, alpha_limit, v0, prog
     reason = None
     t = 0.0
     bar = progress_bar(t_end, progress, f"{attrs['maneuver'] or 'simulation'} ({attrs['aero']})")
+    recorded = False  # whether the state at t is in the record
     try:
         for k in range(n + 1):
             t = round(k * dt, 12)  # grid times exact to 1e-12 s, so commands at them line up
+            recorded = False
             try:
                 qdd = flight.joint_accelerations(t, x[lay.q], x[lay.qdot], x)
                 if k > 0:
@@ -84,6 +86,7 @@ def run_rk4(flight, recorder, x0, t_end, *, dt, output_dt, alpha_limit, v0, prog
                 if k % every == 0 or k == n:
                     k1, record, rho = flight.record(t, x, qdd)
                     rec.add(t, x, qdd, record, rho)
+                    recorded = True
                 else:
                     k1 = flight.derivative_at(t, x, qdd)
             except MorphwingError as e:
@@ -94,13 +97,17 @@ def run_rk4(flight, recorder, x0, t_end, *, dt, output_dt, alpha_limit, v0, prog
             try:
                 x_new = rk4_step(flight, t, x, dt, k1)
             except MorphwingError as e:
-                t += dt
                 reason = f"{type(e).__name__}: {e}"
-                break
-            why = check_state(x_new, flight, alpha_limit, v0)
-            if why is not None:
+            else:
+                reason = check_state(x_new, flight, alpha_limit, v0)
+            if reason is not None:
+                if not recorded:  # keep the last accepted state, between output times
+                    try:
+                        _, record, rho = flight.record(t, x, qdd)
+                        rec.add(t, x, qdd, record, rho)
+                    except MorphwingError:
+                        pass
                 t += dt
-                reason = why
                 break
             x = x_new
             if k % 20 == 0:

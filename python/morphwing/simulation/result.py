@@ -3,7 +3,8 @@ every state, the accelerations, the morphing forces F1..F4 and moments
 M1..M4, the aerodynamic, drag and thrust loads, the aerodynamic coefficients
 and the derived flight variables, each with its unit.
 
-``save(path)`` writes NetCDF-4 (``.nc``, via xarray and netCDF4: the
+``save(path)`` writes NetCDF-4 (``.nc``, with netCDF4, in the layout of
+:meth:`SimulationResult.to_dataset`, which xarray reads back: the
 variables, their units and the run's attributes, compressed losslessly) or
 CSV (``.csv``, one column per component, ``name[unit]`` headers);
 :func:`load_result` reads either back (and the uncompressed NetCDF-3 files
@@ -115,12 +116,12 @@ class SimulationResult:
         df.attrs["units"] = units
         return df
 
-    def to_dataset(self):
-        """An xarray Dataset (dimension ``time`` and one per component set)."""
-        import xarray as xr
-
-        coords: dict[str, Any] = {"time": ("time", self.time, {"units": "s"})}
-        coords["joint"] = ("joint", list(self.joint_names))
+    def _layout(self):
+        """The file layout shared by :meth:`to_dataset` and the NetCDF
+        writer: the component labels per dimension (``joint`` and one
+        ``<name>_component`` per vector output), each output's (dimensions,
+        values, attributes), and the run's attributes as NetCDF values."""
+        labels: dict[str, tuple[str, ...]] = {"joint": tuple(self.joint_names)}
         variables = {}
         for name, arr in self.data.items():
             comps = self._components(name)
@@ -128,30 +129,30 @@ class SimulationResult:
             if name in OUTPUTS:
                 attrs["long_name"] = OUTPUTS[name].description
             if arr.ndim == 1:
-                variables[name] = (("time",), arr, attrs)
+                dims: tuple[str, ...] = ("time",)
             elif comps is not None and comps == self.joint_names:
-                variables[name] = (("time", "joint"), arr, attrs)
+                dims = ("time", "joint")
             else:
-                dim = f"{name}_component"
-                labels = comps or tuple(str(i) for i in range(arr.shape[1]))
-                coords[dim] = (dim, list(labels))
-                variables[name] = (("time", dim), arr, attrs)
-        attrs = {
-            k: (
-                v.item()
-                if isinstance(v, np.generic)
-                else v
-                if isinstance(v, str | int | float)
-                else json.dumps(v)
-            )
-            for k, v in self.attrs.items()
-        }
-        attrs.update(
+                dims = ("time", f"{name}_component")
+                labels[dims[1]] = comps or tuple(str(i) for i in range(arr.shape[1]))
+            variables[name] = (dims, arr, attrs)
+        run = {k: (v.item() if isinstance(v, np.generic) else v) for k, v in self.attrs.items()}
+        run = {k: (v if isinstance(v, str | int | float) else json.dumps(v)) for k, v in run.items()}
+        run.update(
             status=self.status,
             failure_time=float("nan") if self.failure_time is None else self.failure_time,
             failure_reason=self.failure_reason or "",
         )
-        return xr.Dataset(variables, coords=coords, attrs=attrs)
+        return labels, variables, run
+
+    def to_dataset(self):
+        """An xarray Dataset (dimension ``time`` and one per component set)."""
+        import xarray as xr
+
+        labels, variables, run = self._layout()
+        coords: dict[str, Any] = {"time": ("time", self.time, {"units": "s"})}
+        coords.update({dim: (dim, list(names)) for dim, names in labels.items()})
+        return xr.Dataset(variables, coords=coords, attrs=run)
 
     def _write_netcdf(self, path: Path) -> None:
         """NetCDF-4 with the layout of :meth:`to_dataset` (xarray reads it
@@ -160,42 +161,23 @@ class SimulationResult:
         exponent bytes; level 1 compresses nearly as well as 9, faster)."""
         import netCDF4
 
+        labels, variables, run = self._layout()
         packed = {"zlib": True, "complevel": 1, "shuffle": True}
         with netCDF4.Dataset(path, "w", format="NETCDF4") as nc:
             nc.createDimension("time", len(self.time))
             tv = nc.createVariable("time", "f8", ("time",), **packed)
             tv[:] = self.time
             tv.units = "s"
-            labels: dict[str, tuple[str, ...]] = {"joint": tuple(self.joint_names)}
-            for name, arr in self.data.items():
-                comps = self._components(name)
-                if arr.ndim == 1:
-                    dims: tuple[str, ...] = ("time",)
-                elif comps is not None and comps == self.joint_names:
-                    dims = ("time", "joint")
-                else:
-                    dim = f"{name}_component"
-                    labels[dim] = comps or tuple(str(i) for i in range(arr.shape[1]))
-                    dims = ("time", dim)
-                for dim in dims[1:]:
-                    if dim not in nc.dimensions:
-                        nc.createDimension(dim, len(labels[dim]))
-                        lv = nc.createVariable(dim, str, (dim,))
-                        for i, label in enumerate(labels[dim]):
-                            lv[i] = label
+            for dim, names in labels.items():
+                nc.createDimension(dim, len(names))
+                lv = nc.createVariable(dim, str, (dim,))
+                for i, label in enumerate(names):
+                    lv[i] = label
+            for name, (dims, arr, attrs) in variables.items():
                 v = nc.createVariable(name, "f8", dims, **packed)
                 v[:] = arr
-                v.units = self.unit(name)
-                if name in OUTPUTS:
-                    v.long_name = OUTPUTS[name].description
-            attrs = {k: (v.item() if isinstance(v, np.generic) else v) for k, v in self.attrs.items()}
-            attrs = {k: (v if isinstance(v, str | int | float) else json.dumps(v)) for k, v in attrs.items()}
-            attrs.update(
-                status=self.status,
-                failure_time=float("nan") if self.failure_time is None else self.failure_time,
-                failure_reason=self.failure_reason or "",
-            )
-            nc.setncatts(attrs)
+                v.setncatts(attrs)
+            nc.setncatts(run)
 
     def save(self, path: str | Path) -> Path:
         """Write the result to ``path``: ``.nc`` (NetCDF) or ``.csv``."""
@@ -314,11 +296,10 @@ def load_result(path: str | Path) -> SimulationResult:
             nc.set_auto_mask(False)
             time = np.asarray(nc["time"][:], dtype=float)
             joints = labels(nc["joint"])
-            skip = {"time", "joint"} | {d for d in nc.dimensions if d.endswith("_component")}
             data = {
                 name: np.asarray(var[:], dtype=float)
                 for name, var in nc.variables.items()
-                if name not in skip and name not in nc.dimensions
+                if name not in nc.dimensions  # the coordinates: time, joint, *_component
             }
             attrs = {k: nc.getncattr(k) for k in nc.ncattrs()}
     except (OSError, ValueError, TypeError, KeyError, IndexError) as e:

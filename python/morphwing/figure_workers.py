@@ -1,0 +1,113 @@
+"""Processes that draw a simulation result's figures in parallel
+(:class:`FigureWorkers`), and the registry of those figures
+(:data:`FIGURES`). This module does not import matplotlib: the processes
+do, at a lower priority, while the caller is still simulating."""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+import re
+from pathlib import Path
+
+from . import _background
+
+#: The figures of :func:`morphwing.plotting.result_figures`, in their order:
+#: stem -> (relative drawing time with its zooms, whether it has zooms).
+FIGURES: dict[str, tuple[float, bool]] = {
+    "joint_angles": (0.4, False),
+    "state": (1.0, False),
+    "morphing_moments": (1.7, True),
+    "trajectory": (0.8, False),
+    "joint_moments": (2.4, True),
+    "joint_moments_paper": (1.2, False),
+    "joint_power": (1.2, True),
+}
+
+
+def _warm_up() -> None:
+    """A figure process's start (its priority already lowered): matplotlib
+    and the plotting module imported, the fonts loaded."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from . import plotting  # noqa: F401
+
+    fig = plt.figure(figsize=(1, 1))
+    fig.text(0.5, 0.5, "0")
+    fig.canvas.draw()
+    plt.close(fig)
+
+
+def _draw_group(result, out: str, aircraft, dpi: int, stems: list[str]) -> list[str]:
+    from .plotting import write_result_figures
+
+    return [str(p) for p in write_result_figures(result, out, aircraft, dpi, stems)]
+
+
+def _order(path: Path) -> tuple[int, int]:
+    """A figure file's place in the order of ``result_figures``."""
+    stem, _, zoom = path.stem.partition("_zoom")
+    rank = list(FIGURES).index(stem) if stem in FIGURES else len(FIGURES)
+    return rank, (0 if path.stem == stem else int(zoom) if re.fullmatch(r"\d+", zoom) else 1)
+
+
+class FigureWorkers:
+    """Processes that draw a result's figures in parallel (the work of
+    :func:`morphwing.plotting.write_result_figures` split by figure).
+    Started ahead of the work that makes the result, they import
+    matplotlib meanwhile at a lower priority; use as a context manager, or
+    call :meth:`close` (or :meth:`terminate`). The processes are spawned
+    (they re-import the calling script), so a script creates them under
+    ``if __name__ == "__main__":``, as for any process pool."""
+
+    def __init__(self, processes: int | None = None) -> None:
+        self.processes = max(1, processes or min(2, os.cpu_count() or 1))
+        ctx = multiprocessing.get_context("spawn")
+        self._pool = ctx.Pool(
+            self.processes,
+            initializer=_background.start,
+            initargs=("morphwing.figure_workers", "_warm_up"),
+        )
+
+    def write(self, result, out, aircraft=None, dpi: int = 110) -> list[Path]:
+        """The figures of ``result`` as PNGs in ``out``, drawn in the
+        processes; returns their paths in the order of ``result_figures``."""
+        return self.submit(result, out, aircraft, dpi)()
+
+    def submit(self, result, out, aircraft=None, dpi: int = 110):
+        """:meth:`write` without waiting: returns a function that waits for
+        the figures and returns their paths (or raises a process's error)."""
+        groups: list[list[str]] = [[] for _ in range(self.processes)]
+        load = [0.0] * self.processes
+        for stem in sorted(FIGURES, key=lambda s: FIGURES[s][0], reverse=True):
+            k = load.index(min(load))
+            groups[k].append(stem)
+            load[k] += FIGURES[stem][0]
+        jobs = [
+            self._pool.apply_async(_draw_group, (result, str(out), aircraft, dpi, g)) for g in groups if g
+        ]
+
+        def wait() -> list[Path]:
+            return sorted((Path(p) for job in jobs for p in job.get()), key=_order)
+
+        return wait
+
+    def close(self) -> None:
+        self._pool.close()
+        self._pool.join()
+
+    def terminate(self) -> None:
+        self._pool.terminate()
+        self._pool.join()
+
+    def __enter__(self) -> FigureWorkers:
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        if exc_type is None:
+            self.close()
+        else:
+            self.terminate()
