@@ -87,3 +87,27 @@ def test_strip_lift_coefficients_integrate_to_the_wing_lift(name):
         # mid-semispan, a constant-chord swept wing's section cl is near its CL
         mid = np.argmin(np.abs(s.point[:, 1] - 1.25))
         assert 0.8 * r.CL < s.cl[mid] < 1.2 * r.CL
+
+
+def test_deferred_strip_loads_and_trefftz_drag_are_those_of_their_solution():
+    """The strip loads and the Trefftz drag are computed when first asked for,
+    from the solution they belong to: a result read after later solves of
+    the same model still gives its own (the lift per strip sums to its CL
+    times q S, and a fresh model's result agrees to round-off); a pickled
+    result carries them."""
+    import pickle
+
+    ac = _wing((mw.Section((0.0, 0.0, 0.0), 1.0), mw.Section((-0.3, 2.0, 0.2), 0.6)), area=3.2, span=4.0)
+    model = mw.AeroModel(ac)
+    first = model.analyze(mw.OperatingPoint(30.0, 3.0))
+    for alpha in (5.0, 7.0, -2.0):
+        model.analyze(mw.OperatingPoint(30.0, alpha))
+    fresh = mw.AeroModel(ac).analyze(mw.OperatingPoint(30.0, 3.0))
+    s = first.spanwise
+    q = first.operating_point.dynamic_pressure
+    assert np.nansum(s.lift_per_span * s.width) == pytest.approx(first.CL * q * 3.2, rel=1e-12)
+    np.testing.assert_allclose(s.cl, fresh.spanwise.cl, rtol=1e-12, atol=1e-14)
+    assert first.CD_i_trefftz == pytest.approx(fresh.CD_i_trefftz, rel=1e-12)
+    back = pickle.loads(pickle.dumps(first))
+    assert back.CD_i_trefftz == first.CD_i_trefftz
+    np.testing.assert_array_equal(back.spanwise.cl, s.cl)

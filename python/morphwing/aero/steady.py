@@ -16,6 +16,7 @@ about the reference point (Cl, Cn on the span, Cm on the chord).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -117,7 +118,8 @@ class SteadyResult:
     ``gamma`` (n_panels,) holds the horseshoe circulations, m^2/s (positive by
     the right-hand rule about each bound leg); ``panel_force_body``
     (n_panels, 3) the force on each bound leg, N, body axes; ``spanwise`` the
-    loading per strip.
+    loading per strip. ``CD_i_trefftz`` and ``spanwise`` are computed when
+    first asked for, so that a re-solve costs only the solve.
     """
 
     operating_point: OperatingPoint
@@ -127,12 +129,35 @@ class SteadyResult:
     Cl: float
     Cm: float
     Cn: float
-    CD_i_trefftz: float
     force_body: NDArray[np.float64] = field(repr=False)
     moment_body: NDArray[np.float64] = field(repr=False)
     gamma: NDArray[np.float64] = field(repr=False)
     panel_force_body: NDArray[np.float64] = field(repr=False)
-    spanwise: SpanwiseLoading = field(repr=False)
+    #: How to compute ``CD_i_trefftz`` and ``spanwise`` (on first access).
+    deferred: dict[str, Callable[[], Any]] = field(default_factory=dict, repr=False, compare=False)
+
+    def _deferred(self, name: str) -> Any:
+        values = self.__dict__.setdefault("_values", {})
+        if name not in values:
+            values[name] = self.deferred[name]()
+        return values[name]
+
+    def __getstate__(self) -> dict:
+        """Pickled with the deferred values computed (not the functions)."""
+        state = dict(self.__dict__)
+        state["_values"] = {name: self._deferred(name) for name in self.deferred}
+        state["deferred"] = {}
+        return state
+
+    @property
+    def CD_i_trefftz(self) -> float:
+        """The Trefftz-plane induced drag coefficient (computed when first asked for)."""
+        return self._deferred("CD_i_trefftz")
+
+    @property
+    def spanwise(self) -> SpanwiseLoading:
+        """The loading per strip (computed when first asked for)."""
+        return self._deferred("spanwise")
 
     def to_dict(self) -> dict[str, Any]:
         """The printed quantities as plain Python values (the CLI's ``--json``)."""
@@ -206,13 +231,17 @@ class AeroModel:
         w = np.asarray(op.rates, dtype=float)
         gamma, panel_force, _ = self.lattice.solve_rigid(v, w, op.density)
         ref = self.aircraft.reference
-        r = self.force_points - np.asarray(ref.point)[None, :]
         force = panel_force.sum(axis=0)
-        moment = np.cross(r, panel_force).sum(axis=0)
+        # sum_i r_i x f_i from the 3 x 3 sums sum_i r_i f_i^T (one product, not n cross products)
+        rf = (self.force_points - np.asarray(ref.point)[None, :]).T @ panel_force
+        moment = np.array([rf[1, 2] - rf[2, 1], rf[2, 0] - rf[0, 2], rf[0, 1] - rf[1, 0]])
         a = math.radians(op.alpha_deg)
         lift_dir = np.array([math.sin(a), 0.0, -math.cos(a)])
         qs = op.dynamic_pressure * ref.area
-        drag_trefftz = self.lattice.trefftz_drag(gamma, op.density)
+        deferred = {
+            "CD_i_trefftz": lambda: float(self.lattice.trefftz_drag(gamma, op.density) / qs),
+            "spanwise": lambda: self._spanwise(gamma, panel_force, lift_dir, op.dynamic_pressure),
+        }
         return SteadyResult(
             operating_point=op,
             CL=float(force @ lift_dir / qs),
@@ -221,12 +250,11 @@ class AeroModel:
             Cl=float(moment[0] / (qs * ref.span)),
             Cm=float(moment[1] / (qs * ref.chord)),
             Cn=float(moment[2] / (qs * ref.span)),
-            CD_i_trefftz=float(drag_trefftz / qs),
             force_body=force,
             moment_body=moment,
             gamma=gamma,
             panel_force_body=panel_force,
-            spanwise=self._spanwise(gamma, panel_force, lift_dir, op.dynamic_pressure),
+            deferred=deferred,
         )
 
     def _spanwise(
@@ -238,11 +266,38 @@ class AeroModel:
     ) -> SpanwiseLoading:
         s = self.strip_of_panel
         n_strips = int(self.mesh_of_strip.size)
-        count = np.bincount(s, minlength=n_strips).astype(float)
 
         def strip_sum(x: NDArray[np.float64]) -> NDArray[np.float64]:
             return np.bincount(s, weights=x, minlength=n_strips)
 
+        point, width, width_along, chord, chord_normal = self._strip_geometry(strip_sum)
+        lift = strip_sum(panel_force @ lift_dir)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            # a strip with no span in the y-z plane (a horizontal chordwise
+            # strip) carries no lift per span: NaN, not an error
+            lift_per_span = lift / width
+        return SpanwiseLoading(
+            surface=tuple(self.mesh_names[k] for k in self.mesh_of_strip),
+            point=point,
+            width=width,
+            chord=chord,
+            circulation=strip_sum(gamma),
+            lift_per_span=lift_per_span,
+            cl=lift_per_span / (q * chord),
+            width_along_bound=width_along,
+            chord_normal=chord_normal,
+        )
+
+    def _strip_geometry(self, strip_sum):
+        """Per strip (made once per model): the mean force point, the width
+        in the y-z plane and along the bound leg, the chord along the
+        section lines and normal to the bound leg."""
+        cached = self.__dict__.get("_strips")
+        if cached is not None:
+            return cached
+        s = self.strip_of_panel
+        n_strips = int(self.mesh_of_strip.size)
+        count = np.bincount(s, minlength=n_strips).astype(float)
         point = np.stack([strip_sum(self.force_points[:, k]) for k in range(3)], axis=1) / count[:, None]
         lead = self.lattice.chord_indices == 0
         bound = np.asarray(self.bound_vectors)
@@ -260,22 +315,8 @@ class AeroModel:
         e = e_strip[s]
         normal = c - np.einsum("pi,pi->p", c, e)[:, None] * e
         chord_normal = strip_sum(np.linalg.norm(normal, axis=1))
-        lift = strip_sum(panel_force @ lift_dir)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            # a strip with no span in the y-z plane (a horizontal chordwise
-            # strip) carries no lift per span: NaN, not an error
-            lift_per_span = lift / width
-        return SpanwiseLoading(
-            surface=tuple(self.mesh_names[k] for k in self.mesh_of_strip),
-            point=point,
-            width=width,
-            chord=chord,
-            circulation=strip_sum(gamma),
-            lift_per_span=lift_per_span,
-            cl=lift_per_span / (q * chord),
-            width_along_bound=width_along,
-            chord_normal=chord_normal,
-        )
+        self._strips = (point, width, width_along, chord, chord_normal)
+        return self._strips
 
 
 def analyze(aircraft: Aircraft, op: OperatingPoint) -> SteadyResult:

@@ -288,9 +288,12 @@ class Aircraft:
         frame, with each surface moved with its body to the joint coordinates
         ``q`` (default: the reference configuration ``q0``; an aircraft
         without bodies is rigid)."""
-        meshes = [(s, m) for s in self.surfaces for m in s.mesh()]
+        local = self.__dict__.get("_local_corners")  # each mesh's corners in its body's frame, made once
+        if local is None:
+            local = [(s.body, m.panel_corners()) for s in self.surfaces for m in s.mesh()]
+            object.__setattr__(self, "_local_corners", local)
         if not self.bodies:
-            return np.concatenate([m.panel_corners() for _, m in meshes], axis=0)
+            return np.concatenate([c for _, c in local], axis=0)
         q = self.q0 if q is None else np.ascontiguousarray(q, dtype=float)
         model = self.compile()
         if q.shape != (model.n_joints,):
@@ -298,9 +301,8 @@ class Aircraft:
         rot, trans = model.body_poses(q)
         index = {name: k for k, name in enumerate(self.body_order)}
         out = []
-        for s, m in meshes:
-            k = index[s.body] if s.body is not None else 0
-            c = m.panel_corners()
+        for body, c in local:
+            k = index[body] if body is not None else 0
             out.append(c @ rot[k].T + trans[k])
         return np.ascontiguousarray(np.concatenate(out, axis=0))
 

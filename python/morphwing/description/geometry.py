@@ -278,6 +278,23 @@ class Surface:
             + chord * camber_z[:, None] * up[None, :]
         )
 
+    @staticmethod
+    def _stations(le, chord, twist_deg, camber_z, axis, t_chord) -> NDArray[np.float64]:
+        """:meth:`_station` for ``m`` stations at once: ``le`` and ``axis``
+        (m, 3), ``chord`` and ``twist_deg`` (m,), ``camber_z`` (m, n_chord +
+        1); returns (m, n_chord + 1, 3)."""
+        angle = np.radians(twist_deg)
+        c, s = np.cos(angle)[:, None], np.sin(angle)[:, None]
+        v = np.array([-1.0, 0.0, 0.0])
+        # Rodrigues: v c + (axis x v) s + axis (axis . v)(1 - c)
+        chord_dir = v[None, :] * c + np.cross(axis, v[None, :]) * s + axis * (axis @ v)[:, None] * (1.0 - c)
+        up = np.cross(chord_dir, axis)
+        return (
+            le[:, None, :]
+            + (chord[:, None] * t_chord[None, :])[:, :, None] * chord_dir[:, None, :]
+            + (chord[:, None] * camber_z)[:, :, None] * up[:, None, :]
+        )
+
     @property
     def n_panels(self) -> int:
         """Panels of the surface, its mirror image included."""
@@ -291,25 +308,26 @@ class Surface:
         axes = self._spanwise_axes()
         cambers = [naca4_mean_line(c.camber, t_chord) if c.camber else np.zeros_like(t_chord) for c in secs]
         le = [np.asarray(c.le) for c in secs]
-        columns = [self._station(le[0], secs[0].chord, secs[0].twist_deg, cambers[0], axes[0], t_chord)]
+        columns = [self._station(le[0], secs[0].chord, secs[0].twist_deg, cambers[0], axes[0], t_chord)[None]]
         for k, (n, law) in enumerate(zip(self.spanwise, self.spacing, strict=True)):  # type: ignore[arg-type]
             a, b = secs[k], secs[k + 1]
             # Stations inside an interval twist about the interval's own axis.
             d = le[k + 1] - le[k]
             d[0] = 0.0
             interval_axis = d / np.linalg.norm(d)
-            for tk in spacing(law, n)[1:]:
-                columns.append(
-                    self._station(
-                        (1.0 - tk) * le[k] + tk * le[k + 1],
-                        (1.0 - tk) * a.chord + tk * b.chord,
-                        (1.0 - tk) * a.twist_deg + tk * b.twist_deg,
-                        (1.0 - tk) * cambers[k] + tk * cambers[k + 1],
-                        axes[k + 1] if tk == 1.0 else interval_axis,
-                        t_chord,
-                    )
+            tk = spacing(law, n)[1:]
+            axis = np.where((tk == 1.0)[:, None], axes[k + 1][None, :], interval_axis[None, :])
+            columns.append(
+                self._stations(
+                    (1.0 - tk)[:, None] * le[k] + tk[:, None] * le[k + 1],
+                    (1.0 - tk) * a.chord + tk * b.chord,
+                    (1.0 - tk) * a.twist_deg + tk * b.twist_deg,
+                    (1.0 - tk)[:, None] * cambers[k] + tk[:, None] * cambers[k + 1],
+                    axis,
+                    t_chord,
                 )
-        grid = np.ascontiguousarray(np.stack(columns, axis=1))  # (nc+1, ns+1, 3)
+            )
+        grid = np.ascontiguousarray(np.concatenate(columns, axis=0).transpose(1, 0, 2))  # (nc+1, ns+1, 3)
         meshes = [SurfaceMesh(self.name, grid)]
         if self.mirror:
             image = grid[:, ::-1, :].copy()
