@@ -594,14 +594,26 @@ def plot_peak_power_vs_bandwidth(omega_scale, peak_power, joint_names, fit=None,
     it is: ``"abs"`` peak |power|, ``"drawn"``, ``"returned"`` (positive)."""
     fig, ax = plt.subplots(figsize=(7.0, 4.5), constrained_layout=True)
     x = np.asarray(omega_scale)
-    for j, name in enumerate(joint_names):
+    styles = joint_styles(joint_names)
+    drawn: list[tuple[tuple[float, float, float], list[str]]] = []  # fits drawn, and whose
+    for j, (name, st) in enumerate(zip(joint_names, styles, strict=True)):
         p = np.asarray(peak_power)[:, j]
         if np.abs(p).max() <= 0.0:
             continue
-        (line,) = ax.plot(x, p, marker="o", ls="", label=name)
+        right = st["ls"] != "-"  # the right joint of a pair: small crosses over the left's discs
+        marker = (
+            {"marker": "x", "ms": 6} if right else {"marker": "o", "ms": 8, "alpha": st.get("alpha", 1.0)}
+        )
+        ax.plot(x, p, ls="", color=st["color"], label=name, **marker)
         if fit is not None and name in fit:
-            a, b, r2 = fit[name]
-            ax.plot(x, a * x + b, color=line.get_color(), lw=0.9, label=f"fit, R^2 = {r2:.4f}")
+            same = [d for d in drawn if np.allclose(d[0], fit[name], rtol=1e-9, atol=1e-12)]
+            if same:  # a mirror twin's fit: one line, named for both
+                same[0][1].append(name)
+                continue
+            drawn.append((tuple(fit[name]), [name]))
+    for (a, b, r2), names in drawn:
+        color = styles[list(joint_names).index(names[0])]["color"]
+        ax.plot(x, a * x + b, color=color, lw=0.9, label=f"fit ({' = '.join(names)}), R^2 = {r2:.4f}")
     ax.set_xlabel("actuator bandwidth (natural frequency / nominal)")
     label = {"abs": "peak |actuator power|", "drawn": "peak power drawn", "returned": "peak power returned"}
     ax.set_ylabel(f"{label.get(quantity, quantity)}, W")

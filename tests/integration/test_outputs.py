@@ -188,3 +188,20 @@ def test_a_failed_run_keeps_its_last_accepted_state_between_output_times(gull):
     assert r.status == "failed" and r.attrs["output_dt"] == pytest.approx(0.01)
     assert r.time[-1] == pytest.approx(r.failure_time - 0.005)
     assert np.all(np.diff(r.time) > 0)
+
+
+def test_the_bandwidth_figure_shows_both_twins_and_one_fit_per_pair():
+    """Identical left and right peak powers stay visible (discs under
+    crosses) and their identical fits are drawn once, named for both; a
+    joint that draws no power is left out."""
+    x = np.linspace(0.25, 2.0, 8)
+    names = ("left_wing", "left_winglet", "left_ruddervon", "right_wing", "right_winglet", "right_ruddervon")
+    p = np.column_stack([100 * x, 30 * x + x**2, 0 * x, 100 * x, 30 * x + x**2, 0 * x])
+    fit = {n: (*np.polyfit(x, p[:, k], 1), 0.99) for k, n in enumerate(names) if p[:, k].max() > 0}
+    fig = plotting.plot_peak_power_vs_bandwidth(x, p, names, fit)
+    labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert labels[:4] == ["left_wing", "left_winglet", "right_wing", "right_winglet"]
+    assert [lab.split(",")[0] for lab in labels[4:]] == [
+        "fit (left_wing = right_wing)",
+        "fit (left_winglet = right_winglet)",
+    ]
