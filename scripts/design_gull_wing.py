@@ -86,7 +86,7 @@ NAMES = (
 # the winglet's and ruddervon's CMs may sit off their surfaces (a tip pod, a
 # mass balance): ``drop_*`` below the surface, ``aft_ruddervon`` behind the hinge.
 # A wing's or winglet's spanwise spread is the fraction of the largest one that
-# keeps its point masses within its own span (SPEC.md section 2: six masses at
+# keeps its point masses within its own span (docs/physics.md section 2: six masses at
 # +-a_k on the principal axes; along the span a = L sqrt(spread) / 2).
 X0 = np.array(
     [26.0, 7.0, 0.45, 0.8, 3.0, 0.5, 0.8, 0.05, -4.0, -4.0, 6.0, 0.05, 0.6, -0.5, 0.05, 1.0, 0.05, 0.1]

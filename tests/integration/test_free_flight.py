@@ -1,4 +1,4 @@
-"""Free flight while morphing: conservation of momentum (SPEC.md section 6)."""
+"""Free flight while morphing: conservation of momentum (docs/physics.md section 6)."""
 
 from __future__ import annotations
 
@@ -34,7 +34,7 @@ def _drift(flight, t_end, dt):
 
 
 def test_momentum_conserved_to_1e8_over_10_s(flight):
-    """SPEC.md section 6: in free flight (no gravity, aero or thrust) while
+    """docs/physics.md section 6: in free flight (no gravity, aero or thrust) while
     morphing, inertial linear momentum and angular momentum about the system
     CM stay constant; RK4 at dt = 1 ms keeps both within 1e-8 relative over 10 s."""
     dp, dh = _drift(flight, 10.0, 1e-3)
@@ -95,7 +95,7 @@ def test_lattice_loads_equal_the_steady_analysis_when_frozen():
 
 
 def test_morphing_velocity_enters_the_boundary_condition():
-    """Panel motion velocities enter the onset (SPEC.md section 5): raising the
+    """Panel motion velocities enter the onset (docs/physics.md section 5): raising the
     wings (qdot > 0 on both wing joints) in forward flight moves the panels
     up, so the air meets them from above and lift drops; lowering them adds
     lift. The symmetric motion leaves no side force, roll or yaw."""
@@ -124,7 +124,7 @@ def test_symmetric_morphing_flight_has_no_lateral_motion():
     wings and both winglets commanded alike) under vortex-lattice loads and
     gravity stays in its plane of symmetry: side velocity, roll and yaw rates,
     lateral position and the roll and yaw parts of the attitude stay at
-    round-off (mirror symmetry of SPEC.md sections 3 and 5)."""
+    round-off (mirror symmetry of docs/physics.md sections 3 and 5)."""
     ac = mw.gull_wing()
     q0 = ac.q0
     wings = np.array([-0.35 if n.endswith(("_wing", "_winglet")) else 0.0 for n in ac.joint_names])

@@ -47,7 +47,7 @@ def test_table2_mass_and_inertia(aircraft):
     """Table 2 of the paper, with Iyy and Izz read transposed (Ixx 10, Iyy 11,
     Izz 17 kg m^2: docs/gull-wing.md says why): about the CM, within 5 %;
     m = 50 kg; Ixz = -1.8 kg m^2 (product sum m x z; tensor entry +1.8,
-    SPEC.md section 2) within 10 %; O is the CM of the reference
+    docs/physics.md section 2) within 10 %; O is the CM of the reference
     configuration; the identity Ixx + Izz - Iyy = 2 sum m y^2 holds exactly."""
     mp = aircraft.mass_properties()
     assert mp.mass == pytest.approx(50.0, rel=1e-12)
@@ -84,7 +84,7 @@ def test_laterally_and_longitudinally_stable_at_the_trim_point(aircraft):
 
 
 def test_positive_angles_raise_the_tips(aircraft):
-    """SPEC.md section 1: a positive joint angle raises the outboard tip; in
+    """docs/physics.md section 1: a positive joint angle raises the outboard tip; in
     the reference gull configuration the wings are raised (q > 0) and the
     winglets lowered relative to them (q < 0)."""
     q0 = dict(zip(aircraft.joint_names, aircraft.q0, strict=True))
@@ -96,7 +96,7 @@ def test_positive_angles_raise_the_tips(aircraft):
 
 
 def test_most_wing_mass_lies_behind_o(aircraft):
-    """SPEC.md section 7: most of the wings' mass lies behind O (x < 0), which
+    """docs/physics.md section 7: most of the wings' mass lies behind O (x < 0), which
     makes the first M4 after the flattening command nose-down."""
     pos, _, _, _, _ = aircraft.compile().element_kinematics(aircraft.q0, np.zeros(6), np.zeros(6))
     masses = np.concatenate([b.mass_elements()[:, 0] for b in aircraft.bodies])
@@ -160,7 +160,7 @@ def test_cli_analyses_a_configuration(capsys):
 
 def test_panel_point_kinematics_match_finite_differences(aircraft):
     """Panel points move with their bodies: the velocity x_dot = sum_j
-    x_{i,j} qdot_j (SPEC.md section 5) and the Jacobian x_{i,j} agree with
+    x_{i,j} qdot_j (docs/physics.md section 5) and the Jacobian x_{i,j} agree with
     central differences of the posed panel corners."""
     model = aircraft.compile()
     order = aircraft.body_order

@@ -1,4 +1,4 @@
-"""Generalized actuator forces, power and energy (SPEC.md section 6)."""
+"""Generalized actuator forces, power and energy (docs/physics.md section 6)."""
 
 from __future__ import annotations
 
@@ -26,7 +26,7 @@ def element_masses(ac: mw.Aircraft) -> np.ndarray:
 
 
 def kinetic_energy(ac, masses, q, qdot, v, w) -> float:
-    """T = 1/2 sum m_e |V_f + omega x r_e + v'_e|^2 (SPEC.md section 6)."""
+    """T = 1/2 sum m_e |V_f + omega x r_e + v'_e|^2 (docs/physics.md section 6)."""
     pos, _, _, vel, _ = ac.compile().element_kinematics(q, qdot, np.zeros_like(q))
     u = v[None, :] + np.cross(w[None, :], pos) + vel
     return 0.5 * float(np.sum(masses * np.einsum("ei,ei->e", u, u)))
@@ -49,7 +49,7 @@ def random_state(ac, seed):
 
 @pytest.mark.parametrize("aero", ["none", "quasi-steady", "quasi-unsteady"])
 def test_terms_sum_to_the_total(gull, aero):
-    """SPEC.md section 6: cm + rotation + coriolis + morph_accel +
+    """docs/physics.md section 6: cm + rotation + coriolis + morph_accel +
     morph_hessian + aero + gravity = Q_j, to round-off."""
     jl = mw.joint_loads(gull, aero=aero, **random_state(gull, 1))
     parts = sum(getattr(jl, t) for t in EXACT_TERMS)
@@ -58,7 +58,7 @@ def test_terms_sum_to_the_total(gull, aero):
 
 
 def test_exact_q_equals_the_lagrangian_along_a_trajectory(gull):
-    """SPEC.md section 6: Q_j = d/dt(dT/dqdot_j) - dT/dq_j - Q_ext,j, with T
+    """docs/physics.md section 6: Q_j = d/dt(dT/dqdot_j) - dT/dq_j - Q_ext,j, with T
     differentiated numerically (partials at fixed body-axis V_f and omega),
     along a simulated free flight under gravity while the wings morph.
     dT/dqdot is exact by central differences (T is quadratic in qdot); the
@@ -140,7 +140,7 @@ def _external_power(flight: FlightModel, lattice, x, ev) -> float:
 
 @pytest.mark.parametrize("mode", ["quasi-steady", "quasi-unsteady"])
 def test_energy_balance_at_random_morphing_states(gull, mode):
-    """SPEC.md section 6: dT/dt = sum_j Q_j qdot_j + power of the external
+    """docs/physics.md section 6: dT/dt = sum_j Q_j qdot_j + power of the external
     forces at their points (gravity, lattice, drag, thrust), with Vdot_f and
     omegadot from section 3 under the same loads: the flight kernel's
     derivative and Q_j, the point forces of the reference composition at the
@@ -180,7 +180,7 @@ def test_energy_balance_at_random_morphing_states(gull, mode):
 
 
 def test_energy_over_a_maneuver_equals_actuator_work_plus_gravity_work(gull):
-    """The integrated balance (SPEC.md section 6) in vacuum, at every record:
+    """The integrated balance (docs/physics.md section 6) in vacuum, at every record:
     T(t) - T(0) = sum_j joint_energy_j(t) + m g (z_cm(t) - z_cm(0)) (NED,
     z down). In free fall gravity does no work on the relative motion, so
     the actuators' work is the kinetic energy of the morphing. The recorded
@@ -307,7 +307,7 @@ def test_a_hinge_along_x_carries_no_moment_from_a_force_along_x():
 
 
 def test_the_paper_view_differs_from_the_exact_loads_as_spec_states(gull):
-    """SPEC.md section 6: with Eq. 30 read with dr_e/dq_j, paper - exact =
+    """docs/physics.md section 6: with Eq. 30 read with dr_e/dq_j, paper - exact =
     Q_Panel-Rate + d(1/2 omega^T J omega)/dq_j; read literally, paper -
     exact = Q_Panel-Rate + sum m (omega x v') . r_j + (omega x m dr_cm +
     m dr_cm') . (omega x dr_cm,j). d(1/2 omega^T J omega)/dq_j by central
@@ -352,7 +352,7 @@ def test_dropping_the_hessian_removes_exactly_its_terms(gull):
 
 
 def test_gull_wing_flattening_loads_match_the_papers_findings(gull):
-    """SPEC.md section 7: in trimmed flight only external loads act on the
+    """docs/physics.md section 7: in trimmed flight only external loads act on the
     joints (aero and gravity; no inertial term), aerodynamic loads dominate
     the actuator moments, Q_Panel-Rate is small beside the peak moment, and
     power flows only while morphing, negative at times."""
@@ -389,7 +389,7 @@ def test_gull_wing_flattening_loads_match_the_papers_findings(gull):
 
 
 def test_slower_actuators_need_proportionally_less_peak_power(gull):
-    """SPEC.md section 7 (the paper's Figs. 10-11): with the bandwidth halved
+    """docs/physics.md section 7 (the paper's Figs. 10-11): with the bandwidth halved
     the peak actuator power nearly halves (aerodynamic loads dominate and do
     not depend on the bandwidth), while the energy of the flattening hardly
     changes (the same work against the same loads, done more slowly)."""

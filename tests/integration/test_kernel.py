@@ -46,7 +46,7 @@ def random_flight_state(fm: FlightModel, seed: int):
 def test_kernel_derivative_equals_the_reference_composition(gull, aero, hessian):
     """The kernel's one-call derivative equals the one composed in Python
     from the reference lattice loads, the mass sums and the 6x6 solve of
-    SPEC.md section 3 (``reference.composition``), with drag, thrust and a
+    docs/physics.md section 3 (``reference.composition``), with drag, thrust and a
     further load, at random morphing states: both evaluate the same
     equations, so they agree to round-off (1e-12 of the largest entry). In
     quasi-unsteady mode both take dGamma/dt from the same central
@@ -72,7 +72,7 @@ def test_kernel_record_equals_the_reference_loads(gull, aero):
     loads, generalized forces by term) equals what the reference composition
     computes from the same state, its Q_j from ``loads.generalized_forces``
     on the reference's panel forces (the unsteady ones at the centroids in
-    quasi-unsteady mode; SPEC.md section 6)."""
+    quasi-unsteady mode; docs/physics.md section 6)."""
     fm = FlightModel(gull, aero=aero, thrust=50.0)
     ref = Composition(fm)
     x, qdd = random_flight_state(fm, 7)
@@ -102,7 +102,7 @@ def test_quasi_unsteady_flight_equals_the_reference(gull):
     swinging at their rate limit), the quasi-unsteady kernel, its shapes
     interpolated along the joints' straight path and its dGamma/dt from the
     interpolant's derivative there, flies as the reference composition,
-    which poses, solves and differentiates every shape afresh (SPEC.md
+    which poses, solves and differentiates every shape afresh (docs/physics.md
     section 5): the same flight and joint moments to 1e-10 of their peaks."""
     man = flatten_onset(0.3)
     kernel = mw.simulate(gull, man, aero="quasi-unsteady", progress=False)
@@ -232,7 +232,7 @@ def test_partitioned_rk4_is_fourth_order_and_agrees_with_the_coupled_step(gull):
 def test_stacked_joint_rates_and_limits_equal_the_separate_ones():
     """``Actuators.rates`` and ``limit_joints`` (the joint state y = [q, qdot]
     of the partitioned step) return what ``accelerations`` and ``limit`` do
-    (SPEC.md section 4's actuator law and its limits), bit for bit, inside
+    (docs/physics.md section 4's actuator law and its limits), bit for bit, inside
     and at the limits."""
     rng = np.random.default_rng(3)
     n = 5

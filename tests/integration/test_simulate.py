@@ -1,4 +1,4 @@
-"""simulate(): trim, maneuvers, limits, results, failures (SPEC.md sections 3-5)."""
+"""simulate(): trim, maneuvers, limits, results, failures (docs/physics.md sections 3-5)."""
 
 from __future__ import annotations
 
@@ -18,7 +18,7 @@ def gull():
 
 def test_trimmed_gull_wing_holds_altitude_and_speed_for_60_s(gull):
     """Trim is an equilibrium of the same equations the simulation integrates
-    (SPEC.md section 3): its residuals are below 1e-10 m/s^2 and rad/s^2, so
+    (docs/physics.md section 3): its residuals are below 1e-10 m/s^2 and rad/s^2, so
     over 60 s the altitude can drift at most 1/2 r t^2 ~ 2e-7 m and the speed
     r t ~ 6e-9 m/s (RK4 adds nothing at an equilibrium). Tolerances 1e-5 m and
     1e-7 m/s leave room for round-off; a wrong trim (a residual of 1e-6 g)
@@ -94,7 +94,7 @@ def test_no_trim_within_the_limits_is_a_clear_error(gull):
 
 
 def test_symmetric_flattening_produces_no_lateral_motion(gull):
-    """Mirror symmetry (SPEC.md sections 3 and 5): the symmetric flattening
+    """Mirror symmetry (docs/physics.md sections 3 and 5): the symmetric flattening
     from trimmed flight keeps side velocity, roll and yaw rates, roll and yaw
     angles and the lateral position at round-off. The trimmed state's lateral
     residuals are ~1e-11 (the mirrored meshes agree to round-off), so 1e-8
@@ -115,7 +115,7 @@ def test_symmetric_flattening_produces_no_lateral_motion(gull):
 
 
 def test_flattening_starts_with_a_nose_down_pitch_rate_driven_by_m4(gull):
-    """The paper's finding (SPEC.md section 7): after the flattening command
+    """The paper's finding (docs/physics.md section 7): after the flattening command
     the first pitch-rate excursion is negative, driven by M4 (most of the
     wings' mass lies behind O), which precedes the aerodynamic pitching moment
     with the opposite sign."""
@@ -140,7 +140,7 @@ def test_flattening_starts_with_a_nose_down_pitch_rate_driven_by_m4(gull):
 
 
 def test_rigid_aircraft_matches_an_independent_newton_euler_integration():
-    """SPEC.md section 3: with no morphing the equations are Newton-Euler.
+    """docs/physics.md section 3: with no morphing the equations are Newton-Euler.
     Reference: the classical equations about the CM, m (Vdot_cm + omega x
     V_cm) = F + m g_b, I_cm omegadot + omega x I_cm omega = M_cm, written here
     independently and integrated by scipy (DOP853, rtol 1e-12), for a body
@@ -213,7 +213,7 @@ def test_rigid_aircraft_matches_an_independent_newton_euler_integration():
 
 
 def test_actuator_angle_and_rate_limits_are_enforced(gull):
-    """SPEC.md section 4: a command beyond the angle limit is clipped and the
+    """docs/physics.md section 4: a command beyond the angle limit is clipped and the
     joint stops at the limit; the rate never exceeds the rate limit."""
     data = gull.to_dict()
     for a in data["actuator"]:
@@ -382,7 +382,7 @@ def test_recorded_coefficients_equal_the_steady_analysis_in_trim(gull):
     """In trimmed flight the recorded CL, CY, Cl, Cm, Cn are the steady
     lattice analysis of the trimmed aircraft at the trim point (same onset,
     same lattice), and CD adds the declared non-lifting drag to it:
-    CD = CD_i + cd0 + fuselage_area / S (SPEC.md section 5)."""
+    CD = CD_i + cd0 + fuselage_area / S (docs/physics.md section 5)."""
     tr = mw.trim(gull, 70.0, 1000.0)
     r = mw.simulate(gull, None, t_end=0.1, dt=0.01, trim=tr, progress=False)
     op = mw.OperatingPoint(speed=70.0, alpha_deg=tr.alpha_deg, density=tr.density)

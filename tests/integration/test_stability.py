@@ -223,11 +223,11 @@ def test_navion_modes_from_the_whole_flight_model():
 
 
 def test_gull_wing_actuator_modes_and_trim_residual(gull, gull_linear, gull_trim):
-    """References: SPEC.md section 4 (each joint follows pdot = -2 zeta w p -
+    """References: docs/physics.md section 4 (each joint follows pdot = -2 zeta w p -
     w^2 (q - q_c), whatever the loads): each joint contributes the roots
     -zeta w +- i w sqrt(1 - zeta^2), named for it, and its command enters
     qddot with w^2; the trim is an equilibrium of the linearized model (its
-    state derivative below 1e-9); the outputs at the point are SPEC.md
+    state derivative below 1e-9); the outputs at the point are docs/physics.md
     section 6's actuator loads at the trim."""
     lm = gull_linear
     assert np.abs(lm.residual).max() < 1e-9
@@ -242,7 +242,7 @@ def test_gull_wing_actuator_modes_and_trim_residual(gull, gull_linear, gull_trim
     assert {"short period", "phugoid", "roll subsidence", "Dutch roll", "spiral", "heading"} <= names
     ss = lm.to_scipy()
     assert ss.A.shape == (21, 21) and ss.B.shape == (21, 7) and ss.D.shape == (len(lm.output_names), 7)
-    # The outputs at the point are the actuator loads of SPEC.md section 6 at the trim.
+    # The outputs at the point are the actuator loads of docs/physics.md section 6 at the trim.
     nj = len(gull.joint_names)
     jl = mw.joint_loads(
         gull, q=gull_trim.q, qdot=np.zeros(nj), qddot=np.zeros(nj), velocity_body=gull_trim.velocity_body,
@@ -379,7 +379,7 @@ def test_phugoid_period_matches_the_flattening(gull_linear):
 def test_modes_along_a_path(gull, gull_linear):
     """References: the first shape of a path starting at the trim's shape is
     the trim itself (same eigenvalues as ``linearize`` at it); the
-    actuator modes do not depend on the shape (SPEC.md section 4)."""
+    actuator modes do not depend on the shape (docs/physics.md section 4)."""
     q0 = gull.q0
     names = gull.joint_names
     path = {j: np.linspace(q0[names.index(j)], 0.0, 3) for j in ("left_wing", "right_wing")}
@@ -432,7 +432,7 @@ def test_stability_bad_input(gull, gull_trim):
 
 
 def test_actuator_modes_near_a_flight_mode_keep_their_names(gull, gull_trim):
-    """Reference: SPEC.md section 4. Ruddervon actuators tuned close to the
+    """Reference: docs/physics.md section 4. Ruddervon actuators tuned close to the
     short period (w 6 rad/s, zeta 0.2: roots -1.2 +- 5.88i beside the short
     period's -1.47 +- 4.79i) keep their own roots and names; the short period
     is the same as with the shipped actuators (the flight block does not
@@ -519,7 +519,7 @@ def test_rate_derivatives_and_control_derivatives_about_a_reference_point_off_o(
 
 
 def test_quasi_unsteady_linearization(gull, gull_trim):
-    """Reference: SPEC.md section 5's quasi-unsteady term rho dGamma/dt acts
+    """Reference: docs/physics.md section 5's quasi-unsteady term rho dGamma/dt acts
     only while the circulation changes, in proportion to its rate: at the
     trim (steady) the state derivative is the quasi-steady one (a residual
     below 1e-9), the slow modes (phugoid, spiral: reduced frequency omega c /

@@ -1,4 +1,4 @@
-"""The quasi-unsteady lattice (SPEC.md section 5)."""
+"""The quasi-unsteady lattice (docs/physics.md section 5)."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from reference.aeroloads import LatticeLoads
 
 
 def test_gamma_rate_is_the_time_derivative_of_the_linear_system():
-    """SPEC.md section 5: dGamma/dt from A dGamma/dt = bdot - Adot Gamma
+    """docs/physics.md section 5: dGamma/dt from A dGamma/dt = bdot - Adot Gamma
     (with the panels morphing, the body accelerating and rotating) equals the
     central difference of the quasi-steady Gamma(t) along the same motion;
     the difference falls as h^2 (second-order difference), so it is the
@@ -104,7 +104,7 @@ def test_quasi_unsteady_flight_differs_only_while_morphing_or_accelerating():
 
 
 def test_unchanged_shape_superposition_equals_the_full_solve():
-    """SPEC.md section 5 is linear in the onset: while the panels stay put
+    """docs/physics.md section 5 is linear in the onset: while the panels stay put
     in body axes (q bitwise unchanged) the lattice is not rebuilt and the
     onset -(V_f + omega x x + sum_j x_j qdot_j) is a superposition of
     6 + n_joints unit solutions; it equals the assembled-and-factored solve
@@ -132,7 +132,7 @@ def test_unchanged_shape_superposition_equals_the_full_solve():
 def test_shape_tolerance_reuses_the_lattice_within_1e_10():
     """A joint motion below shape_tolerance (1e-12 rad) moves the panels by
     ~1e-12 m: reusing the cached lattice changes every panel force by less
-    than 1e-10 of the largest (SPEC.md section 5's solve is smooth in the
+    than 1e-10 of the largest (docs/physics.md section 5's solve is smooth in the
     geometry: ~1e-12 per 1e-12 rad on this mesh), and a motion above it
     rebuilds the lattice."""
     ac = mw.gull_wing()

@@ -155,7 +155,7 @@ def test_camber_zero_lift_angle_tends_to_thin_airfoil_theory():
 
 
 def test_lift_acts_up_and_pitch_rate_adds_lift():
-    """Signs of SPEC.md section 1: positive alpha lifts (force along -z); a
+    """Signs of docs/physics.md section 1: positive alpha lifts (force along -z); a
     positive pitch rate q on a wing aft of O raises its local angle of attack
     (the air meets it from below), so it adds lift."""
     ac = rectangular_wing(8.0)

@@ -1,5 +1,5 @@
 """The reference composition's vortex-lattice loads on a morphing aircraft in
-flight (SPEC.md section 5), written in Python from the core's parts: an
+flight (docs/physics.md section 5), written in Python from the core's parts: an
 independent oracle for the flight kernel's aerodynamics (test-only).
 
 :class:`LatticeLoads` poses the panels with their bodies at q, solves the

@@ -4,7 +4,7 @@ lattice loads of :mod:`reference.aeroloads`, the mass sums of
 ``MultibodyModel.mass_sums``, the 6x6 solve of :mod:`reference.dynamics`,
 ``MultibodyModel.generalized_forces``), written independently of the Rust
 flight kernel's stages. The package never imports it; the tests hold the
-kernel to it (SPEC.md sections 3 to 6).
+kernel to it (docs/physics.md sections 3 to 6).
 """
 
 from __future__ import annotations
@@ -139,7 +139,7 @@ class Composition:
         return dx, Evaluation(acc, qdd, rho, af, am, drag_f, drag_m, thr_f, thr_m, aero_ev)
 
     def joint_loads(self, x: Vector, ev: Evaluation, hessian: bool | None = None) -> JointLoads:
-        """The generalized actuator forces Q_j and their terms (SPEC.md
+        """The generalized actuator forces Q_j and their terms (docs/physics.md
         section 6) of an evaluation ``ev`` at state ``x``."""
         fl = self.flight
         lay = fl.layout

@@ -1,5 +1,5 @@
 """The reference composition's extended rigid-body equations of a morphing
-aircraft (SPEC.md section 3), in Python (test-only).
+aircraft (docs/physics.md section 3), in Python (test-only).
 
 :func:`body_accelerations` solves the coupled translational and rotational
 equations about the body-frame origin O for (Vdot_f, omegadot) at one instant,
@@ -75,7 +75,7 @@ def body_accelerations(
     gravity_body: Any = (0.0, 0.0, 0.0),
     load_matrix: Any = None,
 ) -> BodyAccelerations:
-    """Solve SPEC.md section 3's equations at one instant.
+    """Solve docs/physics.md section 3's equations at one instant.
 
     Args:
         sums: the mass sums at (q, qdot, qddot), as returned by

@@ -153,7 +153,7 @@ def test_two_roots_cycle_and_joint_on_root(tmp_path):
 
 def test_inertia_and_point_masses_give_identical_bodies():
     """A body given by (mass, CM, inertia) and by the six point masses that
-    represent it is the same body (SPEC.md section 2)."""
+    represent it is the same body (docs/physics.md section 2)."""
     inertia = ((1.2, -0.05, 0.2), (-0.05, 2.1, 0.01), (0.2, 0.01, 2.9))
     body = mw.Body("b", mass=4.0, cm=(0.1, -0.2, 0.05), inertia=inertia)
     as_points = mw.Body("b", point_masses=tuple(tuple(r) for r in body.mass_elements().tolist()))
@@ -169,7 +169,7 @@ def test_inertia_and_point_masses_give_identical_bodies():
 
 def test_cm_jacobian_matches_finite_differences(tmp_path):
     """cm_jacobian = d(dr_cm)/dq exactly: central differences of cm_body
-    agree to 1e-7 relative (SPEC.md section 2)."""
+    agree to 1e-7 relative (docs/physics.md section 2)."""
     ac = mw.load_aircraft(write(tmp_path, BASE))
     q = ac.q0 + np.array([0.2, 0.05])
     jac = ac.mass_properties(q).cm_jacobian
@@ -184,7 +184,7 @@ def test_cm_jacobian_matches_finite_differences(tmp_path):
 def test_hinge_moves_the_wing_mass_in_the_y_z_plane_only(tmp_path):
     """A hinge along x: raising the wing (positive angle about -x for a right
     wing) lifts its mass (dz < 0) and pulls it inboard (dy < 0), with no x
-    motion (SPEC.md section 1 sign convention)."""
+    motion (docs/physics.md section 1 sign convention)."""
     ac = mw.load_aircraft(write(tmp_path, BASE))
     jac = ac.mass_properties(np.zeros(2)).cm_jacobian
     assert abs(jac[0, 0]) < 1e-15
@@ -244,7 +244,7 @@ def _homogeneous(kind: str, axis, origin, q: float) -> np.ndarray:
 @pytest.mark.parametrize("seed", [1, 2, 3])
 def test_mass_properties_against_independent_homogeneous_transforms(seed):
     """Forward kinematics by composing 4x4 homogeneous transforms along each
-    body's chain (an independent computation of SPEC.md section 2's tree)
+    body's chain (an independent computation of docs/physics.md section 2's tree)
     gives the same CM, inertia about O and about the CM to 1e-12."""
     ac = _random_aircraft(seed)
     q = np.random.default_rng(seed + 10).normal(size=len(ac.joint_names))

@@ -82,7 +82,7 @@ def test_operating_point_validation():
 
 def test_normalwash_matrix_solves_to_the_circulations():
     """The circulations satisfy A gamma = -(u . n) with the lattice's own
-    influence matrix (SPEC.md section 5), checked in numpy."""
+    influence matrix (docs/physics.md section 5), checked in numpy."""
     shift = np.array([0.0, 1.0, 0.0])
     corners = np.concatenate([square_panel(0.0) + y * shift for y in (0.0, 1.0, 2.0)])
     lat = _core.VortexLattice(np.ascontiguousarray(corners), np.arange(3, dtype=np.int64))

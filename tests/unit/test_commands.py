@@ -1,4 +1,4 @@
-"""Command schedules (SPEC.md section 4)."""
+"""Command schedules (docs/physics.md section 4)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The instantaneous extended rigid-body equations (SPEC.md section 3)."""
+"""The instantaneous extended rigid-body equations (docs/physics.md section 3)."""
 
 from __future__ import annotations
 
@@ -33,7 +33,7 @@ def _random_state(aircraft, seed):
 def test_linear_momentum_balance(aircraft, seed):
     """Newton's law for the whole aircraft: with p_b = m V + omega x m dr_cm +
     m dr_cm' (inertial momentum in body axes), dp_b/dt + omega x p_b = F_ext
-    + m g_b (SPEC.md section 6, free-flight identity). Checked with the solved
+    + m g_b (docs/physics.md section 6, free-flight identity). Checked with the solved
     accelerations; it fails if any of F1..F4 is wrong."""
     sums, v, w, f, mo = _random_state(aircraft, seed)
     g = np.array([0.5, -1.0, 9.7])
@@ -73,7 +73,7 @@ def test_angular_momentum_balance_about_o(aircraft, seed):
 
 
 def test_rigid_aircraft_is_newton_euler(aircraft):
-    """SPEC.md section 3: with qdot = qddot = 0, F1 = F2 = M1 = M3 = M4 = 0 and
+    """docs/physics.md section 3: with qdot = qddot = 0, F1 = F2 = M1 = M3 = M4 = 0 and
     the equations are the rigid-body Newton-Euler equations about O:
     m (a_O + omegadot x c + omega x (omega x c)) = F and
     J omegadot + omega x J omega + m c x a_O = tau (c = dr_cm)."""

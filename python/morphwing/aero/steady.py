@@ -4,7 +4,7 @@
 into a factored vortex lattice (Rust core); :meth:`AeroModel.analyze` evaluates
 an :class:`OperatingPoint` and returns a frozen :class:`SteadyResult`.
 
-Axes and signs (SPEC.md section 1): body frame x forward, y right, z down.
+Axes and signs (docs/physics.md section 1): body frame x forward, y right, z down.
 Angle of attack and sideslip define the velocity of the aircraft relative to
 the air, ``V_f = V (cos a cos b, sin b, sin a cos b)``; body rates (p, q, r)
 are in rad/s about x, y, z. Lift is the force along ``(sin a, 0, -cos a)``

@@ -1,7 +1,7 @@
 """The validated description of an aircraft: reference values, lifting surfaces,
 and the tree of rigid bodies, joints and actuators that makes it morph.
 
-Geometry convention (SPEC.md sections 1-2): every coordinate is in the body
+Geometry convention (docs/physics.md sections 1-2): every coordinate is in the body
 frame F (x forward, y right, z down) with all joints at zero. Each body's frame
 coincides with F at q = 0, so a joint's axis and origin, a body's CM, inertia
 axes and point masses, and a surface's sections are all given in F at q = 0.
@@ -96,7 +96,7 @@ class Body:
 
 @dataclass(frozen=True)
 class Actuator:
-    """The second-order actuator of a joint (SPEC.md section 4).
+    """The second-order actuator of a joint (docs/physics.md section 4).
 
     Attributes:
         joint: name of the joint (its body's name).
@@ -162,7 +162,7 @@ class Reference:
 @dataclass(frozen=True)
 class Drag:
     """Non-lifting drag, acting at the moment reference point against the
-    air-relative velocity of O (SPEC.md section 5):
+    air-relative velocity of O (docs/physics.md section 5):
     D = 1/2 rho |u|^2 (cd0 S_ref + fuselage_area).
 
     Attributes:

@@ -1,4 +1,4 @@
-"""Joint command schedules q_c(t) for the actuators (SPEC.md section 4).
+"""Joint command schedules q_c(t) for the actuators (docs/physics.md section 4).
 
 Each schedule is a frozen, validated callable of time (s) returning one joint
 coordinate (rad for revolute joints, m for prismatic ones); :class:`JointCommands`

@@ -1,6 +1,6 @@
 """Lifting surfaces described by sections, meshed into panels only when asked.
 
-Every coordinate is in the body frame F of SPEC.md (x forward, y right, z down),
+Every coordinate is in the body frame F of docs/physics.md (x forward, y right, z down),
 metres. A :class:`Surface` is a list of :class:`Section` (leading-edge point,
 chord, twist, optional NACA 4-digit camber line) with chordwise and spanwise
 panel counts; :meth:`Surface.mesh` turns it into :class:`SurfaceMesh` grids of

@@ -1,4 +1,4 @@
-"""Actuator loads (SPEC.md section 6): the generalized force Q_j each joint's
+"""Actuator loads (docs/physics.md section 6): the generalized force Q_j each joint's
 actuator must supply, exactly, with the terms that sum to it, and the
 paper's Eqs. 27-30 as a second view.
 
@@ -12,7 +12,7 @@ dr_cm,j, the paper's Q_CM), ``rotation``, ``coriolis`` (factor 2),
 ``paper_mixed`` (Eq. 30 read with dr_e/dq_j), ``paper_mixed_literal`` (read
 with dr_cm/dq_j); ``paper_total`` = Q_CM + Q_Panel + Q_Panel-Rate + Q_Mixed
 + aero + gravity, and ``paper_minus_exact`` its difference from ``total``
-(SPEC.md: Q_Panel-Rate + d(1/2 omega^T J omega)/dq_j).
+(docs/physics.md: Q_Panel-Rate + d(1/2 omega^T J omega)/dq_j).
 
 The sums over elements and panel points run in the Rust core, one pass for
 all joints (``MultibodyModel.generalized_forces``).

@@ -1,5 +1,5 @@
 """State, kinematics and the state derivative of a morphing aircraft in flight
-(SPEC.md sections 3 and 4): the flight model over the Rust flight kernel.
+(docs/physics.md sections 3 and 4): the flight model over the Rust flight kernel.
 
 State vector (``StateLayout``): NED position R_f (m), attitude quaternion
 (scalar first, rotating F into NED), V_f (m/s, body axes), omega (rad/s, body
@@ -9,7 +9,7 @@ axes), joint coordinates q and rates qdot (one per joint, in
 Kinematics: Rdot_f = C V_f and quat_dot = 1/2 quat (x) (0, omega), with C the
 rotation matrix of the quaternion (body to NED); g_b = C^T g with g = (0, 0,
 9.80665) in NED. Each joint follows its actuator, qddot = -2 zeta w qdot -
-w^2 (q - q_c(t)) (SPEC.md section 4), whatever the loads.
+w^2 (q - q_c(t)) (docs/physics.md section 4), whatever the loads.
 
 External loads: the vortex lattice (``aero``: quasi-steady, quasi-unsteady
 or none; :class:`LatticeOptions` for how it is solved), non-lifting drag at
@@ -18,7 +18,7 @@ constant or a schedule of time, N), and any further loads through a callable.
 Air density comes from the ISA at the current altitude (or is held
 constant).
 
-Actuator limits (SPEC.md section 4) are enforced: the command is clipped to
+Actuator limits (docs/physics.md section 4) are enforced: the command is clipped to
 the joint's angle limits; the joint stops at a limit (no acceleration
 outward, and :meth:`FlightModel.project` zeroes an outward rate and clips the
 angle after each step); the rate saturates at the rate limit (no acceleration
@@ -371,7 +371,7 @@ class FlightModel:
         return qc
 
     def joint_accelerations(self, t: float, q: Vector, qdot: Vector, x: Vector | None = None) -> Vector:
-        """qddot = -2 zeta w qdot - w^2 (q - q_c(t)) (SPEC.md section 4), with
+        """qddot = -2 zeta w qdot - w^2 (q - q_c(t)) (docs/physics.md section 4), with
         the angle and rate limits enforced."""
         qc = self.command(t, x) if self.commands_take_state else self.command(t, None)  # type: ignore[arg-type]
         return self.actuator_accelerations(q, qdot, qc)
@@ -473,7 +473,7 @@ class FlightModel:
 
 def inertial_momenta(flight: FlightModel, x: Vector, t: float = 0.0) -> tuple[Vector, Vector]:
     """Inertial linear momentum (kg m/s) and angular momentum about the system
-    CM (kg m^2/s), both in NED axes, at state x (SPEC.md section 6)."""
+    CM (kg m^2/s), both in NED axes, at state x (docs/physics.md section 6)."""
     lay = flight.layout
     q, qd = x[lay.q], x[lay.qdot]
     qdd = flight.joint_accelerations(t, q, qd)

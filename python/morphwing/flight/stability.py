@@ -476,7 +476,7 @@ class LinearModel:
     joint commands ``q_command_<joint>`` (rad or m) and ``thrust`` (N).
     Outputs (``output_names``): the states, ``airspeed`` (m/s), ``alpha``,
     ``beta`` (rad) and the actuator loads ``joint_moment_<joint>`` (N m, N
-    for prismatic joints; SPEC.md section 6's exact Q_j).
+    for prismatic joints; docs/physics.md section 6's exact Q_j).
 
     Attributes:
         x0, u0, y0: the point (states, inputs, outputs) the model is taken about.
@@ -533,7 +533,7 @@ class LinearModel:
         """Eigenvalues, eigenvectors and, where the structure of A gives it,
         what each eigenvalue belongs to.
 
-        Joints driven by their actuators whatever the flight (SPEC.md section
+        Joints driven by their actuators whatever the flight (docs/physics.md section
         4) make A block triangular: no flight state enters a joint's row, and
         each joint's (q, qdot) block is its own. Their eigenvalues are taken
         per joint (identical actuators give repeated eigenvalues, whose

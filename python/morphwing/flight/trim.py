@@ -1,4 +1,4 @@
-"""Steady level flight (SPEC.md sections 3 and 5): at a given speed and
+"""Steady level flight (docs/physics.md sections 3 and 5): at a given speed and
 altitude, find the pitch attitude theta (= angle of attack alpha, the flight
 path being level), the deflection delta of the trim joints (q_j = q0_j +
 gain_j delta, e.g. both ruddervons deflected symmetrically) and the thrust T

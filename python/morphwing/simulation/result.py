@@ -39,7 +39,7 @@ class SimulationResult:
     ``status`` is ``"completed"`` or ``"failed"`` (then ``failure_time`` and
     ``failure_reason`` say when and why).
 
-    Joint loads (SPEC.md section 6; N m for revolute joints, N for
+    Joint loads (docs/physics.md section 6; N m for revolute joints, N for
     prismatic ones, whatever the unit column says): ``joint_moment`` is the
     exact Q_j, ``joint_moment_<term>`` its terms (cm, rotation, coriolis,
     morph_accel, morph_hessian, aero, gravity; they sum to it),

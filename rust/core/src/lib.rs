@@ -4,7 +4,7 @@
 //! y right, z down), SI units, radians. The Python extension
 //! (`rust/py`, the `morphwing._core` module) only converts arrays and errors.
 //!
-//! * [`vlm`]: the vortex-lattice method of SPEC.md section 5: Biot-Savart
+//! * [`vlm`]: the vortex-lattice method of docs/physics.md section 5: Biot-Savart
 //!   kernels, the frozen [`vlm::Lattice`], and the factor-once
 //!   [`vlm::SteadySolver`].
 //! * [`model`]: the tree of bodies with its mass elements: mass sums,

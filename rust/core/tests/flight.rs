@@ -122,7 +122,7 @@ fn difference(fast: &mut Flight, slow: &mut Flight, x: &[f64], qdd: &[f64], env:
 /// unit solutions, superposition) and the baseline that assembles, factors
 /// and solves every evaluation from scratch agree to 1e-12 of each
 /// quantity's largest value: the derivative, the panel forces and the
-/// generalized forces (SPEC.md sections 3, 5, 6; the fast paths solve the
+/// generalized forces (docs/physics.md sections 3, 5, 6; the fast paths solve the
 /// same system).
 #[test]
 fn reuse_equals_the_from_scratch_baseline() {
@@ -182,7 +182,7 @@ fn interpolating() -> LatticeOptions {
 }
 
 /// A damped step response from rest, `1 - e^(-zeta w t) (cos(wd t) +
-/// zeta w / wd sin(wd t))`, and its rate (SPEC.md section 4's actuator).
+/// zeta w / wd sin(wd t))`, and its rate (docs/physics.md section 4's actuator).
 fn step_response(t: f64, w: f64, zeta: f64) -> (f64, f64) {
     let (a, wd) = (zeta * w, w * (1.0 - zeta * zeta).sqrt());
     let e = (-a * t).exp();
@@ -290,7 +290,7 @@ fn held_shapes_load_from_their_quadratic_form() {
     }
 }
 
-/// The derivative equals SPEC.md section 3's equations written out from the
+/// The derivative equals docs/physics.md section 3's equations written out from the
 /// model's mass sums in vacuum: m (Vdot + omega x V) + m omegadot x dr_cm =
 /// m g + F1 + F2 + F4 (the translational equation, checked through its
 /// residual with the solved accelerations).
@@ -384,7 +384,7 @@ fn bad_input_is_refused() {
     ));
 }
 
-/// The actuator law of SPEC.md section 4 by hand, and its limits: no
+/// The actuator law of docs/physics.md section 4 by hand, and its limits: no
 /// acceleration beyond the rate limit or outward at an angle limit.
 #[test]
 fn actuators_follow_the_second_order_law_within_their_limits() {
@@ -430,7 +430,7 @@ fn unsteady(model: Model, panels: Panels, lattice: LatticeOptions) -> Flight {
     .unwrap()
 }
 
-/// The quasi-unsteady lattice's dGamma/dt two ways (SPEC.md section 5, the
+/// The quasi-unsteady lattice's dGamma/dt two ways (docs/physics.md section 5, the
 /// time derivative of the linear system): on shapes interpolated along a
 /// straight path of the joints, from the interpolant's derivative along the
 /// path; on exact shapes, from the differentiated system (central
@@ -483,10 +483,10 @@ fn quasi_unsteady_interpolated_equals_exact() {
 }
 
 /// With the joints at rest the unsteady term is the apparent mass alone
-/// (SPEC.md section 5): its derivative in the body accelerations, and no
+/// (docs/physics.md section 5): its derivative in the body accelerations, and no
 /// load at zero accelerations; the solved accelerations then satisfy the
 /// translational equation with the lattice's loads at those accelerations
-/// (SPEC.md section 3).
+/// (docs/physics.md section 3).
 #[test]
 fn quasi_unsteady_at_rest_is_an_apparent_mass() {
     let (model, panels) = aircraft();

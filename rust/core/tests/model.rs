@@ -79,7 +79,7 @@ fn rel_err(a: f64, b: f64, scale: f64) -> f64 {
 }
 
 /// Jacobians and Hessians are exact: they match central finite differences
-/// of the positions (resp. Jacobians) to 1e-7 relative (SPEC.md section 2,
+/// of the positions (resp. Jacobians) to 1e-7 relative (docs/physics.md section 2,
 /// "tests check them against finite differences").
 #[test]
 fn jacobian_and_hessian_match_central_differences() {
@@ -332,7 +332,7 @@ fn bad_models_are_refused() {
 
 /// The allocation-free evaluation (Hessian terms by suffix sums along each
 /// path) equals the explicit Hessian contraction sum_jk r_jk qd_j qd_k of
-/// SPEC.md section 2, element by element; a reused workspace gives the same
+/// docs/physics.md section 2, element by element; a reused workspace gives the same
 /// sums as a fresh one.
 #[test]
 fn workspace_evaluation_matches_explicit_hessians() {
@@ -392,7 +392,7 @@ fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
-/// SPEC.md section 6: the one-pass generalized forces equal the direct sum
+/// docs/physics.md section 6: the one-pass generalized forces equal the direct sum
 /// over elements built from the explicit Jacobians and Hessians (element by
 /// element, every joint), for a random tree of revolute and prismatic
 /// joints with point forces on several bodies; Q_Panel-Rate uses

@@ -53,7 +53,7 @@ fn solver() -> SteadySolver {
 }
 
 /// The defining property of the solve: onset plus induced velocity has no
-/// component along the normal at any collocation point (SPEC.md section 5,
+/// component along the normal at any collocation point (docs/physics.md section 5,
 /// A Gamma = -(u . n)), checked with the summed kernel, independent of the
 /// assembled matrix.
 #[test]
@@ -83,7 +83,7 @@ fn no_penetration_at_collocation_points() {
 /// A lattice large enough for the pipelined factorization (its matrix
 /// assembled in two column blocks, the left block factored while the right
 /// one is assembled) holds the matrix assembled in one go, bit for bit, and
-/// its solution meets the no-penetration condition (SPEC.md section 5),
+/// its solution meets the no-penetration condition (docs/physics.md section 5),
 /// checked with the summed kernel.
 #[test]
 fn pipelined_assembly_solves_the_whole_system() {
@@ -393,7 +393,7 @@ fn max_rel(a: &[f64], b: &[f64]) -> f64 {
 
 /// A refitted lattice (a nearby shape solved with borrowed factors, its
 /// induced velocities summed without a matrix) gives the solution of its
-/// own fresh factorization to round-off: SPEC.md section 5's system is the
+/// own fresh factorization to round-off: docs/physics.md section 5's system is the
 /// new shape's whatever preconditions the refinement. Near shapes keep the
 /// borrowed factors; a far one factors itself and is still exact.
 #[test]

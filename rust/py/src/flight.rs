@@ -21,7 +21,7 @@ type Pair<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
 /// The aerodynamic models, as the Python API spells them.
 const AERO_MODELS: [&str; 3] = ["none", "quasi-steady", "quasi-unsteady"];
 
-/// The state derivative of an aircraft in flight in one call (SPEC.md
+/// The state derivative of an aircraft in flight in one call (docs/physics.md
 /// sections 3 to 6), as the stages of `morphwing_core::flight`, with the
 /// aerodynamic model `aero`: "none", "quasi-steady" (the lattice reused
 /// while the shape stays put, refitted, mirrored or interpolated when it
@@ -353,7 +353,7 @@ impl FlightKernel {
     }
 }
 
-/// The second-order actuators of SPEC.md section 4 (one per joint): the
+/// The second-order actuators of docs/physics.md section 4 (one per joint): the
 /// joint accelerations for a command, with the angle and rate limits.
 #[derive(Debug)]
 #[pyclass(frozen, module = "morphwing._core")]

@@ -22,7 +22,7 @@ fn mat<'py>(py: Python<'py>, flat: Vec<f64>, shape: &[usize]) -> PyResult<Bound<
     Ok(PyArray1::from_vec(py, flat).reshape(shape.to_vec())?.into_any())
 }
 
-/// A frozen tree of rigid bodies carrying point masses (SPEC.md section 2).
+/// A frozen tree of rigid bodies carrying point masses (docs/physics.md section 2).
 ///
 /// Bodies are in topological order (body 0 is the root; every parent before
 /// its children); joint j attaches body j + 1. Every coordinate is in the
@@ -121,7 +121,7 @@ impl MultibodyModel {
         self.inner.mass()
     }
 
-    /// The mass sums at one configuration, as a dict of arrays (SPEC.md
+    /// The mass sums at one configuration, as a dict of arrays (docs/physics.md
     /// section 2): `mass` kg, `first_moment` (3,) kg m (= m dr_cm),
     /// `first_moment_rate` (3,), `first_moment_accel` (3,), `inertia` (3, 3)
     /// kg m^2 about O, `inertia_rate` (3, 3), `relative_angular_momentum`
@@ -267,7 +267,7 @@ impl MultibodyModel {
         ))
     }
 
-    /// Generalized actuator forces at one instant (SPEC.md section 6), a dict
+    /// Generalized actuator forces at one instant (docs/physics.md section 6), a dict
     /// of (n_joints,) arrays, N m (N for prismatic joints): `total` and the
     /// terms that sum to it (`cm`, `rotation`, `coriolis`, `morph_accel`,
     /// `morph_hessian`, `aero`, `gravity`), and the paper's Eqs. 27-30
@@ -455,7 +455,7 @@ fn sums_dict<'py>(
 
 /// Six point masses (6, 4) rows `[m, x, y, z]` that reproduce `mass` (kg),
 /// `cm` (3,) m and `inertia` (3, 3) kg m^2 about the CM (off-diagonals minus
-/// the products of inertia) exactly (SPEC.md section 2).
+/// the products of inertia) exactly (docs/physics.md section 2).
 #[pyfunction]
 pub fn point_masses_from_inertia<'py>(
     py: Python<'py>,

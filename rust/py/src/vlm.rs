@@ -70,7 +70,7 @@ pub fn induced_velocity<'py>(
 
 /// A vortex lattice with its influence matrix assembled and LU-factored.
 ///
-/// One horseshoe vortex per quadrilateral panel (SPEC.md section 5). Build it
+/// One horseshoe vortex per quadrilateral panel (docs/physics.md section 5). Build it
 /// once per geometry; each `solve` with a new onset reuses the factorization.
 #[derive(Debug)]
 #[pyclass(frozen, module = "morphwing._core")]

@@ -3,7 +3,7 @@
 //!
 //! * [`none`]: the vacuum.
 //! * [`quasi_steady`]: the vortex lattice solved for the instantaneous
-//!   boundary condition (SPEC.md section 5), with its shape cache,
+//!   boundary condition (docs/physics.md section 5), with its shape cache,
 //!   interpolation between exact shapes and load tensor.
 //! * [`quasi_unsteady`]: the quasi-steady lattice plus the unsteady pressure
 //!   term `rho A n d(dphi)/dt`, whose part in the body accelerations is an
@@ -108,7 +108,7 @@ impl AeroLoads {
     }
 }
 
-/// Forces at points fixed to bodies: what the actuator loads of SPEC.md
+/// Forces at points fixed to bodies: what the actuator loads of docs/physics.md
 /// section 6 need from the aerodynamics.
 #[derive(Debug, Clone, Default)]
 pub struct PointLoads {

@@ -1,4 +1,4 @@
-//! The quasi-steady vortex lattice in flight (SPEC.md section 5): the
+//! The quasi-steady vortex lattice in flight (docs/physics.md section 5): the
 //! circulation follows the instantaneous boundary condition of the panels
 //! posed with their bodies at q, the onset of every collocation and force
 //! point `-(V_f + omega x x + sum_j x_j qdot_j)`.

@@ -1,4 +1,4 @@
-//! The quasi-unsteady vortex lattice (SPEC.md section 5): the quasi-steady
+//! The quasi-unsteady vortex lattice (docs/physics.md section 5): the quasi-steady
 //! lattice plus the unsteady pressure term of the lumped-vortex form,
 //!
 //! ```text

@@ -1,8 +1,8 @@
-//! The second-order actuators of SPEC.md section 4, one per joint.
+//! The second-order actuators of docs/physics.md section 4, one per joint.
 
 use crate::error::{check_finite, check_len, CoreError, CoreResult};
 
-/// The second-order actuators of SPEC.md section 4, one per joint:
+/// The second-order actuators of docs/physics.md section 4, one per joint:
 /// `qddot = -2 zeta w qdot - w^2 (q - q_c)`, with no acceleration beyond the
 /// rate limit or outward at an angle limit.
 #[derive(Debug, Clone)]

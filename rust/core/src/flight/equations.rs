@@ -1,4 +1,4 @@
-//! The equations of motion of SPEC.md section 3: the extended rigid-body
+//! The equations of motion of docs/physics.md section 3: the extended rigid-body
 //! equations about the body-frame origin O, with the morphing forces F1..F4
 //! and moments M1..M4 from the mass sums, and the aerodynamics' apparent
 //! mass on the left-hand side (stage 4 of the flight kernel).
@@ -52,7 +52,7 @@ pub fn morphing(s: &MassSums, kin: &Kinematics, v_dot: V3, w_dot: V3) -> Acceler
     }
 }
 
-/// The coupled equations of SPEC.md section 3 about O,
+/// The coupled equations of docs/physics.md section 3 about O,
 ///
 /// ```text
 /// m a_O + m omegadot x dr_cm = F_ext + m g_b + F1 + F2 + F4

@@ -1,5 +1,5 @@
 //! The state derivative of a morphing aircraft in flight, in one call
-//! (SPEC.md sections 3 to 6): the per-evaluation path of the integrators,
+//! (docs/physics.md sections 3 to 6): the per-evaluation path of the integrators,
 //! of trim, of the linear models and of the actuator loads.
 //!
 //! [`Flight::evaluate`] runs named stages in order, each reading what the
@@ -16,7 +16,7 @@
 //!    aerodynamics' apparent mass on the left-hand side), the morphing
 //!    forces F1..F4 and moments M1..M4; or the body accelerations given;
 //! 5. [`Flight::joint_loads`]: the exact generalized actuator forces Q_j
-//!    (SPEC.md section 6), when asked for;
+//!    (docs/physics.md section 6), when asked for;
 //! 6. the record: the state derivative and everything computed with it
 //!    ([`FlightEvaluation`], laid out for Python by [`crate::record`]).
 //!
@@ -42,7 +42,7 @@ use crate::model::{
 use crate::vlm::solver::check_density;
 use std::sync::Arc;
 
-/// Standard gravity, m/s^2 (SPEC.md section 1).
+/// Standard gravity, m/s^2 (docs/physics.md section 1).
 pub const G0: f64 = 9.80665;
 
 /// Entries of the state vector before the joint coordinates.
@@ -96,7 +96,7 @@ pub struct FlightEvaluation {
     /// Vdot_f (body-axis derivative), m/s^2, and omegadot, rad/s^2.
     pub velocity_dot: V3,
     pub omega_dot: V3,
-    /// F1..F4 (N) and M1..M4 (N m about O), SPEC.md section 3.
+    /// F1..F4 (N) and M1..M4 (N m about O), docs/physics.md section 3.
     pub morphing_force: [V3; 4],
     pub morphing_moment: [V3; 4],
     /// Aerodynamic loads at the solved accelerations, non-lifting drag and

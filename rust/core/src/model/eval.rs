@@ -1,5 +1,5 @@
 //! Kinematics of the mass elements and the sums the dynamics need, exact
-//! (analytic Jacobians and Hessians; SPEC.md section 2).
+//! (analytic Jacobians and Hessians; docs/physics.md section 2).
 
 use super::{JointKind, Model};
 use crate::error::{check_finite, check_len, CoreResult};
@@ -136,7 +136,7 @@ pub struct PointKinematics {
     pub jacobian: Vec<Vec<V3>>,
 }
 
-/// The mass sums of SPEC.md section 2 at a configuration (about O, in F).
+/// The mass sums of docs/physics.md section 2 at a configuration (about O, in F).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct MassSums {
     /// Total mass m, kg.
@@ -224,7 +224,7 @@ impl Model {
 
     /// dr/dq_j of a point at `r` (in F) moved by joint `j` at `poses`:
     /// `s_j x (r - c_j)` for a revolute joint, `s_j` for a prismatic one
-    /// (SPEC.md section 2).
+    /// (docs/physics.md section 2).
     #[inline]
     pub fn joint_jacobian(&self, poses: &Poses, j: usize, r: V3) -> V3 {
         match self.joints[j].kind {
@@ -266,7 +266,7 @@ impl Model {
     /// element's path without forming the Hessian:
     /// `sum_ab r_ab qd_a qd_b = sum_a qd_a s_a x (2 W_a - qd_a r_a)` over
     /// revolute `a`, with `W_a = sum_{b >= a} qd_b r_b` the suffix sum of
-    /// the path (SPEC.md section 2's Hessian, a ancestor-or-equal of b).
+    /// the path (docs/physics.md section 2's Hessian, a ancestor-or-equal of b).
     pub fn evaluate<'w>(&self, c: &Configuration<'_>, ws: &'w mut Workspace) -> CoreResult<&'w MassSums> {
         self.check_configuration(c)?;
         let nj = self.n_joints();
@@ -413,7 +413,7 @@ impl Model {
 
     /// Positions, body-frame velocities and Jacobians of points fixed to
     /// bodies (panel points), at joint coordinates `q` and rates `qdot`:
-    /// `x_i`, `xdot_i = sum_j x_{i,j} qdot_j`, `x_{i,j}` (SPEC.md sections 2, 5).
+    /// `x_i`, `xdot_i = sum_j x_{i,j} qdot_j`, `x_{i,j}` (docs/physics.md sections 2, 5).
     pub fn point_kinematics_many(
         &self,
         body: &[usize],
@@ -497,7 +497,7 @@ impl Model {
         Ok(out)
     }
 
-    /// The mass sums of SPEC.md section 2 at a configuration (allocates a
+    /// The mass sums of docs/physics.md section 2 at a configuration (allocates a
     /// workspace; use [`Self::evaluate`] in loops).
     pub fn mass_sums(&self, c: &Configuration<'_>) -> CoreResult<MassSums> {
         self.mass_sums_with(c, true)

@@ -1,4 +1,4 @@
-//! Generalized actuator forces Q_j (SPEC.md section 6): what each joint's
+//! Generalized actuator forces Q_j (docs/physics.md section 6): what each joint's
 //! actuator must supply to make the joint follow its motion, exactly, split
 //! into the terms that sum to it, and the paper's Eqs. 27-30 beside them.
 //!
@@ -93,7 +93,7 @@ impl GeneralizedForces {
 }
 
 impl Model {
-    /// The generalized actuator forces at one instant (SPEC.md section 6).
+    /// The generalized actuator forces at one instant (docs/physics.md section 6).
     ///
     /// `hessian = false` drops every second-order geometric term (the
     /// paper's first-order Taylor approximation, its Eq. 34): the
@@ -194,7 +194,7 @@ impl Model {
                 g.paper_panel[j] += m * dot(panel, rj);
                 g.paper_mixed[j] += m * dot(rel, cross(w, rj));
                 if hessian {
-                    // d/dt r_j = sum_k r_jk qdot_k (SPEC.md section 2's Hessian)
+                    // d/dt r_j = sum_k r_jk qdot_k (docs/physics.md section 2's Hessian)
                     let mut rate = [0.0; 3];
                     for &k in &path[..=ij] {
                         match self.joints[k].kind {

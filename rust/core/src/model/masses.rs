@@ -1,4 +1,4 @@
-//! Rigid-body mass properties as point masses (SPEC.md section 2).
+//! Rigid-body mass properties as point masses (docs/physics.md section 2).
 
 use crate::error::{CoreError, CoreResult};
 use nalgebra::{Matrix3, SymmetricEigen};
@@ -11,7 +11,7 @@ pub const MIN_PRINCIPAL_MOMENT_FRACTION: f64 = 1e-12;
 /// Six point masses that reproduce a body's mass, centre of mass and inertia
 /// tensor exactly: `m/6` at `cm +- a_k e_k` on the principal axes `e_k`, with
 /// `a_k^2 = 3 S_k / m` and `S_k = (I1 + I2 + I3)/2 - I_k` the principal
-/// second moments (SPEC.md section 2).
+/// second moments (docs/physics.md section 2).
 ///
 /// `inertia` is the tensor about the CM, kg m^2, with off-diagonal entries
 /// minus the products of inertia. Fails if the tensor is not symmetric or not
@@ -76,7 +76,7 @@ pub fn point_masses_from_inertia(
 mod tests {
     use super::*;
 
-    /// The six masses reproduce mass, CM and the full tensor (SPEC.md
+    /// The six masses reproduce mass, CM and the full tensor (docs/physics.md
     /// section 2): I = sum m (|r|^2 1 - r r^T) about the CM.
     #[test]
     fn reproduces_mass_cm_and_tensor() {

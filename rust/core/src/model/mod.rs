@@ -1,4 +1,4 @@
-//! The aircraft as a tree of rigid bodies carrying point masses (SPEC.md
+//! The aircraft as a tree of rigid bodies carrying point masses (docs/physics.md
 //! section 2): the frozen [`Model`], and its evaluation at a configuration.
 //!
 //! Geometry convention: every body frame coincides with the aircraft body

@@ -1,4 +1,4 @@
-//! The vortex-lattice method (SPEC.md section 5).
+//! The vortex-lattice method (docs/physics.md section 5).
 //!
 //! * [`kernels`]: Biot-Savart velocity of straight and semi-infinite
 //!   filaments and of horseshoe vortices, for unit circulation.

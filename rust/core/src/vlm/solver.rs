@@ -538,7 +538,7 @@ impl SteadySolver {
     ///
     /// * `onset_collocation`, `onset_force`: `n x 3` air velocity relative to
     ///   each collocation point and each force point, m/s, body axes
-    ///   (SPEC.md section 5: `-(V_f + omega x x_i + xdot_i) + wind`).
+    ///   (docs/physics.md section 5: `-(V_f + omega x x_i + xdot_i) + wind`).
     /// * `density`: air density, kg/m^3.
     pub fn solve(
         &self,
