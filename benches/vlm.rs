@@ -56,7 +56,7 @@ fn bench_vlm(c: &mut Criterion) {
         let fz: Vec<f64> = fp.chunks(3).map(|p| p[2]).collect();
         let mut w = vec![0.0; 3 * n * n];
         g.bench_with_input(BenchmarkId::new("assemble_velocity", n), &n, |b, _| {
-            b.iter(|| assemble_velocity(black_box(&lat), [&fx, &fy, &fz], &mut w))
+            b.iter(|| assemble_velocity(black_box(&lat), [&fx, &fy, &fz], None, &mut w))
         });
         assemble_normalwash(&lat, &mut a);
         g.bench_with_input(BenchmarkId::new("factor", n), &n, |b, _| {

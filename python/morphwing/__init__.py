@@ -20,6 +20,7 @@ from .aero import (
     WakeOptions,
     WakeSnapshot,
     analyze,
+    avl_operating_point,
     fly_prescribed,
 )
 from .description import (
@@ -131,6 +132,7 @@ __all__ = [
     "aircraft_to_avl",
     "aircraft_to_toml",
     "analyze",
+    "avl_operating_point",
     "fly_prescribed",
     "gull_wing",
     "import_avl",

@@ -106,6 +106,9 @@ class VortexLattice:
         trailing: tuple[float, float, float] | list[float] | NDArray[np.float64] = ...,
         incidence: NDArray[np.float64] | None = None,
         mirror: bool = True,
+        placement: NDArray[np.float64] | None = None,
+        components: NDArray[np.int64] | None = None,
+        no_wake: NDArray[np.bool_] | None = None,
     ) -> VortexLattice: ...
     @property
     def n_panels(self) -> int: ...
@@ -147,7 +150,10 @@ class VortexLattice:
     ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]: ...
     def trefftz_drag(self, gamma: NDArray[np.float64], density: float) -> float: ...
     def induced_velocity(
-        self, points: NDArray[np.float64], gamma: NDArray[np.float64]
+        self,
+        points: NDArray[np.float64],
+        gamma: NDArray[np.float64],
+        components: NDArray[np.int64] | None = None,
     ) -> NDArray[np.float64]: ...
     def solve_system(self, rhs: NDArray[np.float64]) -> NDArray[np.float64]: ...
     def superposition(
@@ -251,6 +257,9 @@ class FlightKernel:
         interpolate: bool = True,
         interpolation_step: float = 1e-4,
         incidence: NDArray[np.float64] | None = None,
+        placement: NDArray[np.float64] | None = None,
+        components: NDArray[np.int64] | None = None,
+        no_wake: NDArray[np.bool_] | None = None,
     ) -> FlightKernel: ...
     @property
     def n_joints(self) -> int: ...

@@ -48,14 +48,29 @@ def wing_and_tail(twist_model: str, twist_deg: float = 2.0):
     )
 
 
-def twisted_gull(extra_deg: float):
+def twisted_gull(extra_deg: float, avl: bool = False):
     """The gull-wing with every section twisted ``extra_deg`` more, in the
-    normals."""
+    normals; with ``avl``, also cambered (NACA 4412, in the normals), its
+    spacing laws AVL's (its vortex and collocation points) and its wings,
+    winglets and tail in components of their own (AVL's finite cores)."""
     gull = mw.gull_wing()
+    laws = {"uniform": 0.0, "cosine": 1.0, "neg-sine": 2.0, "sine": -2.0}
+    parts = {}
 
     def twisted(s):
         secs = tuple(dataclasses.replace(sec, twist_deg=sec.twist_deg + extra_deg) for sec in s.sections)
-        return dataclasses.replace(s, twist_model="normal", sections=secs)
+        if not avl:
+            return dataclasses.replace(s, twist_model="normal", sections=secs)
+        secs = tuple(dataclasses.replace(sec, camber="NACA4412") for sec in secs)
+        part = s.name.split("_")[-1]  # wing, winglet, ruddervon, section
+        return dataclasses.replace(
+            s,
+            twist_model="normal",
+            sections=secs,
+            spacing=tuple(laws[x] - 0.3 * (laws[x] > 0) for x in s.spacing),
+            chordwise_spacing=laws[s.chordwise_spacing] + 0.7,
+            component=parts.setdefault(part, len(parts)),
+        )
 
     surfaces = tuple(twisted(s) for s in gull.surfaces)
     return dataclasses.replace(gull, surfaces=surfaces)
@@ -174,17 +189,21 @@ def test_the_twist_model_is_read_written_and_checked():
         mw.import_avl(avl, twist_model="x")
 
 
-def test_quasi_unsteady_kernel_with_turned_normals_equals_the_reference():
+@pytest.mark.parametrize("avl", [False, True])
+def test_quasi_unsteady_kernel_with_turned_normals_equals_the_reference(avl):
     """docs/physics.md section 6 with turned normals: the quasi-unsteady
     kernel's unsteady term needs the rate of each turned normal as the
     joints move; at a random flight state of the gull-wing twisted 3 deg in
-    its normals, its aerodynamic force and joint moments equal the
-    reference composition's (tests/reference: the normal rate there from
-    the posed normals' central difference, not the kernel's corner
-    velocities)."""
+    its normals (and, with ``avl``, cambered in them, on AVL's spacing laws,
+    its parts in components of their own), its aerodynamic force and joint
+    moments equal the reference composition's (tests/reference: the normal
+    rate there from the posed normals' central difference, not the kernel's
+    corner velocities; the lattice posed, assembled and solved whole)."""
     from reference.composition import Composition
 
-    twisted = twisted_gull(3.0)
+    twisted = twisted_gull(3.0, avl)
+    if avl:
+        assert twisted.panel_placement() is not None and twisted.panel_components() is not None
     fm = FlightModel(twisted, aero="quasi-unsteady", thrust=50.0)
     rng = np.random.default_rng(11)
     x = fm.initial_state(

@@ -163,6 +163,9 @@ class LatticeLoads:
         flat = AeroModel(aircraft, q=np.zeros(nj))  # the panels in F at q = 0
         self._strips = flat.strip_of_panel
         self._incidence = aircraft.panel_incidence()  # None, or the normals' turn of each panel
+        self._placement = aircraft.panel_placement()  # None: the quarter-chord rule
+        self._components = aircraft.panel_components()  # None: one component
+        self._no_wake = aircraft.panel_no_wake()  # None: every strip sheds a wake
         self._corners0 = flat.corners
         order = aircraft.body_order
         self._body = np.concatenate(
@@ -179,6 +182,19 @@ class LatticeLoads:
         self._order, self._start = _strip_cumsum_index(self._strips, np.asarray(flat.lattice.chord_indices))
 
     # -- geometry -----------------------------------------------------------
+
+    def _lattice(self, corners):
+        """The whole lattice of the posed panels (no mirror halves), with the
+        aircraft's incidences, placements, components and wake flags."""
+        return _core.VortexLattice(
+            corners,
+            self._strips,
+            incidence=self._incidence,
+            placement=self._placement,
+            components=self._components,
+            no_wake=self._no_wake,
+            mirror=False,
+        )
 
     def _pose(self, q: Vector):
         rot, trans = self.model.body_poses(np.ascontiguousarray(q))
@@ -225,7 +241,7 @@ class LatticeLoads:
         """Pose, assemble, factor and solve at this instant."""
         n = self.n_panels
         rot, trans, corners = self._pose(q)
-        lattice = _core.VortexLattice(corners, self._strips, incidence=self._incidence)
+        lattice = self._lattice(corners)
         pos, vel, _ = self.model.point_kinematics(self._body2, self._points0, q, qd)
         onset = -(v[None, :] + cross(w[None, :], pos) + vel)
         gamma, force, _ = lattice.solve(
@@ -270,7 +286,8 @@ class LatticeLoads:
                 r_s, t_s, c_s = self._pose(q + s * qd)
                 x_s = np.einsum("pij,pj->pi", r_s, cp0) + t_s
                 n_s = np.einsum("pij,pj->pi", r_s, self._normals0)
-                vind = _core.induced_velocity(c_s, self._strips, np.ascontiguousarray(x_s), gamma)
+                lat_s = self._lattice(c_s)
+                vind = lat_s.induced_velocity(np.ascontiguousarray(x_s), gamma, components=self._components)
                 wash.append(np.einsum("pi,pi->p", vind, n_s))
             adot_gamma = (wash[0] - wash[1]) / (2.0 * h)
         rhs = np.empty((n, 7))

@@ -39,6 +39,26 @@ def test_wrong_dtype_and_shape_name_the_argument():
         lat.solve(np.zeros((1, 3)), np.array([[0.0, np.nan, 0.0]]), 1.2)
 
 
+def test_placement_and_components_are_checked_at_the_rust_boundary():
+    """A horseshoe's place in its panel and the panels' components: the
+    rule and the value named, never a panic."""
+    one = np.zeros(1, dtype=np.int64)
+    with pytest.raises(mw.InputError, match=r"placement: expected shape \(1, 3\)"):
+        _core.VortexLattice(square_panel(), one, placement=np.zeros((2, 3)))
+    with pytest.raises(mw.InputError, match=r"f_c = 0.2.*behind the bound leg"):
+        _core.VortexLattice(square_panel(), one, placement=np.array([[0.25, 0.2, 0.5]]))
+    with pytest.raises(mw.InputError, match=r"f_s = 1.*between the panel's sides"):
+        _core.VortexLattice(square_panel(), one, placement=np.array([[0.25, 0.75, 1.0]]))
+    with pytest.raises(mw.InputError, match=r"components\[0\] = -1 is invalid"):
+        _core.VortexLattice(square_panel(), one, components=np.array([-1]))
+    with pytest.raises(mw.InputError, match=r"components: expected .* shape \(1,\)"):
+        _core.VortexLattice(square_panel(), one, components=np.array([0, 1]))
+    two = np.concatenate([square_panel(), square_panel(2.0)])
+    lat = _core.VortexLattice(two, np.arange(2, dtype=np.int64), components=np.array([0, 1]))
+    with pytest.raises(mw.InputError, match=r"components: expected .* shape \(3,\)"):
+        lat.induced_velocity(np.zeros((3, 3)), np.ones(2), components=np.array([0, 1]))
+
+
 def test_degenerate_panels_are_named():
     bad = square_panel()
     bad[0, 1] = bad[0, 0]  # leading edge of zero length

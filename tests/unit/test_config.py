@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import textwrap
 
+import numpy as np
 import pytest
 
 import morphwing as mw
@@ -68,6 +69,27 @@ def test_good_file_loads(tmp_path):
         ),
         ("area = 2.0", "area = 2.0\nspan_ref = 3", "reference.span_ref", "not a known key"),
         ("spanwise = 6", "spanwise = [6, 7]", "surface[0].spanwise", "one entry per interval"),
+        ('spacing = "cosine"', "spacing = 4.0", "surface[0].spacing", "AVL's spacing parameter"),
+        (
+            "mirror = true",
+            "mirror = true\nchordwise_spacing = -3.5",
+            "surface[0].chordwise_spacing",
+            "[-3, 3]",
+        ),
+        ("mirror = true", 'mirror = true\nspanwise_layout = "whole"', "surface[0].spanwise_layout", "one of"),
+        ("mirror = true", "mirror = true\ncomponent = -1", "surface[0].component", ">= 0"),
+        (
+            "spanwise = 6",
+            'spanwise = [6]\nspanwise_layout = "surface"',
+            "surface[0].spanwise",
+            "one integer >= 1, the strips of the whole surface",
+        ),
+        (
+            "mirror = true",
+            'mirror = true\nspanwise_layout = "surface"\nlayout_scale = [0.0, 1.0]',
+            "layout_scale",
+            "> 0",
+        ),
     ],
 )
 def test_errors_name_file_key_and_rule(tmp_path, old, new, key, rule):
@@ -76,6 +98,36 @@ def test_errors_name_file_key_and_rule(tmp_path, old, new, key, rule):
         mw.load_aircraft(path)
     msg = str(err.value)
     assert str(path) in msg and key in msg and rule in msg, msg
+
+
+def test_avl_laws_layouts_and_components_load(tmp_path):
+    """AVL's spacing parameters, the whole-surface layout and components
+    are read, and written back by aircraft_to_toml to the same lattice."""
+    import tomllib
+
+    text = GOOD.replace('spacing = "cosine"', "spacing = -1.4\nchordwise_spacing = 1.0\ncomponent = 2")
+    ac = mw.load_aircraft(write(tmp_path, text))
+    (wing,) = ac.surfaces
+    assert wing.spacing == (-1.4,) and wing.chordwise_spacing == 1.0 and wing.component == 2
+    assert ac.panel_placement() is not None and ac.panel_components() is None  # one component in all
+    back = mw.parse_aircraft(tomllib.loads(mw.aircraft_to_toml(ac)))
+    np.testing.assert_array_equal(back.panel_corners(), ac.panel_corners())
+    np.testing.assert_array_equal(back.panel_placement(), ac.panel_placement())
+
+
+def test_a_section_that_leaves_an_interval_without_strips_is_refused():
+    """spanwise_layout = "surface" moves each inner section onto the nearest
+    strip edge; a section nearer the surface's end (or its neighbour's edge)
+    than to any other edge leaves an interval empty: refused, as AVL does."""
+    secs = (
+        mw.Section((0.0, 0.0, 0.0), 1.0),
+        mw.Section((0.0, 0.1, 0.0), 1.0),
+        mw.Section((0.0, 5.0, 0.0), 1.0),
+    )
+    with pytest.raises(mw.ConfigError, match=r"section 1 \(at 0.02 of the span\) falls on strip edge 0"):
+        mw.Surface("w", secs, chordwise=1, spanwise=10, spanwise_layout="surface")
+    surf = mw.Surface("w", secs, chordwise=1, spanwise=60, spanwise_layout="surface")
+    assert surf.spanwise == (1, 59)
 
 
 def test_missing_keys(tmp_path):

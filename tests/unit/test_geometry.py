@@ -116,7 +116,7 @@ def test_import_avl_keywords():
     puts it, converted to morphwing's axes ((x, y, z) = (-X, Y, -Z))."""
     from conftest import REPO
 
-    with pytest.warns(mw.MorphwingWarning, match=r"read but not imported: NOWAKE .*\(line 43\)"):
+    with pytest.warns(mw.MorphwingWarning, match=r"read but not imported: NOALBE .*\(line 43\)"):
         ac = mw.import_avl(REPO / "tests" / "data" / "keywords.avl")
     assert ac.name == "Keyword test aircraft"
     assert ac.drag.cd0 == 0.010  # CDp
@@ -124,7 +124,9 @@ def test_import_avl_keywords():
     assert ac.reference.point == (-0.5, 0.0, -0.0)
     wing, tail = ac.surfaces
     assert wing.mirror and tail.mirror
-    assert wing.chordwise == 1 and wing.spanwise == (12,) and wing.spacing == ("uniform",)
+    # spacing parameters kept as AVL's numbers (AVL's own laws and points)
+    assert wing.chordwise == 1 and wing.spanwise == (12,) and wing.spacing == (3.0,)
+    assert wing.chordwise_spacing == 3.0
     assert [s.twist_deg for s in wing.sections] == [2.0, 2.0]  # ANGLE adds to Ainc
     assert wing.sections[1].le == (-0.4, 7.5, -0.0) and wing.sections[1].chord == 1.8
     # Tail: SCALE 0.5 then TRANSLATE (10, 0, 1) in AVL axes, then (-X, Y, -Z).
@@ -132,8 +134,9 @@ def test_import_avl_keywords():
     assert tail.sections[1].chord == 0.7
     assert tail.sections[1].twist_deg == pytest.approx(-1.0)
     assert tail.sections[0].camber == "NACA0012" and tail.sections[1].camber == "NACA2412"
-    assert tail.chordwise == 4 and tail.chordwise_spacing == "cosine"
-    assert sum(tail.spanwise) == 6 and tail.spacing == ("sine", "sine")  # AVL -2: bunched at the end
+    assert tail.chordwise == 4 and tail.chordwise_spacing == 1.0
+    # the surface's Nspanwise -2.0 over the whole surface, the inner section on a strip edge
+    assert tail.spanwise_layout == "surface" and sum(tail.spanwise) == 6 and tail.spacing == (-2.0, -2.0)
 
 
 def test_imported_avl_wing_equals_the_toml_wing(simple_wing):
@@ -146,7 +149,7 @@ def test_imported_avl_wing_equals_the_toml_wing(simple_wing):
     from conftest import REPO
 
     for model in ("geometric", "normal"):
-        with pytest.warns(mw.MorphwingWarning, match="NOWAKE"):
+        with pytest.warns(mw.MorphwingWarning, match="NOALBE"):
             avl = mw.import_avl(REPO / "tests" / "data" / "keywords.avl", twist_model=model)
         wing_only = mw.Aircraft("w", avl.reference, avl.surfaces[:1])
         toml = dataclasses.replace(
@@ -172,7 +175,7 @@ def test_import_avl_errors(tmp_path):
     )
     with pytest.raises(mw.ConfigError, match=r"no Nspan Sspace"):
         mw.import_avl(bad)
-    bad.write_text(text.replace("NOWAKE", "FROBNICATE", 1))
+    bad.write_text(text.replace("NOALBE", "FROBNICATE", 1))
     with pytest.raises(mw.ConfigError, match=r"bad.avl:\d+: 'FROBNICATE': not an AVL keyword"):
         mw.import_avl(bad)
     assert REPO_AVL.exists()
@@ -198,14 +201,14 @@ def test_an_avl_file_is_read_wherever_an_aircraft_file_is(capsys):
     from morphwing.cli import main
 
     path = REPO / "tests" / "data" / "keywords.avl"
-    with pytest.warns(mw.MorphwingWarning, match="NOWAKE"):
+    with pytest.warns(mw.MorphwingWarning, match="NOALBE"):
         assert mw.load_aircraft(path).to_dict() == mw.import_avl(path).to_dict()
     with warnings.catch_warnings():
         warnings.simplefilter("always")  # the command line prints them as its own messages
         assert main(["aero", str(path), "--speed", "30", "--alpha-deg", "2", "--json"]) == 0
     printed = capsys.readouterr()
     assert '"CL"' in printed.out
-    assert "morphwing aero: warning: " in printed.err and "NOWAKE" in printed.err
+    assert "morphwing aero: warning: " in printed.err and "NOALBE" in printed.err
 
 
 def test_avl_input_rules(tmp_path):
@@ -228,7 +231,7 @@ def test_avl_input_rules(tmp_path):
         1,
     )
     path.write_text(tail)
-    dropped = r"NOWAKE .*\(line 43\); CONTROL \(no control surfaces.*\(line 54\)"
+    dropped = r"NOALBE .*\(line 43\); CONTROL \(no control surfaces.*\(line 54\)"
     with pytest.warns(mw.MorphwingWarning, match=dropped):
         ac = mw.import_avl(path)
     assert sum(ac.surfaces[1].spanwise) == 6
@@ -239,13 +242,27 @@ def test_avl_input_rules(tmp_path):
         "0.4     7.5    0.0     1.8     0.0\n", "0.4     7.5    0.0     1.8     0.0   0  0\n", 1
     )
     path.write_text(wing)
-    with pytest.warns(mw.MorphwingWarning, match="NOWAKE"):
+    with pytest.warns(mw.MorphwingWarning, match="NOALBE"):
         assert mw.import_avl(path).surfaces[0].spanwise == (12,)
     path.write_text(wing.replace("2.2     0.0   12     3.0", "2.2     0.0   0     3.0", 1))
     with pytest.raises(
         mw.ConfigError, match=r"rules.avl:\d+: Nspan = 0 is invalid: it must be an integer >= 1 when"
     ):
         mw.import_avl(path)
+
+
+def _as_avl(s):
+    """The surface with AVL's own spacing parameters (its laws and points)
+    for morphwing's named laws, and its twist in the normals."""
+    import dataclasses
+
+    law = {"uniform": 0.0, "cosine": 1.0, "neg-sine": 2.0, "sine": -2.0}
+    return dataclasses.replace(
+        s,
+        twist_model="normal",
+        spacing=tuple(law[x] for x in s.spacing),
+        chordwise_spacing=law[s.chordwise_spacing],
+    )
 
 
 def test_aircraft_written_to_avl_reads_back_to_the_same_lattice(tmp_path):
@@ -262,13 +279,9 @@ def test_aircraft_written_to_avl_reads_back_to_the_same_lattice(tmp_path):
     from morphwing.io.avl import aircraft_to_avl
 
     gull = mw.gull_wing()
-    normal = dataclasses.replace(
-        gull, surfaces=tuple(dataclasses.replace(s, twist_model="normal") for s in gull.surfaces)
-    )
+    normal = dataclasses.replace(gull, surfaces=tuple(_as_avl(s) for s in gull.surfaces))
     slid = mw.load_aircraft(REPO / "examples" / "sliding_wing.toml")
-    slide = dataclasses.replace(
-        slid, surfaces=tuple(dataclasses.replace(s, twist_model="normal") for s in slid.surfaces)
-    )
+    slide = dataclasses.replace(slid, surfaces=tuple(_as_avl(s) for s in slid.surfaces))
     q_slide = slide.q0.copy()
     q_slide[[slide.joint_names.index("left_wing"), slide.joint_names.index("right_wing")]] = [0.04, -0.03]
     op = mw.OperatingPoint(40.0, alpha_deg=3.0, beta_deg=2.0, rates=(0.1, 0.05, -0.02))
@@ -281,14 +294,22 @@ def test_aircraft_written_to_avl_reads_back_to_the_same_lattice(tmp_path):
         np.testing.assert_allclose(
             back.panel_incidence(), np.zeros(ac.n_panels) if incidence is None else incidence, atol=1e-13
         )
+        placement = ac.panel_placement()
+        np.testing.assert_allclose(
+            back.panel_placement(),
+            np.tile([0.25, 0.75, 0.5], (ac.n_panels, 1)) if placement is None else placement,
+            atol=1e-12,
+        )
         a, b = mw.AeroModel(back).analyze(op), mw.AeroModel(ac, q=q).analyze(op)
         for key in ("CL", "CY", "Cl", "Cm", "Cn"):
             assert getattr(a, key) == pytest.approx(getattr(b, key), rel=1e-10, abs=1e-13), key
         assert back.drag.cd0 == ac.drag.cd0 and back.reference == ac.reference
     with pytest.raises(mw.ConfigError, match="chords turn out of the x-z plane"):
         aircraft_to_avl(normal)  # q0: the wings folded about axes not along x
-    with pytest.warns(mw.MorphwingWarning, match="twist is geometric"):
+    with pytest.warns(mw.MorphwingWarning) as seen:
         aircraft_to_avl(gull, q=np.zeros(len(gull.joint_names)))
+    text = " ".join(str(w.message) for w in seen)
+    assert "twist is geometric" in text and "named laws, written as the nearest AVL spacing" in text
 
 
 def test_a_turned_body_is_written_to_avl_as_an_incidence(tmp_path):
@@ -306,9 +327,7 @@ def test_a_turned_body_is_written_to_avl_as_an_incidence(tmp_path):
     from morphwing.io.avl import aircraft_to_avl
 
     slid = mw.load_aircraft(REPO / "examples" / "sliding_wing.toml")
-    ac = dataclasses.replace(
-        slid, surfaces=tuple(dataclasses.replace(s, twist_model="normal") for s in slid.surfaces)
-    )
+    ac = dataclasses.replace(slid, surfaces=tuple(_as_avl(s) for s in slid.surfaces))
 
     def reversed_tail(s):
         if s.name != "tailplane":
@@ -317,7 +336,7 @@ def test_a_turned_body_is_written_to_avl_as_an_incidence(tmp_path):
             s,
             sections=tuple(reversed(s.sections)),
             spanwise=tuple(reversed(s.spanwise)),
-            spacing=tuple(reversed(s.spacing)),
+            spacing=tuple(-x if 1.0 < abs(x) < 3.0 else x for x in reversed(s.spacing)),
         )
 
     flipped = dataclasses.replace(ac, surfaces=tuple(reversed_tail(s) for s in ac.surfaces))

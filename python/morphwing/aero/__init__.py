@@ -5,7 +5,7 @@ motion (:func:`fly_prescribed`). (The lattice in flight is a stage of the
 Rust flight kernel: ``rust/core/src/aero/``.)"""
 
 from ..description.atmosphere import RHO_SEA_LEVEL
-from .steady import AeroModel, OperatingPoint, SpanwiseLoading, SteadyResult, analyze
+from .steady import AeroModel, OperatingPoint, SpanwiseLoading, SteadyResult, analyze, avl_operating_point
 from .unsteady import PrescribedMotion, UnsteadyResult, WakeOptions, WakeSnapshot, fly_prescribed
 
 __all__ = [
@@ -19,5 +19,6 @@ __all__ = [
     "WakeOptions",
     "WakeSnapshot",
     "analyze",
+    "avl_operating_point",
     "fly_prescribed",
 ]

@@ -45,6 +45,11 @@ class OperatingPoint:
         beta_deg: sideslip angle, deg.
         rates: body rates (p, q, r), rad/s.
         density: air density, kg/m^3.
+        about: the point (body frame, m) whose velocity relative to the air
+            ``speed``, ``alpha_deg`` and ``beta_deg`` give, the air at any
+            other point x seeing ``V + omega x (x - about)``; None: the
+            origin O of the body frame. AVL's run cases turn the aircraft
+            about its moment reference point (``aircraft.reference.point``).
     """
 
     speed: float
@@ -52,6 +57,7 @@ class OperatingPoint:
     beta_deg: float = 0.0
     rates: tuple[float, float, float] = (0.0, 0.0, 0.0)
     density: float = RHO_SEA_LEVEL
+    about: tuple[float, float, float] | None = None
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.speed) and self.speed > 0.0):
@@ -63,17 +69,74 @@ class OperatingPoint:
         if not (math.isfinite(self.density) and self.density > 0.0):
             raise InputError(f"density = {self.density!r} is invalid: it must be > 0 (kg/m^3)")
         object.__setattr__(self, "rates", tuple(float(x) for x in vector3("rates", self.rates)))
+        if self.about is not None:
+            object.__setattr__(self, "about", tuple(float(x) for x in vector3("about", self.about)))
 
     @property
     def velocity_body(self) -> NDArray[np.float64]:
-        """Velocity of the body-frame origin relative to the air, m/s, body axes."""
+        """Velocity of the point ``about`` (default O) relative to the air,
+        m/s, body axes."""
         a, b = math.radians(self.alpha_deg), math.radians(self.beta_deg)
         return self.speed * np.array([math.cos(a) * math.cos(b), math.sin(b), math.sin(a) * math.cos(b)])
+
+    @property
+    def velocity_origin(self) -> NDArray[np.float64]:
+        """Velocity of the body-frame origin O relative to the air, m/s,
+        body axes: ``velocity_body - omega x about``."""
+        v = self.velocity_body
+        if self.about is None:
+            return v
+        return v - np.cross(np.asarray(self.rates, dtype=float), np.asarray(self.about, dtype=float))
 
     @property
     def dynamic_pressure(self) -> float:
         """0.5 rho V^2, Pa."""
         return 0.5 * self.density * self.speed**2
+
+
+def avl_operating_point(
+    aircraft: Aircraft,
+    alpha_deg: float,
+    beta_deg: float = 0.0,
+    pb_2v: float = 0.0,
+    qc_2v: float = 0.0,
+    rb_2v: float = 0.0,
+    *,
+    speed: float = 1.0,
+    density: float | None = None,
+    axes: str = "stability",
+):
+    """AVL's run case as an :class:`~morphwing.aero.OperatingPoint`.
+
+    AVL's rates are nondimensional, ``p b / (2V)``, ``q c / (2V)``, ``r b /
+    (2V)`` with the reference span and chord, and by default in stability
+    axes (x along the velocity's projection on the body's x-z plane: the
+    body axes turned by ``-alpha`` about y; ``axes="body"`` for AVL's body
+    axis rates); the aircraft turns about its moment reference point. The
+    result has the body rates in rad/s at ``speed`` and ``about`` at the
+    reference point, so that :meth:`~morphwing.aero.AeroModel.analyze` sees
+    AVL's flow. AVL's drag coefficient is the force along the stability x
+    axis, ``-(F_x cos(alpha) + F_z sin(alpha)) / (q S)`` in body axes,
+    which equals morphwing's ``CD_i`` (along the velocity) without sideslip.
+    """
+    if axes not in ("stability", "body"):
+        raise InputError(f"axes = {axes!r} is invalid: it must be 'stability' or 'body'")
+    for key, v in (("pb_2v", pb_2v), ("qc_2v", qc_2v), ("rb_2v", rb_2v), ("speed", speed)):
+        if not (isinstance(v, int | float) and math.isfinite(v)):
+            raise InputError(f"{key} = {v!r} is invalid: it must be a finite number")
+    ref = aircraft.reference
+    p, q, r = 2.0 * speed / ref.span * pb_2v, 2.0 * speed / ref.chord * qc_2v, 2.0 * speed / ref.span * rb_2v
+    if axes == "stability":
+        a = math.radians(alpha_deg)
+        p, r = p * math.cos(a) - r * math.sin(a), p * math.sin(a) + r * math.cos(a)
+    return OperatingPoint(
+        speed=speed,
+        alpha_deg=alpha_deg,
+        beta_deg=beta_deg,
+        rates=(p, q, r),
+        density=RHO_SEA_LEVEL if density is None else density,
+        about=tuple(float(x) for x in ref.point),  # type: ignore[arg-type]
+    )
 
 
 @dataclass(frozen=True)
@@ -206,7 +269,13 @@ class AeroModel:
         self.mesh_of_strip = np.asarray(strip_mesh, dtype=np.int64)
         try:
             self.lattice = _core.VortexLattice(
-                self.corners, self.strip_of_panel, vector3("trailing", trailing), aircraft.panel_incidence()
+                self.corners,
+                self.strip_of_panel,
+                vector3("trailing", trailing),
+                aircraft.panel_incidence(),
+                placement=aircraft.panel_placement(),
+                components=aircraft.panel_components(),
+                no_wake=aircraft.panel_no_wake(),
             )
         except GeometryError as e:
             panel = getattr(e, "panel", None)
@@ -245,7 +314,7 @@ class AeroModel:
             )
         v = op.velocity_body
         w = np.asarray(op.rates, dtype=float)
-        gamma, panel_force, _ = self.lattice.solve_rigid(v, w, op.density)
+        gamma, panel_force, _ = self.lattice.solve_rigid(op.velocity_origin, w, op.density)
         ref = self.aircraft.reference
         force = panel_force.sum(axis=0)
         # sum_i r_i x f_i from the 3 x 3 sums sum_i r_i f_i^T (one product, not n cross products)

@@ -303,6 +303,12 @@ def fly_prescribed(
     _positive("t_end", t_end)
     _positive("dt", dt)
     _positive("density", density)
+    closed = [s.name for s in aircraft.surfaces if not s.wake]
+    if closed:
+        raise InputError(
+            f"surfaces {', '.join(closed)}: wake = false (no wake shed) is a model of the steady and flight "
+            "lattices; the unsteady lattice sheds a wake from every surface: give them wake = true"
+        )
     wake = wake or WakeOptions()
     steps = round(t_end / dt) + 1
     times = np.arange(steps) * dt

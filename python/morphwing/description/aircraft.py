@@ -289,6 +289,37 @@ class Aircraft:
             return None
         return np.ascontiguousarray(np.concatenate([m.panel_incidence() for m in self.meshes()]), dtype=float)
 
+    def panel_placement(self) -> NDArray[np.float64] | None:
+        """(n_panels, 3) each horseshoe's place in its panel, ``[f_b, f_c,
+        f_s]`` (:class:`~morphwing.description.geometry.SurfaceMesh`), from
+        the surfaces laid out by AVL's spacing laws; None when every panel
+        follows the quarter-chord rule."""
+        meshes = self.meshes()
+        if all(m.placement is None for m in meshes):
+            return None
+        return np.ascontiguousarray(np.concatenate([m.panel_placement() for m in meshes]), dtype=float)
+
+    def panel_components(self) -> NDArray[np.int64] | None:
+        """(n_panels,) the component of each panel's surface
+        (:attr:`~morphwing.description.geometry.Surface.component`, None
+        counted as 0); None when every surface is in one component."""
+        ids = [s.component or 0 for s in self.surfaces]
+        if len(set(ids)) == 1:
+            return None
+        return np.ascontiguousarray(
+            np.concatenate(
+                [np.full(s.n_panels, c, dtype=np.int64) for s, c in zip(self.surfaces, ids, strict=True)]
+            )
+        )
+
+    def panel_no_wake(self) -> NDArray[np.bool_] | None:
+        """(n_panels,) whether each panel's surface sheds no wake
+        (:attr:`~morphwing.description.geometry.Surface.wake` false); None
+        when every surface sheds one."""
+        if all(s.wake for s in self.surfaces):
+            return None
+        return np.ascontiguousarray(np.concatenate([np.full(s.n_panels, not s.wake) for s in self.surfaces]))
+
     def strip_of_panel(self) -> NDArray[np.int64]:
         """(n_panels,) the chordwise strip of each panel (strips numbered
         grid after grid), from the descriptions alone."""
@@ -508,12 +539,23 @@ def _surface_dict(s: Surface) -> dict:
         secs.append(e)
     d["sections"] = secs
     d["chordwise"] = s.chordwise
-    d["spanwise"] = list(s.spanwise)  # type: ignore[arg-type]
-    d["spacing"] = list(s.spacing)
+    if s.spanwise_layout == "surface":
+        d["spanwise_layout"] = "surface"
+        d["spanwise"] = sum(s.spanwise)  # type: ignore[arg-type]
+        d["spacing"] = s.spacing[0]  # type: ignore[index]
+        if s.layout_scale != (1.0, 1.0):
+            d["layout_scale"] = list(s.layout_scale)
+    else:
+        d["spanwise"] = list(s.spanwise)  # type: ignore[arg-type]
+        d["spacing"] = list(s.spacing)
     d["chordwise_spacing"] = s.chordwise_spacing
     d["mirror"] = s.mirror
     if s.twist_model != "geometric":
         d["twist_model"] = s.twist_model
+    if s.component is not None:
+        d["component"] = s.component
+    if not s.wake:
+        d["wake"] = False
     return d
 
 

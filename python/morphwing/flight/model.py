@@ -222,6 +222,9 @@ def flight_kernel(
             "interpolation_step": lattice.interpolation_step,
             "drag_area": ac.drag.cd0 * ac.reference.area + ac.drag.fuselage_area,
             "incidence": ac.panel_incidence(),
+            "placement": ac.panel_placement(),
+            "components": ac.panel_components(),
+            "no_wake": ac.panel_no_wake(),
         }
     if ac.thrust is not None:
         kw["thrust_point"] = [float(v) for v in ac.thrust.point]

@@ -219,8 +219,10 @@ def stability_derivatives(
         aircraft: the aircraft.
         op: the operating point; here its velocity is the reference point's
             and its rates are about the reference point (``analyze`` reads the
-            velocity as O's: the two agree at zero rates or with the reference
-            point at O).
+            velocity as that of ``op.about``, O by default: the two agree at
+            zero rates, with the reference point at O, or with ``about`` the
+            reference point, as :func:`~morphwing.aero.avl_operating_point`
+            sets it). An ``about`` elsewhere is refused.
         q: joint coordinates (default ``aircraft.q0``), inside the actuators'
             declared limits.
         alpha_limit_deg: the largest |alpha| the lattice is trusted at, deg.
@@ -230,6 +232,11 @@ def stability_derivatives(
     """
     if not isinstance(op, OperatingPoint):
         raise InputError(f"op = {op!r} is invalid: give a morphwing.OperatingPoint")
+    if op.about is not None and not np.allclose(op.about, aircraft.reference.point, rtol=0.0, atol=1e-12):
+        raise InputError(
+            f"op.about = {op.about} is invalid here: the derivatives take the velocity of the reference "
+            f"point {aircraft.reference.point}; give about=None or the reference point"
+        )
     if abs(op.alpha_deg) > alpha_limit_deg:
         raise InputError(
             f"op.alpha_deg = {op.alpha_deg:g} is outside the lattice's range "
@@ -250,6 +257,7 @@ def stability_derivatives(
     model = AeroModel(aircraft, q=qv)
     lat = model.lattice
     cpts, fpts = model.collocation_points, model.force_points
+    comps = aircraft.panel_components()  # the force points see other components through finite cores
     n = cpts.shape[0]
     # Six unit onsets: air velocity relative to a point x per unit V_ref_k
     # and per unit omega_k about the reference point.
@@ -265,7 +273,7 @@ def stability_derivatives(
     # Local velocity at the force points per unit: onset + induced.
     vloc = np.empty((6, n, 3))
     for k in range(6):
-        vloc[k] = on_f[k] + lat.induced_velocity(fpts, np.ascontiguousarray(gam[k]))
+        vloc[k] = on_f[k] + lat.induced_velocity(fpts, np.ascontiguousarray(gam[k]), components=comps)
     legs = model.bound_vectors
     rho = op.density
     a, b = math.radians(op.alpha_deg), math.radians(op.beta_deg)

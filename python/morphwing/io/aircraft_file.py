@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from ..description.aircraft import JOINT_TYPES, Actuator, Aircraft, Body, Drag, Joint, Reference, Thrust
-from ..description.geometry import SPACINGS, TWIST_MODELS, Section, Surface, naca4_camber
+from ..description.geometry import SPACINGS, SPANWISE_LAYOUTS, TWIST_MODELS, Section, Surface, naca4_camber
 from ..errors import ConfigError
 
 
@@ -196,6 +196,13 @@ def _section(node: Node) -> Section:
     return sec
 
 
+def _is_law(x: Any) -> bool:
+    """A spacing law's name, or AVL's spacing parameter."""
+    if isinstance(x, str):
+        return x in SPACINGS
+    return isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x) and abs(x) <= 3.0
+
+
 def _per_interval(
     node: Node, name: str, n_int: int, default: Any, check: Callable[[Any], bool], rule: str
 ) -> tuple[Any, ...]:
@@ -223,6 +230,10 @@ def _surface(node: Node, bodies: set[str] | None) -> Surface:
         "mirror",
         "body",
         "twist_model",
+        "spanwise_layout",
+        "component",
+        "layout_scale",
+        "wake",
     )
     name = node.string("name")
     secs = list(node.tables("sections", required=True))
@@ -230,22 +241,25 @@ def _surface(node: Node, bodies: set[str] | None) -> Surface:
         raise node.fail("sections", node.data["sections"], "a surface needs at least 2 sections")
     sections = tuple(_section(s) for s in secs)
     n_int = len(sections) - 1
-    spanwise = _per_interval(
-        node,
-        "spanwise",
-        n_int,
-        ...,
-        lambda x: isinstance(x, int) and not isinstance(x, bool) and x >= 1,
-        "a panel count must be an integer >= 1",
-    )
-    spacing = _per_interval(
-        node,
-        "spacing",
-        n_int,
-        "uniform",
-        lambda x: x in SPACINGS,
-        f"it must be one of {', '.join(SPACINGS)}",
-    )
+    layout = node.string("spanwise_layout", "intervals", choices=SPANWISE_LAYOUTS)
+    is_count = lambda x: isinstance(x, int) and not isinstance(x, bool) and x >= 1  # noqa: E731
+    if layout == "surface":
+        spanwise = node.get("spanwise")
+        if not is_count(spanwise):
+            raise node.fail(
+                "spanwise",
+                spanwise,
+                'with spanwise_layout = "surface" it is one integer >= 1, the strips of the whole surface',
+            )
+    else:
+        spanwise = _per_interval(
+            node, "spanwise", n_int, ..., is_count, "a panel count must be an integer >= 1"
+        )
+    law_rule = f"it must be one of {', '.join(SPACINGS)} or AVL's spacing parameter (a number in [-3, 3])"
+    spacing = _per_interval(node, "spacing", n_int, "uniform", _is_law, law_rule)
+    chordwise_spacing = node.get("chordwise_spacing", "uniform")
+    if not _is_law(chordwise_spacing):
+        raise node.fail("chordwise_spacing", chordwise_spacing, law_rule)
     body = node.get("body", None)
     if body is not None:
         if not isinstance(body, str):
@@ -259,10 +273,14 @@ def _surface(node: Node, bodies: set[str] | None) -> Surface:
             chordwise=node.integer("chordwise"),
             spanwise=spanwise,
             spacing=spacing,
-            chordwise_spacing=node.string("chordwise_spacing", "uniform", choices=SPACINGS),
+            chordwise_spacing=chordwise_spacing,
             mirror=node.boolean("mirror", False),
             body=body,
             twist_model=node.string("twist_model", "geometric", choices=TWIST_MODELS),
+            spanwise_layout=layout,
+            component=node.integer("component", minimum=0) if "component" in node.data else None,
+            layout_scale=node.vector("layout_scale", [1.0, 1.0], n=2),  # type: ignore[arg-type]
+            wake=node.boolean("wake", True),
         )
     node.done()
     return surf

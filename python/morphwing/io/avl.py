@@ -2,9 +2,12 @@
 
 :func:`import_avl` reads the surface part of an AVL ``.avl`` file (the header
 with the reference values, and ``SURFACE`` / ``SECTION`` blocks with
-``NACA`` camber, ``YDUPLICATE``, ``SCALE``, ``TRANSLATE``, ``ANGLE``) into an
-:class:`~morphwing.description.Aircraft` whose surfaces all lie on one rigid
-body, so that an existing AVL model can be analysed and then given joints.
+``NACA`` camber, ``YDUPLICATE``, ``SCALE``, ``TRANSLATE``, ``ANGLE``,
+``COMPONENT``/``INDEX``) into an :class:`~morphwing.description.Aircraft`
+whose surfaces all lie on one rigid body, so that an existing AVL model can
+be analysed and then given joints. The lattice is AVL's, point for point,
+and the steady solution AVL's to 1e-8 (tests/integration/test_avl_reference.py,
+against AVL's own numbers).
 
 Conversions:
 
@@ -13,41 +16,56 @@ Conversions:
   point (sections and the moment reference point).
 - ``Ainc`` and ``ANGLE`` (deg, nose-up about the spanwise axis) become
   ``twist_deg`` (the same convention), applied as AVL applies them: to the
-  panels' normals, the lattice staying in the untwisted chord plane
-  (``twist_model = "normal"``; ``import_avl(path, twist_model="geometric")``
-  turns the sections instead). NACA camber lines are geometric in morphwing
-  (AVL turns the normals by the camber slope: the same to first order); ``SCALE`` multiplies the section
-  leading edges and chords (chords by the X factor), ``TRANSLATE`` shifts
-  the leading edges, both in AVL axes before the conversion.
+  panels' normals, the lattice staying flat in the untwisted chord plane,
+  the NACA camber lines' slopes turning the normals too (``twist_model =
+  "normal"``; ``import_avl(path, twist_model="geometric")`` turns the
+  sections and bends them by the camber instead). ``SCALE`` multiplies the
+  section leading edges and chords (chords by the X factor), ``TRANSLATE``
+  shifts the leading edges, both in AVL axes before the conversion.
 - ``YDUPLICATE 0.0`` becomes ``mirror = true``; another duplication plane is
   refused (morphwing mirrors about y = 0 only).
-- Spacing parameters (AVL: 3 or 0 equal, 1 cosine, 2 sine bunched at the
-  start, -2 sine bunched at the end, values in between blended) map to the
-  nearest law: equal -> ``uniform``, +-1 -> ``cosine``, +2 -> ``neg-sine``,
-  -2 -> ``sine``.
+- Spacing parameters (``Cspace``, ``Sspace``) are kept as AVL's numbers:
+  AVL's laws with AVL's vortex and collocation points
+  (docs/aircraft-format.md, spacing laws).
 - Per-section ``Nspan Sspace`` give each interval's panels (the interval
-  starting at that section). A surface-level ``Nspan`` is split over the
-  intervals in proportion to their y-z length, at least one panel each.
-- A section's ``Nspan Sspace`` are optional, and ignored (``0 0`` included)
-  when the SURFACE line gives ``Nspanwise Sspace``, as in AVL; a
-  ``Nspanwise`` of 0 on the SURFACE line counts as not given.
+  starting at that section). A surface-level ``Nspanwise Sspace`` runs over
+  the whole surface as in AVL (``spanwise_layout = "surface"``: the inner
+  sections on the nearest strip edges, the distance measured on the
+  sections before ``SCALE``), and the sections' ``Nspan Sspace`` are then
+  ignored (``0 0`` included) and optional; a ``Nspanwise`` of 0 on the
+  SURFACE line counts as not given.
+- ``NOWAKE`` becomes ``wake = false``: the surface's strips sum their
+  circulations to zero in place of their trailing-edge conditions, as in
+  AVL.
+- Components: a ``SURFACE`` is in a component of its own, numbered as AVL
+  numbers its surfaces (a ``YDUPLICATE`` image after its surface, in the
+  same component), unless ``COMPONENT`` (or ``INDEX``) joins it to others;
+  surfaces of different components see each other's vortices through
+  AVL's finite core (docs/physics.md section 5). A file whose surfaces are
+  all in one component imports without components.
 - Not imported, and named in one warning per file with their lines:
   ``AFILE``/``AIRFOIL`` camber lines (the section is flat), ``CONTROL``,
-  ``CLAF``, ``CDCL``, ``BODY`` blocks, ``COMPONENT``/``INDEX``, ``NOWAKE``,
-  ``NOALBE``, ``NOLOAD``, ``DESIGN``, a non-zero Mach number and the
-  symmetry flags ``iYsym``/``iZsym`` (morphwing flies in free air,
-  incompressible).
+  ``CLAF``, ``CDCL``, ``BODY`` blocks, ``NOALBE``, ``NOLOAD``,
+  ``DESIGN``, a non-zero Mach number and the symmetry flags
+  ``iYsym``/``iZsym`` (morphwing flies in free air, incompressible).
 - The header's optional ``CDp`` becomes ``[drag] cd0`` (both a profile drag
   coefficient on the reference area).
 - A data line's numbers are read up to the first word that is not a number
   (an annotation such as ``| Mach`` after the header's numbers; AVL itself
   accepts those on the header lines only), Fortran ``D`` exponents as ``E``.
+- AVL's run cases (alpha, beta and the stability-axis rates ``pb/2V``,
+  ``qc/2V``, ``rb/2V`` about the reference point) are
+  :func:`~morphwing.aero.avl_operating_point`. AVL's ``CD`` is the force
+  along the stability x axis plus ``CDp``, and its ``CY`` includes ``-CDp
+  sin(beta)``.
 - :func:`aircraft_to_avl` writes an aircraft's surfaces at a shape as an AVL
-  file that this reader reads back to the same lattice.
+  file that this reader reads back to the same lattice, and AVL to the same
+  numbers (every surface in the component morphwing gives it).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import warnings
 from dataclasses import dataclass, field
@@ -58,19 +76,16 @@ from ..description.geometry import TWIST_MODELS, Section, Surface
 from ..errors import ConfigError, MorphwingWarning
 
 # Keywords are recognized by their first four characters, as AVL does.
-_DATA_LINES = {"COMP": 1, "INDE": 1, "CONT": 1, "CLAF": 1, "CDCL": 1, "DESI": 1, "AFIL": 1}
-_FLAGS = {"NOWA", "NOAL", "NOLO"}
+_DATA_LINES = {"CONT": 1, "CLAF": 1, "CDCL": 1, "DESI": 1, "AFIL": 1}
+_FLAGS = {"NOAL", "NOLO"}
 #: The keywords read but not imported, by their first four characters.
 _DROPPED = {
-    "COMP": "COMPONENT (surfaces in one component)",
-    "INDE": "INDEX (surfaces in one component)",
     "CONT": "CONTROL (no control surfaces: give a hinged body instead)",
     "CLAF": "CLAF",
     "CDCL": "CDCL (no profile drag polar: use [drag])",
     "DESI": "DESIGN",
     "AFIL": "AFILE (the section is flat)",
     "AIRF": "AIRFOIL (the section is flat)",
-    "NOWA": "NOWAKE (every surface sheds a wake)",
     "NOAL": "NOALBE",
     "NOLO": "NOLOAD",
     "BODY": "BODY (no slender-body model)",
@@ -99,17 +114,9 @@ class _SurfaceBlock:
     scale: tuple[float, float, float] = (1.0, 1.0, 1.0)
     translate: tuple[float, float, float] = (0.0, 0.0, 0.0)
     angle: float = 0.0
+    component: int | None = None
+    wake: bool = True
     sections: list[dict] = field(default_factory=list)
-
-
-def _spacing(value: float) -> str:
-    """Nearest morphwing spacing law of an AVL spacing parameter."""
-    a = abs(value)
-    if a >= 2.5 or a < 0.5:
-        return "uniform"
-    if a < 1.5:
-        return "cosine"
-    return "neg-sine" if value > 0 else "sine"
 
 
 def import_avl(path: str | Path, twist_model: str = "normal") -> Aircraft:
@@ -219,6 +226,14 @@ def import_avl(path: str | Path, twist_model: str = "normal") -> Aircraft:
         elif key == "ANGL":
             cur.angle = numbers(lines[k], 1, "dAinc (deg)")[0]
             k += 1
+        elif key == "NOWA":
+            cur.wake = False
+        elif key in ("COMP", "INDE"):
+            value = numbers(lines[k], 1, "Lcomp")[0]
+            if value != int(value) or value < 0:
+                raise fail(lines[k], "a COMPONENT (INDEX) is an integer >= 0")
+            cur.component = int(value)
+            k += 1
         elif key == "SECT":
             vals = numbers(lines[k], 5, "Xle Yle Zle Chord Ainc [Nspan Sspace]")
             sec = {"le": vals[:3], "chord": vals[3], "ainc": vals[4], "line": lines[k].number, "camber": None}
@@ -248,7 +263,17 @@ def import_avl(path: str | Path, twist_model: str = "normal") -> Aircraft:
     if not blocks:
         raise ConfigError(f"{path}: no SURFACE in the file")
 
+    # AVL's components: a SURFACE without COMPONENT is its own, numbered as
+    # AVL numbers its surfaces (a YDUPLICATE image counted after its
+    # surface, in the same component)
+    number = 1
+    for b in blocks:
+        if b.component is None:
+            b.component = number
+        number += 2 if b.ydup is not None else 1
     surfaces = [_surface(path, b, twist_model) for b in blocks]
+    if len({s.component for s in surfaces}) == 1:
+        surfaces = [dataclasses.replace(s, component=None) for s in surfaces]
     if dropped:
         listed = "; ".join(
             f"{what} (line{'s' if len(at) > 1 else ''} {', '.join(map(str, at))})"
@@ -287,15 +312,13 @@ def _surface(path: Path, b: _SurfaceBlock, twist_model: str) -> Surface:
                 camber=s["camber"],
             )
         )
-    n_int = len(sections) - 1
+    layout = "intervals"
     if b.nspan is not None:
-        lengths = [
-            math.hypot(sections[i + 1].le[1] - sections[i].le[1], sections[i + 1].le[2] - sections[i].le[2])
-            for i in range(n_int)
-        ]
-        total = sum(lengths) or 1.0
-        spanwise = tuple(max(1, round(b.nspan * ln / total)) for ln in lengths)
-        spacing = (_spacing(b.sspace),) * n_int
+        if b.nspan < 1 or b.nspan != int(b.nspan):
+            raise ConfigError(f"{where}: Nspanwise = {b.nspan:g} is invalid: it must be an integer >= 1")
+        spanwise: int | tuple[int, ...] = int(b.nspan)
+        spacing: float | tuple[float, ...] = float(b.sspace)
+        layout = "surface"
     else:
         # Each interval's count comes from the section that starts it (the last one's is unused).
         missing = [s["line"] for s in b.sections[:-1] if "nspan" not in s]
@@ -311,7 +334,7 @@ def _surface(path: Path, b: _SurfaceBlock, twist_model: str) -> Surface:
                     "when the SURFACE line gives no Nspanwise"
                 )
         spanwise = tuple(int(s["nspan"]) for s in b.sections[:-1])
-        spacing = tuple(_spacing(s["sspace"]) for s in b.sections[:-1])
+        spacing = tuple(float(s["sspace"]) for s in b.sections[:-1])
     try:
         return Surface(
             name=b.name,
@@ -319,16 +342,34 @@ def _surface(path: Path, b: _SurfaceBlock, twist_model: str) -> Surface:
             chordwise=b.nchord,
             spanwise=spanwise,
             spacing=spacing,
-            chordwise_spacing=_spacing(b.cspace),
+            chordwise_spacing=float(b.cspace),
             mirror=b.ydup == 0.0,
             twist_model=twist_model,
+            spanwise_layout=layout,
+            component=b.component,
+            layout_scale=(sy, sz) if layout == "surface" else (1.0, 1.0),
+            wake=b.wake,
         )
     except ConfigError as e:
         raise ConfigError(f"{where}: {e}") from None
 
 
-#: morphwing's spacing laws as AVL spacing parameters (the inverse of _spacing).
+#: morphwing's named spacing laws as the nearest AVL spacing parameters.
 _AVL_SPACING = {"uniform": 0.0, "cosine": 1.0, "neg-sine": 2.0, "sine": -2.0}
+
+
+def _avl_law(law: str | float, reverse: bool, approximate: set[str], surface: str) -> float:
+    """AVL's spacing parameter of a law, run the other way if ``reverse``
+    (a mirror image's interval: the sine part changes sides); a named law
+    other than ``uniform`` is AVL's nearest law, not its lattice (noted in
+    ``approximate``)."""
+    if isinstance(law, str):
+        if law != "uniform":
+            approximate.add(surface)
+        value = _AVL_SPACING[law]
+    else:
+        value = float(law)
+    return -value if reverse and 1.0 < abs(value) < 3.0 else value
 
 
 def aircraft_to_avl(aircraft: Aircraft, q=None) -> str:
@@ -384,6 +425,7 @@ def aircraft_to_avl(aircraft: Aircraft, q=None) -> str:
     ]
     geometric: list[str] = []
     turned: list[str] = []
+    approximate: set[str] = set()
     for s in aircraft.surfaces:
         k = order.index(s.body) if s.body is not None and order else 0
         r, t = (rot[k], trans[k]) if aircraft.bodies else (np.eye(3), np.zeros(3))
@@ -413,25 +455,30 @@ def aircraft_to_avl(aircraft: Aircraft, q=None) -> str:
             halves.append((f"{s.name}:mirror", tuple(reversed(s.sections)), True))
         for name, sections, image in halves:
             counts = list(reversed(s.spanwise)) if image else list(s.spanwise)  # type: ignore[arg-type]
-            laws = list(reversed(s.spacing)) if image else list(s.spacing)
-            if image:  # a mirrored interval's spacing runs the other way
-                laws = [{"sine": "neg-sine", "neg-sine": "sine"}.get(law, law) for law in laws]
-            out += [
-                "#",
-                "SURFACE",
-                name_of(name, "surface"),
-                f"{s.chordwise} {_AVL_SPACING[s.chordwise_spacing]:g}   ! Nchordwise Cspace",
-            ]
+            laws = [_avl_law(law, image, approximate, s.name) for law in s.spacing]
+            laws = list(reversed(laws)) if image else laws
+            chord_law = _avl_law(s.chordwise_spacing, False, approximate, s.name)
+            whole = s.spanwise_layout == "surface"
+            head = f"{s.chordwise} {chord_law:g}"
+            if whole:
+                head += f" {sum(counts)} {laws[0]:g}   ! Nchordwise Cspace Nspanwise Sspace"
+            else:
+                head += "   ! Nchordwise Cspace"
+            out += ["#", "SURFACE", name_of(name, "surface"), head]
+            # AVL puts each SURFACE in a component of its own unless told
+            out += ["COMPONENT", f"{(s.component or 0) + 1}   ! morphwing component {s.component or 0}"]
             if s.mirror and not moving:
                 out += ["YDUPLICATE", "0.0"]
+            if not s.wake:
+                out += ["NOWAKE"]
             for i, sec in enumerate(sections):
                 le = np.asarray(sec.le, dtype=float)
                 if image:
                     le = le * np.array([1.0, -1.0, 1.0])
                 le = r @ le + t
                 line = f"{avl(le)} {sec.chord:.12g} {sec.twist_deg + extra:.12g}"
-                if i < len(sections) - 1:
-                    line += f" {counts[i]} {_AVL_SPACING[laws[i]]:g}"
+                if i < len(sections) - 1 and not whole:
+                    line += f" {counts[i]} {laws[i]:g}"
                 out += ["SECTION", line + "   ! Xle Yle Zle Chord Ainc [Nspan Sspace]"]
                 if sec.camber is not None:
                     out += ["NACA", _naca_digits(sec.camber)]
@@ -441,6 +488,15 @@ def aircraft_to_avl(aircraft: Aircraft, q=None) -> str:
             "the panels' normals (twist_model = \"normal\"): AVL's lattice is untwisted, its numbers "
             "differ (by a fraction of a per cent in lift for a few degrees of twist, more where a wake "
             "passes a tail)",
+            MorphwingWarning,
+            stacklevel=2,
+        )
+    if approximate:
+        warnings.warn(
+            f"surfaces {', '.join(sorted(approximate))}: their spacing laws are morphwing's named laws, "
+            "written as the nearest AVL spacing parameter; AVL places its vortices and collocation "
+            "points by its own laws, so its lattice differs from this one (give the spacing as AVL's "
+            "parameter, a number, for the same lattice)",
             MorphwingWarning,
             stacklevel=2,
         )

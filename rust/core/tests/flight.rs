@@ -60,6 +60,9 @@ fn aircraft() -> (Model, Panels) {
         body,
         trailing: [-1.0, 0.0, 0.0],
         incidence: Vec::new(),
+        placement: Vec::new(),
+        component: Vec::new(),
+        no_wake: Vec::new(),
     };
     (model, panels)
 }

@@ -276,7 +276,14 @@ fn two_column_sums(lat: &Lattice) -> (Vec<f64>, Vec<f64>) {
     let fp = lat.force_points();
     let f: [Vec<f64>; 3] = [0, 1, 2].map(|k| fp.chunks(3).map(|p| p[k]).collect());
     let mut out = vec![0.0; 6 * n];
-    morphwing_core::vlm::solver::induced_velocity_multi(lat, [&f[0], &f[1], &f[2]], &gamma, 2, &mut out);
+    morphwing_core::vlm::solver::induced_velocity_multi(
+        lat,
+        [&f[0], &f[1], &f[2]],
+        None,
+        &gamma,
+        2,
+        &mut out,
+    );
     (gamma, out)
 }
 
@@ -557,4 +564,95 @@ fn incidence_in_the_normals_is_an_angle_of_attack() {
             ..
         })
     ));
+}
+
+/// The finite core of another component's horseshoe (docs/physics.md
+/// section 5): away from the legs, as the core shrinks, the cored horseshoe
+/// tends to the Biot-Savart one (its relative change ~ (r_c / h)^4); on a
+/// trailing leg itself it stays finite.
+#[test]
+fn cored_horseshoe_tends_to_the_bare_one() {
+    use morphwing_core::vlm::kernels::{horseshoe, horseshoe_cored};
+    let (a, b, d) = ([0.0, -0.5, 0.0], [0.1, 0.5, 0.05], [-1.0, 0.0, 0.0]);
+    let p = [-0.7, 0.3, 0.4];
+    let bare = horseshoe(p, a, b, d, 0.0);
+    let size = bare.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let mut last = f64::INFINITY;
+    for rc in [0.1, 0.03, 0.01, 0.003] {
+        let v = horseshoe_cored(p, a, b, d, rc);
+        let err = (0..3).map(|k| (v[k] - bare[k]).powi(2)).sum::<f64>().sqrt() / size;
+        assert!(err < last / 50.0 || err < 1e-12, "rc {rc}: {err} after {last}");
+        last = err;
+    }
+    assert!(last < 1e-7);
+    let on_leg = horseshoe_cored([-2.0, 0.5 + 1e-14, 0.05], a, b, d, 0.05);
+    assert!(on_leg.iter().all(|x| x.is_finite()));
+}
+
+/// Components: the lattice of two surfaces in one component is the lattice
+/// as built (the same normal-wash matrix, bit for bit); in two, the entries
+/// between them change and those within each do not.
+#[test]
+fn components_change_only_the_entries_between_them() {
+    let (c, s) = wing(2, 3);
+    let n = s.len();
+    let lat = Lattice::new(&c, &s, [-1.0, 0.0, 0.0]).unwrap();
+    let mut plain = vec![0.0; n * n];
+    assemble_normalwash(&lat, &mut plain);
+    let one = lat.clone().with_components(&vec![7; n], 2.0).unwrap();
+    let mut same = vec![0.0; n * n];
+    assemble_normalwash(&one, &mut same);
+    assert_eq!(plain, same);
+    let comp: Vec<u32> = (0..n).map(|i| u32::from(i >= n / 2)).collect();
+    let two = lat.with_components(&comp, 2.0).unwrap();
+    let mut split = vec![0.0; n * n];
+    assemble_normalwash(&two, &mut split);
+    for j in 0..n {
+        for i in 0..n {
+            let (x, y) = (plain[j * n + i], split[j * n + i]);
+            if comp[i] == comp[j] {
+                assert_eq!(x, y);
+            } else {
+                assert!((x - y).abs() > 1e-12 * x.abs().max(1e-12), "({i}, {j})");
+            }
+        }
+    }
+}
+
+/// A strip that sheds no wake (docs/physics.md section 5, AVL's NOWAKE):
+/// its circulations sum to zero in place of its trailing-edge panel's flow
+/// tangency, the other panels still see no flow through them; a mirrored
+/// solve of the symmetric lattice gives the whole system's circulations.
+#[test]
+fn a_strip_that_sheds_no_wake_carries_no_net_circulation() {
+    let (c, s) = wing(3, 4);
+    let n = s.len();
+    let lat = Lattice::new(&c, &s, [-1.0, 0.0, 0.0])
+        .unwrap()
+        .with_no_wake(&vec![true; n])
+        .unwrap();
+    let sum_rows: Vec<usize> = (0..n).filter(|&i| lat.sum_rows()[i]).collect();
+    assert_eq!(sum_rows.len(), 8); // one per strip, its trailing-edge panel
+    assert!(sum_rows.iter().all(|&i| i % 3 == 2));
+    let onset = rigid_onset(&lat.collocation_points(), [30.0, 0.0, 3.0], [0.0, 0.0, 0.0]);
+    let whole = SteadySolver::new(lat.clone()).unwrap();
+    let sol = whole.solve(&onset, &onset, 1.2).unwrap();
+    let g = &sol.gamma;
+    let scale = g.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    for strip in 0..8 {
+        let sum: f64 = (0..n).filter(|&i| s[i] == strip).map(|i| g[i]).sum();
+        assert!(sum.abs() < 1e-12 * scale, "strip {strip}: {sum}");
+    }
+    let mirror = Mirror::find(&lat, MIRROR_TOLERANCE).unwrap();
+    let halves = SteadySolver::new_mirrored(lat, Arc::new(mirror)).unwrap();
+    let gm = halves.solve(&onset, &onset, 1.2).unwrap().gamma;
+    for i in 0..n {
+        assert!((gm[i] - g[i]).abs() < 1e-10 * scale, "panel {i}");
+    }
+    // the strips' panels must agree
+    let (c, s) = wing(2, 2);
+    let mut flags = vec![false; s.len()];
+    flags[0] = true;
+    let err = Lattice::new(&c, &s, [-1.0, 0.0, 0.0]).unwrap().with_no_wake(&flags);
+    assert!(matches!(err, Err(CoreError::InvalidArgument { .. })));
 }

@@ -100,3 +100,39 @@ pub fn indices(v: &[i64], name: &str) -> PyResult<Vec<usize>> {
         })
         .collect()
 }
+
+/// `(n,)` int64 component ids in `0..2^32`, an error naming the entry otherwise.
+pub fn component_ids(obj: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<u32>> {
+    let view = view_i64(obj, "components", Some(n))?;
+    slice(&view, "components")?
+        .iter()
+        .enumerate()
+        .map(|(i, &x)| {
+            u32::try_from(x).map_err(|_| {
+                InputError::new_err(format!(
+                    "components[{i}] = {x} is invalid: a component id is in 0..2^32"
+                ))
+            })
+        })
+        .collect()
+}
+
+/// `(n,)` flags given as a bool numpy array.
+pub fn flags(obj: &Bound<'_, PyAny>, name: &str, n: usize) -> PyResult<Vec<bool>> {
+    let arr = obj.cast::<numpy::PyArrayDyn<bool>>().map_err(|_| {
+        InputError::new_err(format!(
+            "{name}: expected a bool numpy array of shape ({n},), got {}",
+            describe(obj)
+        ))
+    })?;
+    let view = arr
+        .try_readonly()
+        .map_err(|e| InputError::new_err(format!("{name}: cannot borrow the array: {e}")))?;
+    if view.shape() != [n] {
+        return Err(InputError::new_err(format!(
+            "{name}: expected a bool numpy array of shape ({n},), got {}",
+            describe(obj)
+        )));
+    }
+    Ok(view.as_array().iter().copied().collect())
+}

@@ -11,7 +11,7 @@ use numpy::{PyArray1, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::arrays::{indices, slice, view_f64, view_i64};
+use crate::arrays::{component_ids, flags, indices, slice, view_f64, view_i64};
 use crate::errors::{InputError, PyCoreError};
 use crate::model::MultibodyModel;
 
@@ -100,7 +100,7 @@ impl FlightKernel {
         trailing = [-1.0, 0.0, 0.0], gravity = true, hessian = true, drag_area = 0.0,
         reference_point = [0.0; 3], thrust_point = [0.0; 3], thrust_direction = [1.0, 0.0, 0.0],
         reuse = true, shape_tolerance = 1e-12, interpolate = true, interpolation_step = 1e-4,
-        incidence = None,
+        incidence = None, placement = None, components = None, no_wake = None,
     ))]
     #[allow(clippy::too_many_arguments)] // one keyword per option of the kernel
     fn new(
@@ -122,6 +122,9 @@ impl FlightKernel {
         interpolate: bool,
         interpolation_step: f64,
         incidence: Option<&Bound<'_, PyAny>>,
+        placement: Option<&Bound<'_, PyAny>>,
+        components: Option<&Bound<'_, PyAny>>,
+        no_wake: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let panels = match (corners, strips, panel_body) {
             (None, None, None) => None,
@@ -134,12 +137,27 @@ impl FlightKernel {
                     None => Vec::new(),
                     Some(v) => slice(&view_f64(v, "incidence", &[Some(n)])?, "incidence")?.to_vec(),
                 };
+                let placement = match placement {
+                    None => Vec::new(),
+                    Some(v) => slice(&view_f64(v, "placement", &[Some(n), Some(3)])?, "placement")?.to_vec(),
+                };
+                let component = match components {
+                    None => Vec::new(),
+                    Some(v) => component_ids(v, n)?,
+                };
+                let no_wake = match no_wake {
+                    None => Vec::new(),
+                    Some(v) => flags(v, "no_wake", n)?,
+                };
                 Some(Panels {
                     corners0: slice(&c, "corners")?.to_vec(),
                     strips: indices(slice(&s, "strips")?, "strips")?,
                     body: indices(slice(&b, "panel_body")?, "panel_body")?,
                     trailing,
                     incidence,
+                    placement,
+                    component,
+                    no_wake,
                 })
             }
             _ => {

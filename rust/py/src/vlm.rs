@@ -7,7 +7,7 @@ use morphwing_core::vlm::{self, Lattice, Mirror, SteadySolver};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
-use crate::arrays::{slice, view_f64, view_i64};
+use crate::arrays::{component_ids, flags, slice, view_f64, view_i64};
 use crate::errors::{InputError, PyCoreError};
 
 /// `(gamma (n,), force (n, 3), velocity (n, 3))` arrays of a solution.
@@ -66,7 +66,7 @@ pub fn induced_velocity<'py>(
     let lat = py
         .detach(|| Lattice::new(&corners, &strip_ids, trailing))
         .map_err(PyCoreError::from)?;
-    induced_velocity_impl(py, &lat, points, gamma)
+    induced_velocity_impl(py, &lat, points, gamma, None)
 }
 
 /// A vortex lattice with its influence matrix assembled and LU-factored.
@@ -87,11 +87,21 @@ impl VortexLattice {
     /// direction of the trailing legs, body axes. `incidence`: (n,) float64
     /// turn of each panel's normal towards its trailing edge, rad (the
     /// boundary condition's incidence; the panels stay in place).
-    /// `mirror`: solve a lattice that is its own mirror image in y as its
+    /// `placement`: (n, 3) float64 fractions `[f_b, f_c, f_s]` placing each
+    /// horseshoe in its panel (bound leg at `f_b` of the chord, collocation
+    /// point at `f_c` of the chord and `f_s` of the span); None: the
+    /// quarter-chord rule. `components`: (n,) int64 component of each
+    /// panel (None: one component): points of one component see the
+    /// horseshoes of another through a finite core of twice their bound
+    /// legs' y-z width. `no_wake`: (n,) bool, the panels whose strips shed
+    /// no wake (their circulations summing to zero; None: none). `mirror`: solve a lattice that is its own mirror image in y as its
     /// two half systems (the same solutions to round-off, a quarter of the
     /// factorization; `normalwash_matrix` is then not available).
     #[new]
-    #[pyo3(signature = (corners, strips, trailing = [-1.0, 0.0, 0.0], incidence = None, mirror = true))]
+    #[pyo3(signature = (
+        corners, strips, trailing = [-1.0, 0.0, 0.0], incidence = None, mirror = true, placement = None,
+        components = None, no_wake = None
+    ))]
     fn new(
         py: Python<'_>,
         corners: &Bound<'_, PyAny>,
@@ -99,6 +109,9 @@ impl VortexLattice {
         trailing: [f64; 3],
         incidence: Option<&Bound<'_, PyAny>>,
         mirror: bool,
+        placement: Option<&Bound<'_, PyAny>>,
+        components: Option<&Bound<'_, PyAny>>,
+        no_wake: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let (corners, strip_ids) = lattice_input(corners, strips)?;
         let incidence = match incidence {
@@ -107,11 +120,37 @@ impl VortexLattice {
                 Some(slice(&view_f64(v, "incidence", &[Some(strip_ids.len())])?, "incidence")?.to_vec())
             }
         };
+        let placement = match placement {
+            None => None,
+            Some(v) => Some(
+                slice(
+                    &view_f64(v, "placement", &[Some(strip_ids.len()), Some(3)])?,
+                    "placement",
+                )?
+                .to_vec(),
+            ),
+        };
+        let components = match components {
+            None => None,
+            Some(v) => Some(component_ids(v, strip_ids.len())?),
+        };
+        let no_wake = match no_wake {
+            None => None,
+            Some(v) => Some(flags(v, "no_wake", strip_ids.len())?),
+        };
         let solver = py
             .detach(|| {
-                let lat = Lattice::new(&corners, &strip_ids, trailing)?;
+                let lat = Lattice::new_placed(&corners, &strip_ids, trailing, placement.as_deref())?;
                 let lat = match &incidence {
                     Some(t) => lat.with_incidence(t)?,
+                    None => lat,
+                };
+                let lat = match &components {
+                    Some(c) => lat.with_components(c, morphwing_core::vlm::lattice::COMPONENT_CORE_WIDTH)?,
+                    None => lat,
+                };
+                let lat = match &no_wake {
+                    Some(f) => lat.with_no_wake(f)?,
                     None => lat,
                 };
                 // a lattice that is its own mirror image: two half systems
@@ -285,13 +324,18 @@ impl VortexLattice {
     }
 
     /// Velocity (m, 3), m/s, induced at `points` (m, 3) by circulations `gamma` (n,).
+    /// `components`: (m,) int64 component of each point (None: each
+    /// horseshoe's own): points of one component see the horseshoes of
+    /// another through their finite cores, as the lattice's own points do.
+    #[pyo3(signature = (points, gamma, components = None))]
     fn induced_velocity<'py>(
         &self,
         py: Python<'py>,
         points: &Bound<'py, PyAny>,
         gamma: &Bound<'py, PyAny>,
+        components: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        induced_velocity_impl(py, self.inner.lattice(), points, gamma)
+        induced_velocity_impl(py, self.inner.lattice(), points, gamma, components)
     }
 
     /// Solve `A X = rhs` with the factored normal-wash matrix: `rhs` (n,) or
@@ -430,12 +474,18 @@ fn induced_velocity_impl<'py>(
     lat: &Lattice,
     points: &Bound<'py, PyAny>,
     gamma: &Bound<'py, PyAny>,
+    components: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let p = view_f64(points, "points", &[None, Some(3)])?;
     let g = view_f64(gamma, "gamma", &[Some(lat.len())])?;
     let (p, g) = (slice(&p, "points")?, slice(&g, "gamma")?);
+    let targets = match components {
+        None => None,
+        Some(c) => Some(component_ids(c, p.len() / 3)?),
+    };
+    let targets = targets.as_deref();
     let v = py
-        .detach(|| vlm::induced_velocity(lat, p, g))
+        .detach(|| vlm::induced_velocity_in(lat, p, targets, g))
         .map_err(PyCoreError::from)?;
     rows3(py, v)
 }

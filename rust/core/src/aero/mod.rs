@@ -65,18 +65,33 @@ pub struct Panels {
     /// Incidence of each panel's normal, rad (empty: none; see
     /// [`crate::vlm::Lattice::with_incidence`]), fixed to the panel.
     pub incidence: Vec<f64>,
+    /// Each horseshoe's place in its panel, `n x 3` (empty: the
+    /// quarter-chord rule; see [`crate::vlm::Lattice::new_placed`]).
+    pub placement: Vec<f64>,
+    /// Component of each panel (empty: all in one; see
+    /// [`crate::vlm::Lattice::with_components`]).
+    pub component: Vec<u32>,
+    /// Whether each panel's strip sheds no wake (empty: every strip sheds
+    /// one; see [`crate::vlm::Lattice::with_no_wake`]).
+    pub no_wake: Vec<bool>,
 }
 
 impl Panels {
     /// The lattice of these panels posed at `corners` (body axes), with
     /// their incidences.
     pub fn lattice(&self, corners: &[f64]) -> CoreResult<crate::vlm::Lattice> {
-        let lat = crate::vlm::Lattice::new(corners, &self.strips, self.trailing)?;
-        if self.incidence.is_empty() {
-            Ok(lat)
-        } else {
-            lat.with_incidence(&self.incidence)
+        let placement = (!self.placement.is_empty()).then_some(self.placement.as_slice());
+        let mut lat = crate::vlm::Lattice::new_placed(corners, &self.strips, self.trailing, placement)?;
+        if !self.incidence.is_empty() {
+            lat = lat.with_incidence(&self.incidence)?;
         }
+        if !self.component.is_empty() {
+            lat = lat.with_components(&self.component, crate::vlm::lattice::COMPONENT_CORE_WIDTH)?;
+        }
+        if !self.no_wake.is_empty() {
+            lat = lat.with_no_wake(&self.no_wake)?;
+        }
+        Ok(lat)
     }
 }
 

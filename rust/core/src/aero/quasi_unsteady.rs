@@ -37,7 +37,7 @@ use super::quasi_steady::{Current, LatticeOptions, QuasiSteady};
 use super::{AeroLoads, Aerodynamics, LatticeStats, LoadRate, Loads, Motion, Panels, PointLoads, V3};
 use crate::error::{check_finite, CoreResult};
 use crate::model::{add, cross, dot, mat_vec, scale, sub, Model, Poses};
-use crate::vlm::solver::induced_velocity;
+use crate::vlm::solver::induced_velocity_in;
 use std::sync::Arc;
 
 /// The unsteady terms of the current shape that do not depend on the
@@ -307,8 +307,9 @@ impl QuasiUnsteady {
             n_dot[i] = if theta == 0.0 {
                 ng_dot
             } else {
-                // n' = n cos(theta) + u sin(theta), u the unit chordwise
-                // direction in the panel's plane (Lattice::with_incidence)
+                // n' = N/|N|, N = e_c x e_b, e_c = u cos(theta) - n
+                // sin(theta), u the unit mean chord in the panel's plane, e_b
+                // the bound leg (Lattice::with_incidence)
                 let c = scale(0.5, sub(add(x2, x3), add(x0, x1)));
                 let c_dot = scale(0.5, sub(add(v2, v3), add(v0, v1)));
                 let cn = dot(c, ng);
@@ -320,7 +321,18 @@ impl QuasiUnsteady {
                 let m = dot(cp, cp).sqrt();
                 let u = scale(1.0 / m, cp);
                 let u_dot = scale(1.0 / m, sub(cp_dot, scale(dot(u, cp_dot), u)));
-                add(scale(theta.cos(), ng_dot), scale(theta.sin(), u_dot))
+                let (sn, cs) = theta.sin_cos();
+                let ec = sub(scale(cs, u), scale(sn, ng));
+                let ec_dot = sub(scale(cs, u_dot), scale(sn, ng_dot));
+                let fb = panels.placement.get(3 * i).copied().unwrap_or(0.25);
+                // e_b = (le_b + fb (te_b - le_b)) - (le_a + fb (te_a - le_a))
+                let eb = sub(add(x1, scale(fb, sub(x3, x1))), add(x0, scale(fb, sub(x2, x0))));
+                let eb_dot = sub(add(v1, scale(fb, sub(v3, v1))), add(v0, scale(fb, sub(v2, v0))));
+                let big = cross(ec, eb);
+                let big_dot = add(cross(ec_dot, eb), cross(ec, eb_dot));
+                let size = dot(big, big).sqrt();
+                let nn = scale(1.0 / size, big);
+                scale(1.0 / size, sub(big_dot, scale(dot(nn, big_dot), nn)))
             };
         }
         // Collocation-point accelerations along the motion (central difference).
@@ -359,7 +371,9 @@ impl QuasiUnsteady {
                     points[3 * i..3 * i + 3].copy_from_slice(&add(mat_vec(r, self.collocation0[i]), t));
                 }
                 let lat_s = panels.lattice(&corners)?;
-                let vind = induced_velocity(&lat_s, &points, &gamma)?;
+                // the collocation points of each component (finite cores across them)
+                let targets = (!lat_s.components().is_empty()).then(|| lat_s.components());
+                let vind = induced_velocity_in(&lat_s, &points, targets, &gamma)?;
                 for i in 0..n {
                     let ns = mat_vec(&poses_s.rot[body[i]], self.normal0[i]);
                     let u = [vind[3 * i], vind[3 * i + 1], vind[3 * i + 2]];

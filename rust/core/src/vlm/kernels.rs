@@ -156,6 +156,62 @@ pub fn horseshoe(p: [f64; 3], a: [f64; 3], b: [f64; 3], d: [f64; 3], core: f64) 
     ]
 }
 
+/// Velocity at `p` induced by the horseshoe `infinity -> a -> b ->
+/// infinity` (trailing legs along the unit `d`), unit circulation, through
+/// a finite core of radius `rc` (the horseshoes of another component seen
+/// from a surface, docs/physics.md section 5, as AVL sees them): each leg's
+/// Biot-Savart velocity with `1/h^2` replaced by `1/sqrt(h^4 + rc^4)`, `h`
+/// the distance from the leg's line (the `r/sqrt(r^4 + rc^4)` profile of a
+/// line vortex with a smooth core), and on the bound leg the distances to
+/// its ends in the cosines replaced by `(|r|^4 + rc^4)^(1/4)`:
+///
+/// ```text
+/// v_bound = (t x h) (t.r1 / rho1 - t.r2 / rho2) / (4 pi sqrt(h^4 + rc^4))
+/// v_leg   = (d x h) (1 + d.r / |r|) / (4 pi sqrt(h^4 + rc^4))
+/// ```
+///
+/// with `t` the bound leg's unit direction and `h` each point's offset
+/// from the leg's line. Finite everywhere for `rc > 0`.
+#[inline(always)]
+pub fn horseshoe_cored(p: [f64; 3], a: [f64; 3], b: [f64; 3], d: [f64; 3], rc: f64) -> [f64; 3] {
+    let rc4 = rc * rc * rc * rc;
+    let r1 = sub(p, a);
+    let r2 = sub(p, b);
+    let l = sub(b, a);
+    let ll = dot(l, l).sqrt();
+    let t = [l[0] / ll, l[1] / ll, l[2] / ll];
+    let s1 = dot(r1, t);
+    let s2 = dot(r2, t);
+    let h = [r1[0] - s1 * t[0], r1[1] - s1 * t[1], r1[2] - s1 * t[2]];
+    let h2 = dot(h, h);
+    let q1 = dot(r1, r1);
+    let q2 = dot(r2, r2);
+    let rho1 = (q1 * q1 + rc4).sqrt().sqrt();
+    let rho2 = (q2 * q2 + rc4).sqrt().sqrt();
+    let kb = INV_4PI * (s1 / rho1 - s2 / rho2) / (h2 * h2 + rc4).sqrt();
+    let tb = cross(t, h);
+    // trailing legs: from b along d (about +d), into a from infinity (about -d)
+    let leg = |r: [f64; 3], q: f64| -> ([f64; 3], f64) {
+        let e = dot(r, d);
+        let hp = [r[0] - e * d[0], r[1] - e * d[1], r[2] - e * d[2]];
+        let hp2 = dot(hp, hp);
+        let n = q.sqrt();
+        let k = if n > 0.0 {
+            INV_4PI * (1.0 + e / n) / (hp2 * hp2 + rc4).sqrt()
+        } else {
+            0.0
+        };
+        (cross(d, hp), k)
+    };
+    let (ta, ka) = leg(r1, q1);
+    let (tc, kc) = leg(r2, q2);
+    [
+        kb * tb[0] - ka * ta[0] + kc * tc[0],
+        kb * tb[1] - ka * ta[1] + kc * tc[1],
+        kb * tb[2] - ka * ta[2] + kc * tc[2],
+    ]
+}
+
 /// Velocity at `p` induced by the finite filament `a -> b`, unit
 /// circulation, with a smoothed core: the Biot-Savart velocity times
 /// `h^2 / (h^2 + delta^2)`, `h` the distance from the filament's line (a

@@ -31,6 +31,9 @@ pub struct Lattice {
     pub(crate) normal: [Vec<f64>; 3],
     /// Bound-leg midpoints, where the panel force acts.
     pub(crate) force_point: [Vec<f64>; 3],
+    /// Unit mean chord direction (leading edge to trailing edge) in the
+    /// panel's plane: the axis an incidence turns the normal about.
+    pub(crate) chord: [Vec<f64>; 3],
     /// Panel areas, m^2.
     pub(crate) area: Vec<f64>,
     /// Core radius of each horseshoe, m.
@@ -42,7 +45,20 @@ pub struct Lattice {
     pub(crate) n_strips: usize,
     /// Direction of the trailing legs (unit).
     pub(crate) trailing: [f64; 3],
+    /// Component of each panel (empty: all in one). A horseshoe is seen
+    /// through its finite core from the points of other components.
+    pub(crate) component: Vec<u32>,
+    /// Each horseshoe's finite core radius, m, seen from other components.
+    pub(crate) component_core: Vec<f64>,
+    /// Whether each panel's row is its strip's zero-sum equation instead of
+    /// its flow tangency (the trailing-edge panel of a strip that sheds no
+    /// wake; empty: none).
+    pub(crate) sum_row: Vec<bool>,
 }
+
+/// The finite core radius of a horseshoe seen from another component, as a
+/// multiple of its bound leg's width in the y-z plane (AVL's default).
+pub const COMPONENT_CORE_WIDTH: f64 = 2.0;
 
 fn soa(n: usize) -> [Vec<f64>; 3] {
     [vec![0.0; n], vec![0.0; n], vec![0.0; n]]
@@ -61,6 +77,26 @@ impl Lattice {
     ///   strip must be listed from the leading edge to the trailing edge.
     /// * `trailing`: direction of the trailing legs (normalized here).
     pub fn new(corners: &[f64], strip: &[usize], trailing: [f64; 3]) -> CoreResult<Self> {
+        Self::new_placed(corners, strip, trailing, None)
+    }
+
+    /// [`Lattice::new`] with each horseshoe placed within its panel:
+    /// `placement` holds `n x 3` fractions `[f_b, f_c, f_s]`, the bound leg
+    /// at the fraction `f_b` of the panel's chord (from the leading edge, on
+    /// both side edges), the collocation point at the fraction `f_c` of the
+    /// chord and `f_s` of the way from side `a` to side `b`, and the force
+    /// point on the bound leg at the same `f_s`. `None` is the
+    /// quarter-chord rule, `[0.25, 0.75, 0.5]` for every panel. A lattice
+    /// whose vortices and collocation points follow a spacing law's own
+    /// points rather than each panel's quarter and three-quarter chord
+    /// (AVL's spacings) is given this way. Fails unless
+    /// `0 <= f_b < f_c <= 1` and `0 < f_s < 1`.
+    pub fn new_placed(
+        corners: &[f64],
+        strip: &[usize],
+        trailing: [f64; 3],
+        placement: Option<&[f64]>,
+    ) -> CoreResult<Self> {
         let n = strip.len();
         if n == 0 {
             return Err(CoreError::Shape {
@@ -81,6 +117,9 @@ impl Lattice {
             });
         }
         let trailing = trailing.map(|x| x / tn);
+        if let Some(p) = placement {
+            check_placement(p, n)?;
+        }
 
         let mut lat = Lattice {
             n,
@@ -89,12 +128,16 @@ impl Lattice {
             collocation: soa(n),
             normal: soa(n),
             force_point: soa(n),
+            chord: soa(n),
             area: vec![0.0; n],
             core: vec![0.0; n],
             strip: strip.to_vec(),
             chord_index: vec![0; n],
             n_strips: 0,
             trailing,
+            component: Vec::new(),
+            component_core: Vec::new(),
+            sum_row: Vec::new(),
         };
         let corner = |i: usize, k: usize| -> [f64; 3] {
             let o = 12 * i + 3 * k;
@@ -148,18 +191,32 @@ impl Lattice {
                     ),
                 });
             }
+            let (fb, fc, fs) = match placement {
+                Some(p) => (p[3 * i], p[3 * i + 1], p[3 * i + 2]),
+                None => (0.25, 0.75, 0.5),
+            };
             let mut bound_len2 = 0.0;
+            let mut chord = [0.0; 3];
             for k in 0..3 {
-                let a = la[k] + 0.25 * (ta[k] - la[k]);
-                let b = lb[k] + 0.25 * (tb[k] - lb[k]);
-                let ca = la[k] + 0.75 * (ta[k] - la[k]);
-                let cb = lb[k] + 0.75 * (tb[k] - lb[k]);
+                let a = la[k] + fb * (ta[k] - la[k]);
+                let b = lb[k] + fb * (tb[k] - lb[k]);
+                let ca = la[k] + fc * (ta[k] - la[k]);
+                let cb = lb[k] + fc * (tb[k] - lb[k]);
                 lat.bound_a[k][i] = a;
                 lat.bound_b[k][i] = b;
-                lat.force_point[k][i] = 0.5 * (a + b);
-                lat.collocation[k][i] = 0.5 * (ca + cb);
+                lat.force_point[k][i] = (1.0 - fs) * a + fs * b;
+                lat.collocation[k][i] = (1.0 - fs) * ca + fs * cb;
                 lat.normal[k][i] = nv[k] / twice_area;
+                chord[k] = 0.5 * ((ta[k] - la[k]) + (tb[k] - lb[k]));
                 bound_len2 += (b - a) * (b - a);
+            }
+            let along: f64 = (0..3).map(|k| chord[k] * nv[k] / twice_area).sum();
+            for k in 0..3 {
+                chord[k] -= along * nv[k] / twice_area;
+            }
+            let cn = norm(chord);
+            for k in 0..3 {
+                lat.chord[k][i] = chord[k] / cn;
             }
             lat.area[i] = 0.5 * twice_area;
             lat.core[i] = super::kernels::CORE_FRACTION * bound_len2.sqrt();
@@ -191,13 +248,16 @@ impl Lattice {
     }
 
     /// The same lattice with each panel's normal turned by its incidence
-    /// `incidence[i]` (rad, positive nose up) towards its trailing edge,
-    /// about its spanwise axis: `n' = n cos(theta) + c sin(theta)`, `c` the
-    /// unit chordwise direction (collocation point minus force point) in
-    /// the panel's plane. The panels themselves stay where they are: an
-    /// incidence in the boundary condition only, linearized as a vortex
-    /// lattice linearizes the camber (docs/physics.md section 5). Fails
-    /// unless there is one finite incidence per panel with |theta| < 90 deg.
+    /// `incidence[i]` (rad, positive nose up): the panel's mean chord `c`
+    /// turned about the panel's spanwise axis, `e_c = c cos(theta) - n
+    /// sin(theta)` (its trailing edge away from the normal `n`), and the
+    /// normal made perpendicular to it and to the bound leg `e_b`: `n' = e_c
+    /// x e_b / |e_c x e_b|`, as AVL sets its normals. On a panel whose bound
+    /// leg is square to its chord, `n' = n cos(theta) + c sin(theta)`. The
+    /// panels themselves stay where they are: an incidence in the boundary
+    /// condition only, linearized as a vortex lattice linearizes the camber
+    /// (docs/physics.md section 5). Fails unless there is one finite
+    /// incidence per panel with |theta| < 90 deg.
     pub fn with_incidence(mut self, incidence: &[f64]) -> CoreResult<Self> {
         check_len("incidence", incidence, self.n, 1)?;
         check_finite("incidence", incidence)?;
@@ -207,21 +267,116 @@ impl Lattice {
                 continue;
             }
             let nv = [self.normal[0][i], self.normal[1][i], self.normal[2][i]];
-            let mut c = [0.0; 3];
-            for k in 0..3 {
-                c[k] = self.collocation[k][i] - self.force_point[k][i];
-            }
-            let along = c[0] * nv[0] + c[1] * nv[1] + c[2] * nv[2];
-            for k in 0..3 {
-                c[k] -= along * nv[k];
-            }
-            let cn = norm(c);
             let (sn, cs) = theta.sin_cos();
+            let ec: [f64; 3] = std::array::from_fn(|k| self.chord[k][i] * cs - nv[k] * sn);
+            let eb: [f64; 3] = std::array::from_fn(|k| self.bound_b[k][i] - self.bound_a[k][i]);
+            let big = [
+                ec[1] * eb[2] - ec[2] * eb[1],
+                ec[2] * eb[0] - ec[0] * eb[2],
+                ec[0] * eb[1] - ec[1] * eb[0],
+            ];
+            let size = norm(big);
             for k in 0..3 {
-                self.normal[k][i] = nv[k] * cs + c[k] / cn * sn;
+                self.normal[k][i] = big[k] / size;
             }
         }
         Ok(self)
+    }
+
+    /// The same lattice with its panels in components `component[i]`:
+    /// the points of one component see the horseshoes of another through a
+    /// finite core ([`super::kernels::horseshoe_cored`]) of radius
+    /// `core_width` times each bound leg's width in the y-z plane (AVL's
+    /// surfaces in different components: [`COMPONENT_CORE_WIDTH`]); within a
+    /// component, the bare horseshoes. One component in all is the lattice
+    /// as built. Fails unless there is one component per panel and
+    /// `core_width > 0` is finite.
+    pub fn with_components(mut self, component: &[u32], core_width: f64) -> CoreResult<Self> {
+        if component.len() != self.n {
+            return Err(CoreError::Shape {
+                name: "component",
+                expected: format!("{} entries (one per panel)", self.n),
+                got: format!("{} entries", component.len()),
+            });
+        }
+        if !(core_width.is_finite() && core_width > 0.0) {
+            return Err(CoreError::InvalidArgument {
+                name: "core_width",
+                value: core_width,
+                rule: "the components' core width must be a finite number > 0",
+            });
+        }
+        if component.iter().all(|&c| c == component[0]) {
+            self.component.clear();
+            self.component_core.clear();
+            return Ok(self);
+        }
+        self.component = component.to_vec();
+        self.component_core = (0..self.n)
+            .map(|j| {
+                let dy = self.bound_b[1][j] - self.bound_a[1][j];
+                let dz = self.bound_b[2][j] - self.bound_a[2][j];
+                core_width * (dy * dy + dz * dz).sqrt()
+            })
+            .collect();
+        Ok(self)
+    }
+
+    /// The same lattice with the strips of the panels flagged in `no_wake`
+    /// shedding no wake (AVL's `NOWAKE`): each such strip's circulations sum
+    /// to zero, the equation taking the place of its trailing-edge panel's
+    /// flow tangency, so that its trailing legs cancel (a surface such as a
+    /// fuselage's that carries moments but no lift of its own). Fails unless
+    /// there is one flag per panel and every strip's panels agree.
+    pub fn with_no_wake(mut self, no_wake: &[bool]) -> CoreResult<Self> {
+        if no_wake.len() != self.n {
+            return Err(CoreError::Shape {
+                name: "no_wake",
+                expected: format!("{} entries (one per panel)", self.n),
+                got: format!("{} entries", no_wake.len()),
+            });
+        }
+        let mut strip_flag: Vec<Option<bool>> = vec![None; self.n_strips];
+        let mut last: Vec<Option<usize>> = vec![None; self.n_strips];
+        for i in 0..self.n {
+            let s = self.strip[i];
+            match strip_flag[s] {
+                Some(f) if f != no_wake[i] => {
+                    return Err(CoreError::InvalidArgument {
+                        name: "no_wake strip",
+                        value: s as f64,
+                        rule: "the panels of a strip must all shed a wake or all not",
+                    })
+                }
+                _ => strip_flag[s] = Some(no_wake[i]),
+            }
+            // the strip's trailing-edge panel: the last from its leading edge
+            if last[s].is_none_or(|k| self.chord_index[i] > self.chord_index[k]) {
+                last[s] = Some(i);
+            }
+        }
+        if !no_wake.iter().any(|&f| f) {
+            self.sum_row.clear();
+            return Ok(self);
+        }
+        self.sum_row = vec![false; self.n];
+        for (s, i) in last.iter().enumerate() {
+            if let (Some(true), Some(i)) = (strip_flag[s], *i) {
+                self.sum_row[i] = true;
+            }
+        }
+        Ok(self)
+    }
+
+    /// Whether each panel's row is its strip's zero-sum equation (empty:
+    /// every strip sheds a wake; [`Lattice::with_no_wake`]).
+    pub fn sum_rows(&self) -> &[bool] {
+        &self.sum_row
+    }
+
+    /// Component of each panel (empty: one component).
+    pub fn components(&self) -> &[u32] {
+        &self.component
     }
 
     /// Number of panels.
@@ -294,6 +449,38 @@ impl Lattice {
 }
 
 /// Refuse incidences that are not finite or reach 90 deg (values in rad).
+/// `0 <= f_b < f_c <= 1` and `0 < f_s < 1` for every panel's placement
+/// `[f_b, f_c, f_s]` ([`Lattice::new_placed`]).
+pub(crate) fn check_placement(p: &[f64], n: usize) -> CoreResult<()> {
+    check_len("placement", p, n, 3)?;
+    check_finite("placement", p)?;
+    for i in 0..n {
+        let (fb, fc, fs) = (p[3 * i], p[3 * i + 1], p[3 * i + 2]);
+        if !(0.0..1.0).contains(&fb) {
+            return Err(CoreError::InvalidArgument {
+                name: "placement bound-leg fraction f_b",
+                value: fb,
+                rule: "the bound leg must lie on the panel: 0 <= f_b < 1",
+            });
+        }
+        if !(fc > fb && fc <= 1.0) {
+            return Err(CoreError::InvalidArgument {
+                name: "placement collocation fraction f_c",
+                value: fc,
+                rule: "the collocation point must lie behind the bound leg on the panel: f_b < f_c <= 1",
+            });
+        }
+        if !(fs > 0.0 && fs < 1.0) {
+            return Err(CoreError::InvalidArgument {
+                name: "placement spanwise fraction f_s",
+                value: fs,
+                rule: "the collocation point must lie between the panel's sides: 0 < f_s < 1",
+            });
+        }
+    }
+    Ok(())
+}
+
 pub(crate) fn check_incidence(incidence: &[f64]) -> CoreResult<()> {
     check_finite("incidence", incidence)?;
     if let Some(&bad) = incidence.iter().find(|t| t.abs() >= 0.5 * std::f64::consts::PI) {

@@ -86,8 +86,8 @@ impl Mirror {
 
     /// Whether `lat` is this pairing's mirror image of itself to `tol`
     /// relative to its extent: image collocation points, normals and force
-    /// points, bound legs reversed, equal cores, and trailing legs in the
-    /// plane of symmetry.
+    /// points, bound legs reversed, equal cores and components, and
+    /// trailing legs in the plane of symmetry.
     pub fn holds(&self, lat: &Lattice, tol: f64) -> bool {
         let n = lat.len();
         if self.pair.len() != n || lat.trailing[1].abs() > tol {
@@ -102,6 +102,8 @@ impl Mirror {
                 && close(at(&lat.bound_b, j), image(at(&lat.bound_a, i)), atol)
                 && close(at(&lat.normal, j), image(at(&lat.normal, i)), tol)
                 && (lat.core[j] - lat.core[i]).abs() <= atol
+                && (lat.component.is_empty() || lat.component[i] == lat.component[j])
+                && (lat.sum_row.is_empty() || lat.sum_row[i] == lat.sum_row[j])
         })
     }
 

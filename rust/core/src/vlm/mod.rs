@@ -18,6 +18,6 @@ pub mod unsteady;
 pub use lattice::Lattice;
 pub use mirror::Mirror;
 pub use solver::{
-    assemble_normalwash, assemble_velocity, induced_velocity, total_force_moment, trefftz_drag, OnsetBasis,
-    Solution, SteadySolver,
+    assemble_normalwash, assemble_velocity, induced_velocity, induced_velocity_in, total_force_moment,
+    trefftz_drag, OnsetBasis, Solution, SteadySolver,
 };

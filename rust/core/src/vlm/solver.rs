@@ -1,6 +1,6 @@
 //! Influence matrices, the factor-once steady solver, and panel forces.
 
-use super::kernels::horseshoe;
+use super::kernels::{horseshoe, horseshoe_cored};
 use super::lattice::Lattice;
 use super::linear::MixedLu;
 use super::mirror::{Mirror, MirrorSystem};
@@ -27,10 +27,30 @@ fn par_for(n: usize) -> Par {
     }
 }
 
+/// The components of a lattice's own points (None: one component).
+fn own_components(lat: &Lattice) -> Option<&[u32]> {
+    (!lat.component.is_empty()).then_some(&lat.component[..])
+}
+
+/// The components of the lattice's points `rows` (None: one component).
+fn row_components(lat: &Lattice, rows: &[usize]) -> Option<Vec<u32>> {
+    (!lat.component.is_empty()).then(|| rows.iter().map(|&i| lat.component[i]).collect())
+}
+
 /// Write the velocity that unit-circulation horseshoe `j` of `lattice`
-/// induces at each point `(px[i], py[i], pz[i])` into `vx, vy, vz`.
+/// induces at each point `(px[i], py[i], pz[i])` into `vx, vy, vz`; points
+/// whose component `targets[i]` is not the horseshoe's see it through its
+/// finite core (None: every point in the horseshoe's component).
 #[inline(always)]
-fn horseshoe_column(lat: &Lattice, j: usize, p: [&[f64]; 3], vx: &mut [f64], vy: &mut [f64], vz: &mut [f64]) {
+fn horseshoe_column(
+    lat: &Lattice,
+    j: usize,
+    p: [&[f64]; 3],
+    targets: Option<&[u32]>,
+    vx: &mut [f64],
+    vy: &mut [f64],
+    vz: &mut [f64],
+) {
     let a = [lat.bound_a[0][j], lat.bound_a[1][j], lat.bound_a[2][j]];
     let b = [lat.bound_b[0][j], lat.bound_b[1][j], lat.bound_b[2][j]];
     let d = lat.trailing;
@@ -49,6 +69,17 @@ fn horseshoe_column(lat: &Lattice, j: usize, p: [&[f64]; 3], vx: &mut [f64], vy:
         vy[i] = v[1];
         vz[i] = v[2];
     }
+    if let Some(tc) = targets.filter(|_| !lat.component.is_empty()) {
+        let (cj, rc) = (lat.component[j], lat.component_core[j]);
+        for i in 0..m.min(tc.len()) {
+            if tc[i] != cj {
+                let v = horseshoe_cored([px[i], py[i], pz[i]], a, b, d, rc);
+                vx[i] = v[0];
+                vy[i] = v[1];
+                vz[i] = v[2];
+            }
+        }
+    }
 }
 
 /// The lattice's collocation points and normals, structure of arrays.
@@ -64,23 +95,70 @@ fn collocation(lat: &Lattice) -> ([&[f64]; 3], [&[f64]; 3]) {
 }
 
 /// The normal wash of horseshoe `j` at points `p` along normals `nrm`
-/// (structure of arrays) into `col`: a column of the normal-wash matrix.
+/// (structure of arrays) into `col`: a column of the normal-wash matrix;
+/// points of other components than the horseshoe's (`targets`) see it
+/// through its finite core.
 #[inline(always)]
-fn normalwash_column(lat: &Lattice, j: usize, p: [&[f64]; 3], nrm: [&[f64]; 3], col: &mut [f64]) {
+fn normalwash_column(
+    lat: &Lattice,
+    j: usize,
+    p: [&[f64]; 3],
+    nrm: [&[f64]; 3],
+    targets: Option<&[u32]>,
+    col: &mut [f64],
+) {
     let a = [lat.bound_a[0][j], lat.bound_a[1][j], lat.bound_a[2][j]];
     let b = [lat.bound_b[0][j], lat.bound_b[1][j], lat.bound_b[2][j]];
     let (d, core) = (lat.trailing, lat.core[j]);
+    let m = col.len().min(p[0].len()).min(p[1].len()).min(p[2].len());
+    let m = m.min(nrm[0].len()).min(nrm[1].len()).min(nrm[2].len());
     crate::simd::dispatch(
         #[inline(always)]
         || {
-            let m = col.len().min(p[0].len()).min(p[1].len()).min(p[2].len());
-            let m = m.min(nrm[0].len()).min(nrm[1].len()).min(nrm[2].len());
             for i in 0..m {
                 let v = horseshoe([p[0][i], p[1][i], p[2][i]], a, b, d, core);
                 col[i] = v[0] * nrm[0][i] + v[1] * nrm[1][i] + v[2] * nrm[2][i];
             }
         },
-    )
+    );
+    if let Some(tc) = targets.filter(|_| !lat.component.is_empty()) {
+        let (cj, rc) = (lat.component[j], lat.component_core[j]);
+        for i in 0..m.min(tc.len()) {
+            if tc[i] != cj {
+                let v = horseshoe_cored([p[0][i], p[1][i], p[2][i]], a, b, d, rc);
+                col[i] = v[0] * nrm[0][i] + v[1] * nrm[1][i] + v[2] * nrm[2][i];
+            }
+        }
+    }
+}
+
+/// Rows of column `j` that are a strip's zero-sum equation (a strip that
+/// sheds no wake, [`Lattice::with_no_wake`]): 1 for the panels of that
+/// strip, 0 elsewhere. `rows`: the panels of the column's rows (None: all,
+/// in order).
+fn sum_rows_of_column(lat: &Lattice, j: usize, rows: Option<&[usize]>, col: &mut [f64]) {
+    if lat.sum_row.is_empty() {
+        return;
+    }
+    let sj = lat.strip[j];
+    let m = col.len();
+    let value = |i: usize| if lat.strip[i] == sj { 1.0 } else { 0.0 };
+    match rows {
+        None => {
+            for i in 0..lat.len().min(m) {
+                if lat.sum_row[i] {
+                    col[i] = value(i);
+                }
+            }
+        }
+        Some(rows) => {
+            for (r, &i) in rows.iter().enumerate().take(m) {
+                if lat.sum_row[i] {
+                    col[r] = value(i);
+                }
+            }
+        }
+    }
 }
 
 /// The normal-wash influence matrix, column-major `n x n`: entry `(i, j)` is
@@ -89,10 +167,10 @@ fn normalwash_column(lat: &Lattice, j: usize, p: [&[f64]; 3], nrm: [&[f64]; 3], 
 pub fn assemble_normalwash(lat: &Lattice, out: &mut [f64]) {
     let n = lat.len();
     let (p, nrm) = collocation(lat);
-    out[..n * n]
-        .par_chunks_mut(n)
-        .enumerate()
-        .for_each(|(j, col)| normalwash_column(lat, j, p, nrm, col));
+    out[..n * n].par_chunks_mut(n).enumerate().for_each(|(j, col)| {
+        normalwash_column(lat, j, p, nrm, own_components(lat), col);
+        sum_rows_of_column(lat, j, None, col);
+    });
 }
 
 /// Columns `cols` of the normal-wash matrix into `out` (column-major, `n`
@@ -110,7 +188,8 @@ fn assemble_normalwash_columns(
         .zip(out32.par_chunks_mut(n))
         .zip(cols)
         .for_each(|((col, col32), j)| {
-            normalwash_column(lat, j, p, nrm, col);
+            normalwash_column(lat, j, p, nrm, own_components(lat), col);
+            sum_rows_of_column(lat, j, None, col);
             for (s, v) in col32.iter_mut().zip(col.iter()) {
                 *s = *v as f32;
             }
@@ -130,6 +209,7 @@ pub fn assemble_normalwash_rows(lat: &Lattice, rows: &[usize], out: &mut [f64]) 
     // slices, not the vectors, in the hot loop: it vectorizes only on those
     let p = [&pv[0][..], &pv[1][..], &pv[2][..]];
     let nrm = [&nv[0][..], &nv[1][..], &nv[2][..]];
+    let targets = row_components(lat, rows);
     // Several columns per task: the columns of half a lattice are short.
     const COLUMNS: usize = 8;
     out[..m * n]
@@ -137,15 +217,18 @@ pub fn assemble_normalwash_rows(lat: &Lattice, rows: &[usize], out: &mut [f64]) 
         .enumerate()
         .for_each(|(t, cols)| {
             for (c, col) in cols.chunks_mut(m).enumerate() {
-                normalwash_column(lat, t * COLUMNS + c, p, nrm, col);
+                normalwash_column(lat, t * COLUMNS + c, p, nrm, targets.as_deref(), col);
+                sum_rows_of_column(lat, t * COLUMNS + c, Some(rows), col);
             }
         });
 }
 
 /// The velocity influence matrix at `points` (structure of arrays), column-major
 /// `3m x n`: rows `0..m` hold the x components, `m..2m` y, `2m..3m` z, of the
-/// velocity that unit circulation on horseshoe `j` induces at point `i`.
-pub fn assemble_velocity(lat: &Lattice, points: [&[f64]; 3], out: &mut [f64]) {
+/// velocity that unit circulation on horseshoe `j` induces at point `i`
+/// (of component `targets[i]`; None: the horseshoes' own, see
+/// [`Lattice::with_components`]).
+pub fn assemble_velocity(lat: &Lattice, points: [&[f64]; 3], targets: Option<&[u32]>, out: &mut [f64]) {
     let n = lat.len();
     let m = points[0].len();
     out[..3 * m * n]
@@ -156,7 +239,7 @@ pub fn assemble_velocity(lat: &Lattice, points: [&[f64]; 3], out: &mut [f64]) {
             let (vy, vz) = rest.split_at_mut(m);
             crate::simd::dispatch(
                 #[inline(always)]
-                || horseshoe_column(lat, j, points, vx, vy, vz),
+                || horseshoe_column(lat, j, points, targets, vx, vy, vz),
             )
         });
 }
@@ -173,14 +256,37 @@ fn force_points(lat: &Lattice) -> [&[f64]; 3] {
 /// Velocity induced at `points` (`m x 3`, row-major) by the lattice carrying
 /// circulations `gamma`, summed without forming a matrix.
 pub fn induced_velocity(lat: &Lattice, points: &[f64], gamma: &[f64]) -> CoreResult<Vec<f64>> {
+    induced_velocity_in(lat, points, None, gamma)
+}
+
+/// [`induced_velocity`] at points of components `targets` (one per point;
+/// None: the horseshoes' own): the points of a component see the others'
+/// horseshoes through their finite cores ([`Lattice::with_components`]),
+/// as the lattice's own collocation and force points do.
+pub fn induced_velocity_in(
+    lat: &Lattice,
+    points: &[f64],
+    targets: Option<&[u32]>,
+    gamma: &[f64],
+) -> CoreResult<Vec<f64>> {
     let n = lat.len();
     check_len("gamma", gamma, n, 1)?;
     check_points("points", points)?;
     check_finite("gamma", gamma)?;
     let m = points.len() / 3;
+    if let Some(t) = targets {
+        if t.len() != m {
+            return Err(CoreError::Shape {
+                name: "components",
+                expected: format!("{m} entries (one per point)"),
+                got: format!("{} entries", t.len()),
+            });
+        }
+    }
+    let targets = targets.filter(|_| !lat.component.is_empty());
     let soa: [Vec<f64>; 3] = [0, 1, 2].map(|k| points.chunks(3).map(|p| p[k]).collect());
     let mut blocks = vec![0.0; 3 * m];
-    induced_velocity_multi(lat, [&soa[0], &soa[1], &soa[2]], gamma, 1, &mut blocks);
+    induced_velocity_multi(lat, [&soa[0], &soa[1], &soa[2]], targets, gamma, 1, &mut blocks);
     Ok((0..m)
         .flat_map(|i| [blocks[i], blocks[m + i], blocks[2 * m + i]])
         .collect())
@@ -191,7 +297,16 @@ pub fn induced_velocity(lat: &Lattice, points: &[f64], gamma: &[f64]) -> CoreRes
 /// column-major), written to `out` (`3m x k`, column-major; each column holds
 /// the x, then y, then z components). Summed without forming a matrix: one
 /// kernel evaluation per (point, horseshoe) pair serves all `k` columns.
-pub fn induced_velocity_multi(lat: &Lattice, points: [&[f64]; 3], gamma: &[f64], k: usize, out: &mut [f64]) {
+/// `targets`: the points' components (None: the horseshoes' own, see
+/// [`Lattice::with_components`]).
+pub fn induced_velocity_multi(
+    lat: &Lattice,
+    points: [&[f64]; 3],
+    targets: Option<&[u32]>,
+    gamma: &[f64],
+    k: usize,
+    out: &mut [f64],
+) {
     let n = lat.len();
     let m = points[0].len();
     if n == 0 || m == 0 || k == 0 {
@@ -217,7 +332,7 @@ pub fn induced_velocity_multi(lat: &Lattice, points: [&[f64]; 3], gamma: &[f64],
                     for j in lo..hi {
                         let (vx, rest) = v.split_at_mut(m);
                         let (vy, vz) = rest.split_at_mut(m);
-                        horseshoe_column(lat, j, points, vx, vy, vz);
+                        horseshoe_column(lat, j, points, targets, vx, vy, vz);
                         for c in 0..k {
                             let g = gamma[c * n + j];
                             if g == 0.0 {
@@ -353,7 +468,7 @@ impl SteadySolver {
             |cols, a, s| assemble_normalwash_columns(&lattice, cols, a, s),
             || {
                 let mut w = vec![0.0; 3 * n * n];
-                assemble_velocity(&lattice, force_points(&lattice), &mut w);
+                assemble_velocity(&lattice, force_points(&lattice), own_components(&lattice), &mut w);
                 w
             },
         );
@@ -499,9 +614,28 @@ impl SteadySolver {
             mirrored_induced(&self.lattice, &m.mirror, gamma, k, &mut induced);
         } else {
             let lat = &self.lattice;
-            induced_velocity_multi(lat, force_points(lat), gamma, k, &mut induced);
+            induced_velocity_multi(
+                lat,
+                force_points(lat),
+                own_components(lat),
+                gamma,
+                k,
+                &mut induced,
+            );
         }
         induced
+    }
+
+    /// Solve the normal-wash system for `k` right-hand sides in place; the
+    /// zero-sum rows of strips that shed no wake have no onset.
+    fn solve_rows(&self, rhs: &mut [f64], k: usize) {
+        let n = self.lattice.len();
+        for (i, _) in self.lattice.sum_row.iter().enumerate().filter(|(_, &s)| s) {
+            for c in 0..k {
+                rhs[c * n + i] = 0.0;
+            }
+        }
+        self.system.solve_in_place(rhs, k);
     }
 
     /// The lattice solved.
@@ -631,7 +765,7 @@ impl SteadySolver {
                     gamma[(3 + k) * n + i] = xn[k];
                 }
             }
-            self.system.solve_in_place(&mut gamma, 6);
+            self.solve_rows(&mut gamma, 6);
             let induced = self.induced_at_force_points(&gamma, 6);
             RigidBasis { gamma, induced }
         })
@@ -727,7 +861,7 @@ impl SteadySolver {
                     -(o[0] * lat.normal[0][i] + o[1] * lat.normal[1][i] + o[2] * lat.normal[2][i]);
             }
         }
-        self.system.solve_in_place(&mut gamma, k);
+        self.solve_rows(&mut gamma, k);
         let induced = self.induced_at_force_points(&gamma, k);
         // local velocity per unit: onset + induced, stored n x 3 per unit
         let mut velocity = vec![0.0; 3 * n * k];
@@ -774,7 +908,7 @@ impl SteadySolver {
 
     /// Overwrite `rhs` (length n) with the solution of `A x = rhs`.
     pub fn solve_gamma_in_place(&self, rhs: &mut [f64]) {
-        self.system.solve_in_place(rhs, 1);
+        self.solve_rows(rhs, 1);
     }
 
     /// Overwrite the column-major `n x k` `rhs` with the solution of
@@ -783,7 +917,7 @@ impl SteadySolver {
         let n = self.lattice.len();
         check_len("rhs", rhs, n, k)?;
         check_finite("rhs", rhs)?;
-        self.system.solve_in_place(rhs, k);
+        self.solve_rows(rhs, k);
         Ok(())
     }
 }
@@ -868,7 +1002,15 @@ fn mirrored_induced(lat: &Lattice, mirror: &Mirror, gamma: &[f64], k: usize, out
     }
     let kk = parts.len();
     let mut half = vec![0.0; 3 * m * kk];
-    induced_velocity_multi(lat, [&pts[0], &pts[1], &pts[2]], &g2, kk, &mut half);
+    let targets = row_components(lat, rows);
+    induced_velocity_multi(
+        lat,
+        [&pts[0], &pts[1], &pts[2]],
+        targets.as_deref(),
+        &g2,
+        kk,
+        &mut half,
+    );
     out[..3 * n * k].iter_mut().for_each(|v| *v = 0.0);
     for (u, &(c, sign)) in parts.iter().enumerate() {
         let part = &half[u * 3 * m..(u + 1) * 3 * m];
