@@ -653,6 +653,8 @@ fn a_strip_that_sheds_no_wake_carries_no_net_circulation() {
     let (c, s) = wing(2, 2);
     let mut flags = vec![false; s.len()];
     flags[0] = true;
-    let err = Lattice::new(&c, &s, [-1.0, 0.0, 0.0]).unwrap().with_no_wake(&flags);
+    let err = Lattice::new(&c, &s, [-1.0, 0.0, 0.0])
+        .unwrap()
+        .with_no_wake(&flags);
     assert!(matches!(err, Err(CoreError::InvalidArgument { .. })));
 }
