@@ -15,7 +15,8 @@ runs AVL 3.x through the ``optvl`` wheel from PyPI (AVL compiled as a
 Python extension; the tests do not need it, they hold the numbers this
 script writes). For every ``tests/data/avl/*.avl`` it runs the cases
 below (AVL's alpha and beta in deg, its stability-axis rates ``pb/2V``,
-``qc/2V``, ``rb/2V``, Mach 0) and writes ``tests/data/avl/reference.json``:
+``qc/2V``, ``rb/2V``; each file's own Mach number, 0 except
+compressible.avl's 0.6) and writes ``tests/data/avl/reference.json``:
 the totals (CL, CY, Cl, Cm, Cn, and AVL's CD, the force along the
 stability x axis), and per strip AVL's leading-edge point, chord, width and
 strip force coefficients (``CX, CY, CZ`` on the strip's area, AVL's axes:
@@ -129,7 +130,7 @@ def main() -> int:
 
     files = sorted(DATA.glob("*.avl"))
     reference = {
-        "produced_by": f"scripts/avl_reference.py, optvl {optvl.__version__} (AVL 3.x), Mach 0",
+        "produced_by": f"scripts/avl_reference.py, optvl {optvl.__version__} (AVL 3.x), each file's Mach",
         "cases": "alpha deg, beta deg, pb/2V, qc/2V, rb/2V (stability axes)",
         "files": {},
     }

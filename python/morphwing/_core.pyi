@@ -109,6 +109,7 @@ class VortexLattice:
         placement: NDArray[np.float64] | None = None,
         components: NDArray[np.int64] | None = None,
         no_wake: NDArray[np.bool_] | None = None,
+        mach: float = 0.0,
     ) -> VortexLattice: ...
     @property
     def n_panels(self) -> int: ...

@@ -74,6 +74,12 @@ def _aero_parser(sub: argparse._SubParsersAction) -> None:
         default=RHO_SEA_LEVEL,
         help=f"air density, kg/m^3 (default {RHO_SEA_LEVEL}, ISA sea level)",
     )
+    p.add_argument(
+        "--mach",
+        type=float,
+        default=0.0,
+        help="free-stream Mach number, the lattice's Prandtl-Glauert rule (default 0: incompressible)",
+    )
     _shape_args(p)
     p.add_argument("--json", action="store_true", help="print a JSON object instead of a table")
     p.add_argument("--out", type=Path, help="also write aero.json and spanwise_loading.png here")
@@ -84,7 +90,7 @@ def _print_table(name: str, n_panels: int, r: SteadyResult) -> None:
     print(
         f"{name}: {n_panels} panels; V = {op.speed:g} m/s, alpha = {op.alpha_deg:g} deg, "
         f"beta = {op.beta_deg:g} deg, p q r = {' '.join(f'{x:g}' for x in op.rates)} rad/s, "
-        f"rho = {op.density:g} kg/m^3"
+        f"rho = {op.density:g} kg/m^3" + (f", Mach {op.mach:g}" if op.mach else "")
     )
     rows = [
         ("CL", r.CL),
@@ -110,6 +116,7 @@ def _aero(args: argparse.Namespace) -> int:
         beta_deg=args.beta_deg,
         rates=tuple(args.rates),
         density=args.density,
+        mach=args.mach,
     )
     q = _shape(aircraft, args)
     model = AeroModel(aircraft, q=q)

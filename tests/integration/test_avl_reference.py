@@ -3,8 +3,10 @@
 The reference numbers in tests/data/avl/reference.json are AVL 3.x's
 (M. Drela and H. Youngren's Athena Vortex Lattice, as compiled in the
 ``optvl`` 2.5.0 wheel on PyPI), produced by scripts/avl_reference.py on the
-files beside them at Mach 0: totals and strip forces at three run cases
-each, with sideslip and stability-axis rates. The files are the project's
+files beside them at their own Mach numbers (0, and 0.6 for the
+Prandtl-Glauert lattice of compressible.avl): totals, strip forces and
+stability derivatives at three run cases each, with sideslip and
+stability-axis rates. The files are the project's
 own: two written by hand to cover AVL's keywords (spacing laws cosine, sine
 and blends chordwise and spanwise, per-section and surface-level counts, an
 anisotropic SCALE, TRANSLATE, ANGLE, Ainc, NACA camber, YDUPLICATE, a
@@ -79,13 +81,30 @@ def _strip_forces(model: mw.AeroModel, result) -> tuple[np.ndarray, np.ndarray]:
     return force, le[first]
 
 
+#: The files' Mach numbers (their headers'; the others' are 0).
+MACH = {"compressible.avl": 0.6}
+
+
+def _import(name: str) -> mw.Aircraft:
+    """The file imported as it is; the warnings it gives are its own:
+    CONTROL lines read but not imported, a Mach number to give the run
+    cases."""
+    expected = {"wing_tail_fin.avl": "CONTROL", "compressible.avl": "Mach 0.6 is a run-case value"}
+    if name not in expected:
+        with _no_warning():
+            return mw.import_avl(DATA / name)
+    with pytest.warns(mw.MorphwingWarning, match=expected[name]):
+        return mw.import_avl(DATA / name)
+
+
 def _check(aircraft: mw.Aircraft, q, cases: list[dict], name: str) -> None:
     tol_total, tol_root = ROOT_TOL.get(name, (TOL, TOL))
+    mach = MACH.get(name, 0.0)
     model = mw.AeroModel(aircraft, q=q)
     ref = aircraft.reference
     for case in cases:
         alpha, beta, p, qq, r = case["case"]
-        op = mw.avl_operating_point(aircraft, alpha, beta, p, qq, r)
+        op = mw.avl_operating_point(aircraft, alpha, beta, p, qq, r, mach=mach)
         res = model.analyze(op)
         qs = op.dynamic_pressure * ref.area
         a = math.radians(alpha)
@@ -121,16 +140,16 @@ def _check(aircraft: mw.Aircraft, q, cases: list[dict], name: str) -> None:
         assert error[root].max(initial=0.0) < tol_root, (case["case"], error[root].max())
 
 
-@pytest.mark.parametrize("name", ["wing_tail_fin.avl", "kinked_one_component.avl"])
+@pytest.mark.parametrize("name", ["wing_tail_fin.avl", "kinked_one_component.avl", "compressible.avl"])
 def test_avl_files_give_avls_numbers(name):
     """Reference: AVL 3.x (optvl 2.5.0, scripts/avl_reference.py). An AVL file
     imported as it is gives AVL's CL, CY, Cl, Cm, Cn, CD and each strip's
     force to 1e-7 (measured: 1e-8): AVL's spacing laws with its vortex and
     collocation points, its incidence and camber in the normals, its
     surface-level spacing with sections on strip edges, its components'
-    finite cores, its stability-axis rates about the reference point."""
-    with pytest.warns(mw.MorphwingWarning) if name == "wing_tail_fin.avl" else _no_warning():
-        aircraft = mw.import_avl(DATA / name)
+    finite cores, its NOWAKE strips, its stability-axis rates about the
+    reference point, its Prandtl-Glauert lattice at Mach 0.6."""
+    aircraft = _import(name)
     if name == "wing_tail_fin.avl":  # NOWAKE: the plate's strips carry no net circulation
         assert [s.wake for s in aircraft.surfaces] == [True, True, True, False]
         model = mw.AeroModel(aircraft)
@@ -183,7 +202,9 @@ _DERIVATIVES = {
 }
 
 
-@pytest.mark.parametrize("name", ["wing_tail_fin.avl", "kinked_one_component.avl", "export_sliding_wing.avl"])
+@pytest.mark.parametrize(
+    "name", ["wing_tail_fin.avl", "kinked_one_component.avl", "compressible.avl", "export_sliding_wing.avl"]
+)
 def test_stability_derivatives_equal_avls(name):
     """Reference: AVL 3.x's stability derivatives (optvl 2.5.0,
     scripts/avl_reference.py) at alpha 4 deg without sideslip or rates:
@@ -192,14 +213,11 @@ def test_stability_derivatives_equal_avls(name):
     relative (measured: 6e-9), across components. (At non-zero rates AVL's
     alpha derivatives hold the stability-axis rates, which turn with alpha;
     morphwing's hold the body rates.)"""
-    if name.startswith("export"):
-        aircraft, q = _exported()[name]
-    else:
-        with pytest.warns(mw.MorphwingWarning) if name == "wing_tail_fin.avl" else _no_warning():
-            aircraft, q = mw.import_avl(DATA / name), None
+    aircraft, q = _exported()[name] if name.startswith("export") else (_import(name), None)
     case = REFERENCE["files"][name][0]
     assert case["case"] == [4.0, 0.0, 0.0, 0.0, 0.0]
-    sd = mw.stability_derivatives(aircraft, mw.avl_operating_point(aircraft, 4.0), q=q, controls=False)
+    op = mw.avl_operating_point(aircraft, 4.0, mach=MACH.get(name, 0.0))
+    sd = mw.stability_derivatives(aircraft, op, q=q, controls=False)
     for avl_name, (table, ours) in _DERIVATIVES.items():
         value = getattr(sd, table)[ours]
         assert value == pytest.approx(case["stability"][avl_name], rel=1e-7, abs=1e-9), avl_name

@@ -190,3 +190,51 @@ def test_a_symmetric_lattice_solved_as_two_halves_is_the_whole():
     np.testing.assert_allclose(halves.gamma, gamma, rtol=0, atol=1e-13 * np.abs(gamma).max())
     np.testing.assert_allclose(halves.panel_force_body, force, rtol=0, atol=1e-12 * np.abs(force).max())
     assert halves.Cl != 0.0 and halves.CY != 0.0
+
+
+def test_prandtl_glauert_lattice_is_the_stretched_incompressible_one():
+    """The Prandtl-Glauert-Goethert rule (e.g. Katz and Plotkin, Low-Speed
+    Aerodynamics, 2nd ed., Sec. 4.8; Drela, Flight Vehicle Aerodynamics,
+    Sec. 8.4): a thin wing at Mach M carries the circulations of the
+    incompressible wing stretched by 1/beta along x, beta = sqrt(1 - M^2).
+    The compressible lattice of a swept, tapered wing equals the
+    incompressible lattice of its stretched image (circulations to
+    round-off), and a wing of large aspect ratio has the 2D lift slope
+    2 pi / beta in the limit (Prandtl-Glauert): its slope grows by 1/beta
+    less its 3D correction."""
+    import dataclasses
+
+    mach, beta = 0.6, math.sqrt(1.0 - 0.36)
+    secs = (mw.Section((0.0, 0.0, 0.0), 1.2), mw.Section((-0.6, 3.0, 0.0), 0.6))
+    wing = mw.Surface("w", secs, chordwise=4, spanwise=10, mirror=True)
+    ac = mw.Aircraft("swept", mw.Reference(5.4, 6.0, 0.9), (wing,))
+    stretched = dataclasses.replace(
+        ac,
+        surfaces=(
+            dataclasses.replace(
+                wing,
+                sections=tuple(
+                    dataclasses.replace(s, le=(s.le[0] / beta, *s.le[1:]), chord=s.chord / beta) for s in secs
+                ),
+            ),
+        ),
+    )
+    op = mw.OperatingPoint(30.0, 4.0, mach=mach)
+    g_m = mw.AeroModel(ac).analyze(op).gamma
+    g_s = mw.AeroModel(stretched).analyze(dataclasses.replace(op, mach=0.0)).gamma
+    np.testing.assert_allclose(g_m, g_s, rtol=1e-12, atol=1e-14 * np.abs(g_s).max())
+    long = mw.AeroModel(rectangular_wing(400.0, spanwise=200))
+    slope = [
+        (
+            long.analyze(mw.OperatingPoint(30.0, 1.0, mach=m)).CL
+            - long.analyze(mw.OperatingPoint(30.0, -1.0, mach=m)).CL
+        )
+        / math.radians(2.0)
+        for m in (0.0, mach)
+    ]
+    # lifting line: the stretched wing's aspect ratio is AR beta, its 3D factor
+    # AR beta / (AR beta + 2) against AR / (AR + 2): 0.12 % less at AR 400
+    assert slope[1] / slope[0] == pytest.approx(1.0 / beta, rel=3e-3)
+    assert slope[1] / slope[0] < 1.0 / beta
+    with pytest.raises(mw.InputError, match=r"mach = 1.0 is invalid.*0 <= M < 1"):
+        mw.OperatingPoint(30.0, mach=1.0)

@@ -50,6 +50,10 @@ class OperatingPoint:
             other point x seeing ``V + omega x (x - about)``; None: the
             origin O of the body frame. AVL's run cases turn the aircraft
             about its moment reference point (``aircraft.reference.point``).
+        mach: the free stream's Mach number for the steady lattice's
+            Prandtl-Glauert rule (0, the default: incompressible; 0 <= M <
+            1; docs/physics.md section 5). The flight kernel flies
+            incompressible.
     """
 
     speed: float
@@ -58,6 +62,7 @@ class OperatingPoint:
     rates: tuple[float, float, float] = (0.0, 0.0, 0.0)
     density: float = RHO_SEA_LEVEL
     about: tuple[float, float, float] | None = None
+    mach: float = 0.0
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.speed) and self.speed > 0.0):
@@ -71,6 +76,11 @@ class OperatingPoint:
         object.__setattr__(self, "rates", tuple(float(x) for x in vector3("rates", self.rates)))
         if self.about is not None:
             object.__setattr__(self, "about", tuple(float(x) for x in vector3("about", self.about)))
+        if not (isinstance(self.mach, int | float) and math.isfinite(self.mach) and 0.0 <= self.mach < 1.0):
+            raise InputError(
+                f"mach = {self.mach!r} is invalid: the Prandtl-Glauert lattice needs 0 <= M < 1 (subsonic)"
+            )
+        object.__setattr__(self, "mach", float(self.mach))
 
     @property
     def velocity_body(self) -> NDArray[np.float64]:
@@ -105,6 +115,7 @@ def avl_operating_point(
     speed: float = 1.0,
     density: float | None = None,
     axes: str = "stability",
+    mach: float = 0.0,
 ):
     """AVL's run case as an :class:`~morphwing.aero.OperatingPoint`.
 
@@ -118,6 +129,8 @@ def avl_operating_point(
     AVL's flow. AVL's drag coefficient is the force along the stability x
     axis, ``-(F_x cos(alpha) + F_z sin(alpha)) / (q S)`` in body axes,
     which equals morphwing's ``CD_i`` (along the velocity) without sideslip.
+    ``mach``: AVL's Mach number (its file's header; the Prandtl-Glauert
+    lattice).
     """
     if axes not in ("stability", "body"):
         raise InputError(f"axes = {axes!r} is invalid: it must be 'stability' or 'body'")
@@ -136,6 +149,7 @@ def avl_operating_point(
         rates=(p, q, r),
         density=RHO_SEA_LEVEL if density is None else density,
         about=tuple(float(x) for x in ref.point),  # type: ignore[arg-type]
+        mach=mach,
     )
 
 
@@ -267,23 +281,39 @@ class AeroModel:
         self.corners = np.ascontiguousarray(aircraft.panel_corners(q), dtype=float)
         self.strip_of_panel = aircraft.strip_of_panel()
         self.mesh_of_strip = np.asarray(strip_mesh, dtype=np.int64)
-        try:
-            self.lattice = _core.VortexLattice(
-                self.corners,
-                self.strip_of_panel,
-                vector3("trailing", trailing),
-                aircraft.panel_incidence(),
-                placement=aircraft.panel_placement(),
-                components=aircraft.panel_components(),
-                no_wake=aircraft.panel_no_wake(),
-            )
-        except GeometryError as e:
-            panel = getattr(e, "panel", None)
-            raise GeometryError(self._locate(str(e), panel)) from None
+        self._trailing = vector3("trailing", trailing)
+        self.lattice = self._build(0.0)
+        self._lattices = {0.0: self.lattice}  # one per Mach number analysed
         self.collocation_points = self.lattice.collocation_points
         self.force_points = self.lattice.force_points
         self.normals = self.lattice.normals
         self.bound_vectors = self.lattice.bound_vectors
+
+    def _build(self, mach: float) -> Any:
+        ac = self.aircraft
+        try:
+            return _core.VortexLattice(
+                self.corners,
+                self.strip_of_panel,
+                self._trailing,
+                ac.panel_incidence(),
+                placement=ac.panel_placement(),
+                components=ac.panel_components(),
+                no_wake=ac.panel_no_wake(),
+                mach=mach,
+            )
+        except GeometryError as e:
+            panel = getattr(e, "panel", None)
+            raise GeometryError(self._locate(str(e), panel)) from None
+
+    def lattice_at(self, mach: float) -> Any:
+        """The factored lattice at Mach number ``mach`` (the Prandtl-Glauert
+        lattice, docs/physics.md section 5; 0: :attr:`lattice`), built on
+        first use."""
+        lat = self._lattices.get(mach)
+        if lat is None:
+            lat = self._lattices[mach] = self._build(mach)
+        return lat
 
     def _locate(self, message: str, panel: int | None) -> str:
         """The surface and (chordwise, spanwise) indices of a refused panel
@@ -314,7 +344,8 @@ class AeroModel:
             )
         v = op.velocity_body
         w = np.asarray(op.rates, dtype=float)
-        gamma, panel_force, _ = self.lattice.solve_rigid(op.velocity_origin, w, op.density)
+        lattice = self.lattice_at(op.mach)
+        gamma, panel_force, _ = lattice.solve_rigid(op.velocity_origin, w, op.density)
         ref = self.aircraft.reference
         force = panel_force.sum(axis=0)
         # sum_i r_i x f_i from the 3 x 3 sums sum_i r_i f_i^T (one product, not n cross products)
@@ -324,7 +355,7 @@ class AeroModel:
         lift_dir = np.array([math.sin(a), 0.0, -math.cos(a)])
         qs = op.dynamic_pressure * ref.area
         deferred = {
-            "CD_i_trefftz": lambda: float(self.lattice.trefftz_drag(gamma, op.density) / qs),
+            "CD_i_trefftz": lambda: float(lattice.trefftz_drag(gamma, op.density) / qs),
             "spanwise": lambda: self._spanwise(gamma, panel_force, lift_dir, op.dynamic_pressure),
         }
         return SteadyResult(

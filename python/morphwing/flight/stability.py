@@ -255,7 +255,7 @@ def stability_derivatives(
     ref = aircraft.reference
     xref = np.asarray(ref.point, dtype=float)
     model = AeroModel(aircraft, q=qv)
-    lat = model.lattice
+    lat = model.lattice_at(op.mach)
     cpts, fpts = model.collocation_points, model.force_points
     comps = aircraft.panel_components()  # the force points see other components through finite cores
     n = cpts.shape[0]
@@ -327,6 +327,7 @@ def stability_derivatives(
         beta_deg=math.degrees(math.asin(max(-1.0, min(1.0, v_o[1] / s_o)))),
         rates=op.rates,
         density=op.density,
+        mach=op.mach,
     )
     h = float(control_step)
     for j, name in enumerate(names if controls else ()):

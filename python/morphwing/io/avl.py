@@ -46,8 +46,10 @@ Conversions:
 - Not imported, and named in one warning per file with their lines:
   ``AFILE``/``AIRFOIL`` camber lines (the section is flat), ``CONTROL``,
   ``CLAF``, ``CDCL``, ``BODY`` blocks, ``NOALBE``, ``NOLOAD``,
-  ``DESIGN``, a non-zero Mach number and the symmetry flags
+  ``DESIGN`` and the symmetry flags
   ``iYsym``/``iZsym`` (morphwing flies in free air, incompressible).
+- The header's Mach number is a run case's (a warning names it when not
+  0): ``OperatingPoint(mach=...)`` gives AVL's Prandtl-Glauert lattice.
 - The header's optional ``CDp`` becomes ``[drag] cd0`` (both a profile drag
   coefficient on the reference area).
 - A data line's numbers are read up to the first word that is not a number
@@ -167,8 +169,15 @@ def import_avl(path: str | Path, twist_model: str = "normal") -> Aircraft:
     def drop(what: str, line: _Line) -> None:
         dropped.setdefault(what, []).append(line.number)
 
-    if numbers(lines[1], 1, "the Mach number")[0] != 0.0:
-        drop(f"Mach {lines[1].text.split()[0]} (incompressible lattice)", lines[1])
+    mach = numbers(lines[1], 1, "the Mach number")[0]
+    if mach != 0.0:
+        warnings.warn(
+            f"{path}:{lines[1].number}: Mach {mach:g} is a run-case value: give mach={mach:g} to "
+            "OperatingPoint (or avl_operating_point, or morphwing aero --mach) for AVL's "
+            "Prandtl-Glauert lattice; the flight kernel flies incompressible",
+            MorphwingWarning,
+            stacklevel=2,
+        )
     isym = numbers(lines[2], 3, "iYsym iZsym Zsym")
     if isym[0] != 0.0 or isym[1] != 0.0:
         drop("iYsym/iZsym symmetry (free air)", lines[2])

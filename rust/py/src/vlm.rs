@@ -94,13 +94,15 @@ impl VortexLattice {
     /// panel (None: one component): points of one component see the
     /// horseshoes of another through a finite core of twice their bound
     /// legs' y-z width. `no_wake`: (n,) bool, the panels whose strips shed
-    /// no wake (their circulations summing to zero; None: none). `mirror`: solve a lattice that is its own mirror image in y as its
+    /// no wake (their circulations summing to zero; None: none). `mach`:
+    /// the Prandtl-Glauert lattice of a subsonic stream (0: incompressible).
+    /// `mirror`: solve a lattice that is its own mirror image in y as its
     /// two half systems (the same solutions to round-off, a quarter of the
     /// factorization; `normalwash_matrix` is then not available).
     #[new]
     #[pyo3(signature = (
         corners, strips, trailing = [-1.0, 0.0, 0.0], incidence = None, mirror = true, placement = None,
-        components = None, no_wake = None
+        components = None, no_wake = None, mach = 0.0
     ))]
     fn new(
         py: Python<'_>,
@@ -112,6 +114,7 @@ impl VortexLattice {
         placement: Option<&Bound<'_, PyAny>>,
         components: Option<&Bound<'_, PyAny>>,
         no_wake: Option<&Bound<'_, PyAny>>,
+        mach: f64,
     ) -> PyResult<Self> {
         let (corners, strip_ids) = lattice_input(corners, strips)?;
         let incidence = match incidence {
@@ -153,6 +156,7 @@ impl VortexLattice {
                     Some(f) => lat.with_no_wake(f)?,
                     None => lat,
                 };
+                let lat = if mach != 0.0 { lat.with_mach(mach)? } else { lat };
                 // a lattice that is its own mirror image: two half systems
                 match Mirror::find(&lat, MIRROR_TOLERANCE).filter(|_| mirror) {
                     Some(m) => SteadySolver::new_mirrored(lat, Arc::new(m)),

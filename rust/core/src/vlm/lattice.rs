@@ -54,6 +54,9 @@ pub struct Lattice {
     /// its flow tangency (the trailing-edge panel of a strip that sheds no
     /// wake; empty: none).
     pub(crate) sum_row: Vec<bool>,
+    /// The kernels' stretch of x, `1/beta` with `beta = sqrt(1 - M^2)`
+    /// (1: incompressible; [`Lattice::with_mach`]).
+    pub(crate) stretch: f64,
 }
 
 /// The finite core radius of a horseshoe seen from another component, as a
@@ -138,6 +141,7 @@ impl Lattice {
             component: Vec::new(),
             component_core: Vec::new(),
             sum_row: Vec::new(),
+            stretch: 1.0,
         };
         let corner = |i: usize, k: usize| -> [f64; 3] {
             let o = 12 * i + 3 * k;
@@ -365,6 +369,25 @@ impl Lattice {
                 self.sum_row[i] = true;
             }
         }
+        Ok(self)
+    }
+
+    /// The same lattice in a compressible stream of Mach number `mach`, by
+    /// the Prandtl-Glauert rule as AVL applies it: every horseshoe's
+    /// velocity is the Biot-Savart velocity of the lattice stretched along
+    /// the body's x axis by `1/beta`, `beta = sqrt(1 - M^2)`, its x component
+    /// divided by `beta` (the perturbation potential of the stretched,
+    /// incompressible problem); the normals, the onset and the forces stay
+    /// physical. Fails unless `0 <= mach < 1`.
+    pub fn with_mach(mut self, mach: f64) -> CoreResult<Self> {
+        if !(mach.is_finite() && (0.0..1.0).contains(&mach)) {
+            return Err(CoreError::InvalidArgument {
+                name: "mach",
+                value: mach,
+                rule: "the Prandtl-Glauert lattice needs a subsonic Mach number, 0 <= M < 1",
+            });
+        }
+        self.stretch = 1.0 / (1.0 - mach * mach).sqrt();
         Ok(self)
     }
 

@@ -51,10 +51,10 @@ fn horseshoe_column(
     vy: &mut [f64],
     vz: &mut [f64],
 ) {
-    let a = [lat.bound_a[0][j], lat.bound_a[1][j], lat.bound_a[2][j]];
-    let b = [lat.bound_b[0][j], lat.bound_b[1][j], lat.bound_b[2][j]];
+    let (a, b) = kernel_leg(lat, j);
     let d = lat.trailing;
     let core = lat.core[j];
+    let s = lat.stretch;
     let (px, py, pz) = (p[0], p[1], p[2]);
     let m = vx
         .len()
@@ -64,8 +64,8 @@ fn horseshoe_column(
         .min(py.len())
         .min(pz.len());
     for i in 0..m {
-        let v = horseshoe([px[i], py[i], pz[i]], a, b, d, core);
-        vx[i] = v[0];
+        let v = horseshoe([s * px[i], py[i], pz[i]], a, b, d, core);
+        vx[i] = s * v[0];
         vy[i] = v[1];
         vz[i] = v[2];
     }
@@ -73,13 +73,24 @@ fn horseshoe_column(
         let (cj, rc) = (lat.component[j], lat.component_core[j]);
         for i in 0..m.min(tc.len()) {
             if tc[i] != cj {
-                let v = horseshoe_cored([px[i], py[i], pz[i]], a, b, d, rc);
-                vx[i] = v[0];
+                let v = horseshoe_cored([s * px[i], py[i], pz[i]], a, b, d, rc);
+                vx[i] = s * v[0];
                 vy[i] = v[1];
                 vz[i] = v[2];
             }
         }
     }
+}
+
+/// Horseshoe `j`'s bound leg as the kernels see it: x stretched by
+/// `1/beta` under the Prandtl-Glauert rule ([`Lattice::with_mach`]).
+#[inline(always)]
+fn kernel_leg(lat: &Lattice, j: usize) -> ([f64; 3], [f64; 3]) {
+    let s = lat.stretch;
+    (
+        [s * lat.bound_a[0][j], lat.bound_a[1][j], lat.bound_a[2][j]],
+        [s * lat.bound_b[0][j], lat.bound_b[1][j], lat.bound_b[2][j]],
+    )
 }
 
 /// The lattice's collocation points and normals, structure of arrays.
@@ -107,17 +118,16 @@ fn normalwash_column(
     targets: Option<&[u32]>,
     col: &mut [f64],
 ) {
-    let a = [lat.bound_a[0][j], lat.bound_a[1][j], lat.bound_a[2][j]];
-    let b = [lat.bound_b[0][j], lat.bound_b[1][j], lat.bound_b[2][j]];
-    let (d, core) = (lat.trailing, lat.core[j]);
+    let (a, b) = kernel_leg(lat, j);
+    let (d, core, s) = (lat.trailing, lat.core[j], lat.stretch);
     let m = col.len().min(p[0].len()).min(p[1].len()).min(p[2].len());
     let m = m.min(nrm[0].len()).min(nrm[1].len()).min(nrm[2].len());
     crate::simd::dispatch(
         #[inline(always)]
         || {
             for i in 0..m {
-                let v = horseshoe([p[0][i], p[1][i], p[2][i]], a, b, d, core);
-                col[i] = v[0] * nrm[0][i] + v[1] * nrm[1][i] + v[2] * nrm[2][i];
+                let v = horseshoe([s * p[0][i], p[1][i], p[2][i]], a, b, d, core);
+                col[i] = s * v[0] * nrm[0][i] + v[1] * nrm[1][i] + v[2] * nrm[2][i];
             }
         },
     );
@@ -125,8 +135,8 @@ fn normalwash_column(
         let (cj, rc) = (lat.component[j], lat.component_core[j]);
         for i in 0..m.min(tc.len()) {
             if tc[i] != cj {
-                let v = horseshoe_cored([p[0][i], p[1][i], p[2][i]], a, b, d, rc);
-                col[i] = v[0] * nrm[0][i] + v[1] * nrm[1][i] + v[2] * nrm[2][i];
+                let v = horseshoe_cored([s * p[0][i], p[1][i], p[2][i]], a, b, d, rc);
+                col[i] = s * v[0] * nrm[0][i] + v[1] * nrm[1][i] + v[2] * nrm[2][i];
             }
         }
     }
