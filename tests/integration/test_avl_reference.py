@@ -168,7 +168,9 @@ def test_aircraft_written_to_avl_give_avls_numbers(name):
     back) gives AVL's numbers to 1e-7: AVL reads the aircraft as morphwing
     has it, all its surfaces in one component."""
     aircraft, q = _exported()[name]
-    assert mw.aircraft_to_avl(aircraft, q=q) == (DATA / name).read_text(encoding="utf-8")
+    assert (
+        aircraft.to_avl(q) == mw.aircraft_to_avl(aircraft, q=q) == (DATA / name).read_text(encoding="utf-8")
+    )
     _check(aircraft, q, REFERENCE["files"][name], name)
 
 
@@ -221,3 +223,45 @@ def test_stability_derivatives_equal_avls(name):
     for avl_name, (table, ours) in _DERIVATIVES.items():
         value = getattr(sd, table)[ours]
         assert value == pytest.approx(case["stability"][avl_name], rel=1e-7, abs=1e-9), avl_name
+
+
+def test_an_imported_avl_file_round_trips_through_the_aircraft_file(tmp_path):
+    """What the import makes of AVL's lattice (spacing parameters, the
+    whole-surface layout with its SCALE, components, NOWAKE) is kept by
+    aircraft_to_toml: read back, the same panels, placements, incidences,
+    components and wake flags, and the same coefficients; written back to
+    AVL and read again, the same panels and placements."""
+    import tomllib
+
+    for name in ("wing_tail_fin.avl", "kinked_one_component.avl"):
+        ac = _import(name)
+        back = mw.parse_aircraft(tomllib.loads(mw.aircraft_to_toml(ac)))
+        for get in (
+            "panel_corners",
+            "panel_placement",
+            "panel_incidence",
+            "panel_components",
+            "panel_no_wake",
+        ):
+            a, b = getattr(ac, get)(), getattr(back, get)()
+            assert (a is None and b is None) or np.array_equal(a, b), (name, get)
+        op = mw.avl_operating_point(ac, 5.0, -2.0, 0.02, 0.01, -0.01)
+        assert mw.AeroModel(back).analyze(op).CL == mw.AeroModel(ac).analyze(op).CL
+        # and written back to AVL: its SCALE kept for the whole-surface layout
+        path = tmp_path / name
+        path.write_text(ac.to_avl(), encoding="utf-8")
+        again = mw.import_avl(path)
+        np.testing.assert_allclose(again.panel_corners(), ac.panel_corners(), atol=1e-12)
+        np.testing.assert_allclose(again.panel_placement(), ac.panel_placement(), atol=1e-12)
+
+
+def test_what_the_avl_lattice_does_not_reach_is_refused():
+    """The Prandtl-Glauert lattice stretches x: trailing legs off the x axis
+    are refused with a Mach number; the unsteady lattice has its own ring
+    placement and no components: an AVL-laid aircraft is refused there."""
+    ac = _import("kinked_one_component.avl")
+    model = mw.AeroModel(ac, trailing=(-0.99, 0.0, -0.1))
+    with pytest.raises(mw.InputError, match="trailing legs must run along the body's x axis"):
+        model.analyze(mw.OperatingPoint(30.0, 2.0, mach=0.5))
+    with pytest.raises(mw.InputError, match="named spacing laws"):
+        mw.fly_prescribed(ac, mw.PrescribedMotion.steady(30.0, 2.0), t_end=0.1, dt=0.01)

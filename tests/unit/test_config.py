@@ -90,6 +90,12 @@ def test_good_file_loads(tmp_path):
             "layout_scale",
             "> 0",
         ),
+        (
+            "mirror = true",
+            "mirror = true\nlayout_scale = [1.0, 2.0]",
+            "layout_scale",
+            "laid out per interval",
+        ),
     ],
 )
 def test_errors_name_file_key_and_rule(tmp_path, old, new, key, rule):

@@ -309,7 +309,7 @@ def test_aircraft_written_to_avl_reads_back_to_the_same_lattice(tmp_path):
     with pytest.warns(mw.MorphwingWarning) as seen:
         aircraft_to_avl(gull, q=np.zeros(len(gull.joint_names)))
     text = " ".join(str(w.message) for w in seen)
-    assert "twist is geometric" in text and "named laws, written as the nearest AVL spacing" in text
+    assert "twist or camber is geometric" in text and "named laws, written as the nearest AVL spacing" in text
 
 
 def test_a_turned_body_is_written_to_avl_as_an_incidence(tmp_path):

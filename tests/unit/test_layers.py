@@ -27,7 +27,10 @@ LAYERS = (
 RANK = {name: k for k, names in enumerate(LAYERS) for name in names}
 
 #: Documented exceptions: (importing module, imported layer).
-ALLOWED = {("flight.stability", "plotting")}  # ModesAlong.plot(), imported when called
+ALLOWED = {
+    ("flight.stability", "plotting"),  # ModesAlong.plot(), imported when called
+    ("description.aircraft", "io"),  # Aircraft.to_avl(), imported when called
+}
 
 
 def _module(path: Path) -> str:

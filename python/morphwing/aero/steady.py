@@ -312,6 +312,8 @@ class AeroModel:
         first use."""
         lat = self._lattices.get(mach)
         if lat is None:
+            if len(self._lattices) > 4:  # a Mach sweep keeps the incompressible one and the last few
+                del self._lattices[next(m for m in self._lattices if m != 0.0)]
             lat = self._lattices[mach] = self._build(mach)
         return lat
 

@@ -309,6 +309,11 @@ def fly_prescribed(
             f"surfaces {', '.join(closed)}: wake = false (no wake shed) is a model of the steady and flight "
             "lattices; the unsteady lattice sheds a wake from every surface: give them wake = true"
         )
+    if aircraft.panel_placement() is not None or aircraft.panel_components() is not None:
+        raise InputError(
+            "the unsteady lattice places its rings on each panel's quarter chord and sees every surface "
+            "bare: give the surfaces named spacing laws (not AVL's numbers) and one component"
+        )
     wake = wake or WakeOptions()
     steps = round(t_end / dt) + 1
     times = np.arange(steps) * dt

@@ -363,6 +363,14 @@ class Aircraft:
             out.append(c @ rot[k].T + trans[k])
         return np.ascontiguousarray(np.concatenate(out, axis=0))
 
+    def to_avl(self, q: NDArray[np.float64] | None = None) -> str:
+        """The lifting surfaces at joint coordinates ``q`` (default ``q0``)
+        as an AVL input file: :func:`morphwing.io.avl.aircraft_to_avl`,
+        which AVL reads back to the same lattice and numbers."""
+        from ..io.avl import aircraft_to_avl  # the file formats sit above the descriptions
+
+        return aircraft_to_avl(self, q=q)
+
     def to_dict(self) -> dict:
         """The aircraft as the table the file format describes (round-trips
         through :func:`morphwing.parse_aircraft`)."""

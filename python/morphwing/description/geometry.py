@@ -435,6 +435,18 @@ class Surface:
                 _check_law(law, f"spacing[{k}]")
             except ConfigError as exc:
                 raise ConfigError(f"surface {self.name!r}: {exc}") from None
+        ls = tuple(self.layout_scale)
+        if len(ls) != 2 or not all(isinstance(v, int | float) and math.isfinite(v) and v > 0 for v in ls):
+            raise ConfigError(
+                f"surface {self.name!r}: layout_scale = {self.layout_scale!r} is invalid: "
+                "it must be two finite numbers > 0"
+            )
+        object.__setattr__(self, "layout_scale", (float(ls[0]), float(ls[1])))
+        if ls != (1.0, 1.0) and self.spanwise_layout != "surface":
+            raise ConfigError(
+                f"surface {self.name!r}: layout_scale = {list(ls)} is invalid here: it measures a "
+                'spanwise_layout = "surface"; this surface is laid out per interval'
+            )
         span = self.spanwise
         if self.spanwise_layout == "surface":
             if len(set(spac_t)) != 1:
@@ -448,13 +460,6 @@ class Surface:
                     f"surface {self.name!r}: spanwise = {span!r} is invalid: with spanwise_layout = "
                     '"surface" it is one integer >= 1, the strips of the whole surface'
                 )
-            ls = tuple(self.layout_scale)
-            if len(ls) != 2 or not all(isinstance(v, int | float) and math.isfinite(v) and v > 0 for v in ls):
-                raise ConfigError(
-                    f"surface {self.name!r}: layout_scale = {self.layout_scale!r} is invalid: "
-                    "it must be two finite numbers > 0"
-                )
-            object.__setattr__(self, "layout_scale", (float(ls[0]), float(ls[1])))
             layout = _surface_layout(self.name, secs, spac_t[0], total, self.layout_scale)
             if isinstance(span, tuple | list) and tuple(span) != tuple(len(e) - 1 for e, _ in layout):
                 raise ConfigError(

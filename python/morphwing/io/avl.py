@@ -5,9 +5,10 @@ with the reference values, and ``SURFACE`` / ``SECTION`` blocks with
 ``NACA`` camber, ``YDUPLICATE``, ``SCALE``, ``TRANSLATE``, ``ANGLE``,
 ``COMPONENT``/``INDEX``) into an :class:`~morphwing.description.Aircraft`
 whose surfaces all lie on one rigid body, so that an existing AVL model can
-be analysed and then given joints. The lattice is AVL's, point for point,
-and the steady solution AVL's to 1e-8 (tests/integration/test_avl_reference.py,
-against AVL's own numbers).
+be analysed and then given joints. With the default ``twist_model =
+"normal"`` the lattice is AVL's, point for point (sections with an
+``AFILE`` aside, imported flat), and the steady solution AVL's to 1e-8
+(tests/integration/test_avl_reference.py, against AVL's own numbers).
 
 Conversions:
 
@@ -46,8 +47,8 @@ Conversions:
 - Not imported, and named in one warning per file with their lines:
   ``AFILE``/``AIRFOIL`` camber lines (the section is flat), ``CONTROL``,
   ``CLAF``, ``CDCL``, ``BODY`` blocks, ``NOALBE``, ``NOLOAD``,
-  ``DESIGN`` and the symmetry flags
-  ``iYsym``/``iZsym`` (morphwing flies in free air, incompressible).
+  ``DESIGN`` and the symmetry flags ``iYsym``/``iZsym`` (morphwing flies
+  in free air).
 - The header's Mach number is a run case's (a warning names it when not
   0): ``OperatingPoint(mach=...)`` gives AVL's Prandtl-Glauert lattice.
 - The header's optional ``CDp`` becomes ``[drag] cd0`` (both a profile drag
@@ -384,8 +385,11 @@ def _avl_law(law: str | float, reverse: bool, approximate: set[str], surface: st
 def aircraft_to_avl(aircraft: Aircraft, q=None) -> str:
     """The lifting surfaces of ``aircraft`` at joint coordinates ``q``
     (default ``q0``) as an AVL input file, which :func:`import_avl` reads
-    back to the same lattice (twist in the normals) where no body turns a
-    chord.
+    back to the same lattice, and AVL solves to the same numbers, for
+    surfaces whose spacing laws are AVL's parameters (numbers) and whose
+    twist and camber are in the normals, where no body turns a chord;
+    otherwise with a warning that says what differs (a named law written as
+    AVL's nearest; a geometric twist or camber written to the normals).
 
     Every surface is written as a rigid AVL ``SURFACE`` in AVL's axes (X aft,
     Y right, Z up: ``(X, Y, Z) = (-x, y, -z)``), its sections posed with
@@ -457,7 +461,7 @@ def aircraft_to_avl(aircraft: Aircraft, q=None) -> str:
         extra = math.degrees(math.atan2(chord_dir @ up, -chord_dir[0]))
         if abs(extra) > 1e-9:
             turned.append(s.name)
-        if s.twist_model == "geometric" and any(sec.twist_deg != 0.0 for sec in s.sections):
+        if s.twist_model == "geometric" and any(sec.twist_deg != 0.0 or sec.camber for sec in s.sections):
             geometric.append(s.name)
         halves = [(s.name, s.sections, False)]
         if s.mirror and moving:
@@ -480,11 +484,17 @@ def aircraft_to_avl(aircraft: Aircraft, q=None) -> str:
                 out += ["YDUPLICATE", "0.0"]
             if not s.wake:
                 out += ["NOWAKE"]
+            # a whole-surface layout measured on scaled sections: AVL's SCALE
+            unscale = np.ones(3)
+            if whole and s.layout_scale != (1.0, 1.0):
+                sy, sz = s.layout_scale
+                out += ["SCALE", f"1.0 {sy:.12g} {sz:.12g}"]
+                unscale = np.array([1.0, sy, sz])
             for i, sec in enumerate(sections):
                 le = np.asarray(sec.le, dtype=float)
                 if image:
                     le = le * np.array([1.0, -1.0, 1.0])
-                le = r @ le + t
+                le = (r @ le + t) / unscale
                 line = f"{avl(le)} {sec.chord:.12g} {sec.twist_deg + extra:.12g}"
                 if i < len(sections) - 1 and not whole:
                     line += f" {counts[i]} {laws[i]:g}"
@@ -493,10 +503,10 @@ def aircraft_to_avl(aircraft: Aircraft, q=None) -> str:
                     out += ["NACA", _naca_digits(sec.camber)]
     if geometric:
         warnings.warn(
-            f"surfaces {', '.join(geometric)}: their twist is geometric in morphwing; AVL applies AINC to "
-            "the panels' normals (twist_model = \"normal\"): AVL's lattice is untwisted, its numbers "
-            "differ (by a fraction of a per cent in lift for a few degrees of twist, more where a wake "
-            "passes a tail)",
+            f"surfaces {', '.join(geometric)}: their twist or camber is geometric in morphwing; AVL applies "
+            "AINC and camber to the panels' normals (twist_model = \"normal\"): AVL's lattice is flat, "
+            "its numbers differ (by a fraction of a per cent in lift for a few degrees of twist, more "
+            "where a wake passes a tail)",
             MorphwingWarning,
             stacklevel=2,
         )

@@ -104,6 +104,7 @@ impl VortexLattice {
         corners, strips, trailing = [-1.0, 0.0, 0.0], incidence = None, mirror = true, placement = None,
         components = None, no_wake = None, mach = 0.0
     ))]
+    #[allow(clippy::too_many_arguments)] // one keyword per option of the lattice
     fn new(
         py: Python<'_>,
         corners: &Bound<'_, PyAny>,

@@ -387,6 +387,13 @@ impl Lattice {
                 rule: "the Prandtl-Glauert lattice needs a subsonic Mach number, 0 <= M < 1",
             });
         }
+        if mach > 0.0 && (self.trailing[1].abs() > 1e-12 || self.trailing[2].abs() > 1e-12) {
+            return Err(CoreError::InvalidArgument {
+                name: "mach with trailing legs off the x axis",
+                value: mach,
+                rule: "the Prandtl-Glauert lattice stretches x: its trailing legs must run along the body's x axis",
+            });
+        }
         self.stretch = 1.0 / (1.0 - mach * mach).sqrt();
         Ok(self)
     }
