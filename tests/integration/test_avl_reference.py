@@ -265,3 +265,24 @@ def test_what_the_avl_lattice_does_not_reach_is_refused():
         model.analyze(mw.OperatingPoint(30.0, 2.0, mach=0.5))
     with pytest.raises(mw.InputError, match="named spacing laws"):
         mw.fly_prescribed(ac, mw.PrescribedMotion.steady(30.0, 2.0), t_end=0.1, dt=0.01)
+
+
+def test_a_symmetry_plane_is_the_mirrored_aircraft():
+    """Reference: AVL 3.x (optvl 2.5.0) on tests/data/avl/symmetry_plane.avl,
+    half an aircraft on a symmetry plane at y = 0 (iYsym = 1): imported with
+    every surface mirrored (and a warning), it gives AVL's totals and
+    stability derivatives in symmetric flight (alpha 4 deg, no sideslip or
+    rates) to 1e-7; AVL keeps only the symmetric part of an asymmetric flow
+    (its CY, Cl, Cn stay 0 in sideslip), morphwing the whole."""
+    with pytest.warns(mw.MorphwingWarning, match="iYsym = 1"):
+        aircraft = mw.import_avl(DATA / "symmetry_plane.avl")
+    assert all(s.mirror for s in aircraft.surfaces)
+    case, sideslip = REFERENCE["files"]["symmetry_plane.avl"][:2]
+    res = mw.AeroModel(aircraft).analyze(mw.avl_operating_point(aircraft, 4.0))
+    for key in ("CL", "Cm", "CY", "Cl", "Cn"):
+        assert getattr(res, key) == pytest.approx(case["totals"][key], abs=TOL), key
+    assert sideslip["totals"]["CY"] == 0.0 and sideslip["totals"]["Cl"] == 0.0
+    sd = mw.stability_derivatives(aircraft, mw.avl_operating_point(aircraft, 4.0), controls=False)
+    for avl_name in ("dCL/dalpha", "dCm/dalpha", "dCL/dq'", "dCm/dq'"):
+        table, ours = _DERIVATIVES[avl_name]
+        assert getattr(sd, table)[ours] == pytest.approx(case["stability"][avl_name], rel=1e-7), avl_name

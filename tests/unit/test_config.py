@@ -165,3 +165,25 @@ def test_example_files_load():
         assert mw.load_aircraft(path).n_panels > 0
     for path in sorted((REPO / "examples" / "maneuvers").glob("*.toml")):
         assert mw.load_maneuver(path).t_end > 0
+
+
+def test_claf_moves_the_collocation_points(tmp_path):
+    """A section's claf (AVL's CLAF) puts each collocation point claf times
+    its usual distance behind its bound leg: with uniform spacing, at
+    1/4 + claf/2 of the panel; read, written back and checked."""
+    import tomllib
+
+    text = GOOD.replace(
+        "{ le = [0.0, 0.0, 0.0], chord = 0.5", "{ le = [0.0, 0.0, 0.0], chord = 0.5, claf = 1.2", 1
+    )
+    text = text.replace('spacing = "cosine"', 'spacing = "cosine"\nchordwise_spacing = "uniform"')
+    ac = mw.load_aircraft(write(tmp_path, text))
+    assert ac.surfaces[0].sections[0].claf == 1.2
+    fc = ac.panel_placement()[:, 1]
+    assert fc.min() > 0.75 and fc.max() <= 0.25 + 0.5 * 1.2 + 1e-12
+    back = mw.parse_aircraft(tomllib.loads(mw.aircraft_to_toml(ac)))
+    np.testing.assert_array_equal(back.panel_placement(), ac.panel_placement())
+    with pytest.raises(mw.ConfigError, match=r"claf.*\(0, 1.5\]"):
+        mw.load_aircraft(
+            write(tmp_path, GOOD.replace("chord = 0.5, twist", "chord = 0.5, claf = 2.0, twist", 1))
+        )

@@ -544,6 +544,8 @@ def _surface_dict(s: Surface) -> dict:
         e: dict = {"le": list(sec.le), "chord": float(sec.chord), "twist_deg": float(sec.twist_deg)}
         if sec.camber is not None:
             e["camber"] = sec.camber
+        if sec.claf != 1.0:
+            e["claf"] = float(sec.claf)
         secs.append(e)
     d["sections"] = secs
     d["chordwise"] = s.chordwise

@@ -131,12 +131,14 @@ def span_points(kind: str | float, n: int) -> tuple[NDArray[np.float64], NDArray
 
 
 def chord_points(
-    kind: str | float, n: int
+    kind: str | float, n: int, claf: float = 1.0
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """(edges (n + 1,), bound legs (n,), collocation points (n,)) as chord
     fractions of ``n`` chordwise panels: a named law's legs and points at
     each panel's quarter and three-quarter chord, AVL's on its law's finer
-    grid (module docstring)."""
+    grid (module docstring). ``claf`` (AVL's ``CLAF``) moves each
+    collocation point from its bound leg by ``claf`` times the usual
+    distance (two steps of the finer grid; half a panel with a named law)."""
     if not isinstance(n, int) or isinstance(n, bool) or n < 1:
         raise ConfigError(f"panel count n = {n!r} is invalid: it must be an integer >= 1")
     _check_law(kind, "chordwise_spacing")
@@ -145,13 +147,13 @@ def chord_points(
     if isinstance(kind, str):
         t = span_points(kind, n)[0]
         d = np.diff(t)
-        return t, t[:-1] + 0.25 * d, t[:-1] + 0.75 * d
+        return t, t[:-1] + 0.25 * d, t[:-1] + (0.25 + 0.5 * claf) * d
     w0, w1, w2 = _avl_weights(kind)
     i = np.arange(n, dtype=float)
     inner = i[1:]
     # equal
     e0 = np.r_[4.0 * i, 4.0 * n] / (4 * n)
-    v0, c0 = (4.0 * i + 1.0) / (4 * n), (4.0 * i + 3.0) / (4 * n)
+    v0, c0 = (4.0 * i + 1.0) / (4 * n), (4.0 * i + 1.0 + 2.0 * claf) / (4 * n)
     # cosine, on the angle grid pi/(4n + 2)
     h1 = np.pi / (4 * n + 2)
 
@@ -159,7 +161,7 @@ def chord_points(
         return 0.5 * (1.0 - np.cos(k * h1))
 
     e1 = np.r_[0.0, x1(4.0 * inner + 1.0), 1.0]
-    v1, c1 = x1(4.0 * i + 2.0), x1(4.0 * i + 4.0)
+    v1, c1 = x1(4.0 * i + 2.0), x1(4.0 * i + 2.0 + 2.0 * claf)
     # sine, on the angle grid (pi/2)/(4n + 1): clustered at the leading edge
     # for s > 0, at the trailing edge for s < 0
     h2 = 0.5 * np.pi / (4 * n + 1)
@@ -169,10 +171,10 @@ def chord_points(
             return 1.0 - np.cos(k * h2)
 
         e2 = np.r_[0.0, x2(4.0 * inner + 1.0), 1.0]
-        v2, c2 = x2(4.0 * i + 2.0), x2(4.0 * i + 4.0)
+        v2, c2 = x2(4.0 * i + 2.0), x2(4.0 * i + 2.0 + 2.0 * claf)
     else:
         e2 = np.r_[np.sin(4.0 * i * h2), 1.0]
-        v2, c2 = np.sin((4.0 * i + 1.0) * h2), np.sin((4.0 * i + 3.0) * h2)
+        v2, c2 = np.sin((4.0 * i + 1.0) * h2), np.sin((4.0 * i + 1.0 + 2.0 * claf) * h2)
     edges = w0 * e0 + w1 * e1 + w2 * e2
     edges[0], edges[-1] = 0.0, 1.0
     return edges, w0 * v0 + w1 * v1 + w2 * v2, w0 * c0 + w1 * c1 + w2 * c2
@@ -234,12 +236,17 @@ class Section:
         chord: chord length, m (> 0).
         twist_deg: incidence about the spanwise axis through the leading edge, deg.
         camber: NACA 4-digit designation of the mean line, or None (flat plate).
+        claf: the section's lift-slope factor, as AVL's ``CLAF``: each
+            collocation point lies ``claf`` times its usual distance behind
+            its bound leg (lofted between sections with their chords; 1: the
+            usual placement).
     """
 
     le: tuple[float, float, float]
     chord: float
     twist_deg: float = 0.0
     camber: str | None = None
+    claf: float = 1.0
 
     def __post_init__(self) -> None:
         le = tuple(float(v) for v in self.le)
@@ -252,6 +259,10 @@ class Section:
             raise ConfigError(f"twist_deg = {self.twist_deg!r} is invalid: it must be finite")
         if self.camber is not None:
             naca4_camber(self.camber)
+        if isinstance(self.claf, bool) or not (
+            isinstance(self.claf, int | float) and math.isfinite(self.claf) and 0.0 < self.claf <= 1.5
+        ):
+            raise ConfigError(f"claf = {self.claf!r} is invalid: it must be a number in (0, 1.5]")
 
 
 @dataclass(frozen=True)
@@ -595,7 +606,7 @@ class Surface:
         le = [np.asarray(c.le) for c in secs]
         first = self._station(le[0], secs[0].chord, geo * secs[0].twist_deg, cambers[0], axes[0], t_chord)
         columns = [first[None]]
-        incidence, span_fraction = [], []
+        incidence, span_fraction, strip_claf = [], [], []
         placed = not _equal(self.chordwise_spacing) and not isinstance(self.chordwise_spacing, str)
         for k in range(len(secs) - 1):
             a, b = secs[k], secs[k + 1]
@@ -618,6 +629,13 @@ class Surface:
                 )
             )
             span_fraction.append((coll - edges[:-1]) / np.diff(edges))
+            if a.claf != 1.0 or b.claf != 1.0:
+                placed = True
+                # lofted with the chords, as the camber is
+                ca, cb = (1.0 - coll) * a.chord, coll * b.chord
+                strip_claf.append((ca * a.claf + cb * b.claf) / (ca + cb))
+            else:
+                strip_claf.append(np.ones(coll.size))
             if normal:
                 # each strip's chord line where the sections' chords are lofted
                 # straight, at its collocation points, and the camber slope
@@ -626,7 +644,15 @@ class Surface:
                 ca, cb = a.chord * (1.0 - f), b.chord * f
                 ta, tb = math.radians(a.twist_deg), math.radians(b.twist_deg)
                 inc = np.arctan2(ca * math.sin(ta) + cb * math.sin(tb), ca * math.cos(ta) + cb * math.cos(tb))
-                slope = (ca * slopes[k][None, :] + cb * slopes[k + 1][None, :]) / (ca + cb)
+                sa, sb = slopes[k][None, :], slopes[k + 1][None, :]
+                if np.any(strip_claf[-1] != 1.0) and (a.camber or b.camber):
+                    # the slopes at each strip's own collocation points (CLAF moves them)
+                    tc = np.stack(
+                        [chord_points(self.chordwise_spacing, nc, float(c))[2] for c in strip_claf[-1]]
+                    )
+                    sa = naca4_mean_line_slope(a.camber, tc) if a.camber else np.zeros_like(tc)
+                    sb = naca4_mean_line_slope(b.camber, tc) if b.camber else np.zeros_like(tc)
+                slope = (ca * sa + cb * sb) / (ca + cb)
                 incidence.append(inc - np.arctan(slope))
         grid = np.ascontiguousarray(np.concatenate(columns, axis=0).transpose(1, 0, 2))  # (nc+1, ns+1, 3)
         inc_grid = np.concatenate(incidence, axis=0) if normal else None  # (ns, nc)
@@ -634,9 +660,13 @@ class Surface:
         if placed:
             d = np.diff(t_chord)
             fs = np.concatenate(span_fraction)
+            claf = np.concatenate(strip_claf)
             place = np.empty((fs.size, nc, 3))
             place[:, :, 0] = ((t_bound - t_chord[:-1]) / d)[None, :]
             place[:, :, 1] = ((t_coll - t_chord[:-1]) / d)[None, :]
+            for j in np.nonzero(claf != 1.0)[0]:
+                coll_j = chord_points(self.chordwise_spacing, nc, float(claf[j]))[2]
+                place[j, :, 1] = (coll_j - t_chord[:-1]) / d
             place[:, :, 2] = fs[:, None]
         meshes = [SurfaceMesh(self.name, grid, inc_grid, place)]
         if self.mirror:

@@ -177,7 +177,7 @@ def _reference(node: Node) -> Reference:
 
 
 def _section(node: Node) -> Section:
-    node.keys("le", "chord", "twist_deg", "camber")
+    node.keys("le", "chord", "twist_deg", "camber", "claf")
     camber = node.get("camber", None)
     if camber is not None:
         if not isinstance(camber, str):
@@ -191,6 +191,9 @@ def _section(node: Node) -> Section:
         chord=node.number("chord", rule=lambda v: v > 0.0, rule_text="a chord must be > 0 (m)"),
         twist_deg=node.number("twist_deg", 0.0),
         camber=camber,
+        claf=node.number(
+            "claf", 1.0, rule=lambda v: 0.0 < v <= 1.5, rule_text="a lift-slope factor in (0, 1.5]"
+        ),
     )
     node.done()
     return sec

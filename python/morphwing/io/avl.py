@@ -35,6 +35,8 @@ Conversions:
   sections before ``SCALE``), and the sections' ``Nspan Sspace`` are then
   ignored (``0 0`` included) and optional; a ``Nspanwise`` of 0 on the
   SURFACE line counts as not given.
+- A section's ``CLAF`` becomes its ``claf`` (the collocation points moved
+  from the bound legs by that factor, as AVL moves them).
 - ``NOWAKE`` becomes ``wake = false``: the surface's strips sum their
   circulations to zero in place of their trailing-edge conditions, as in
   AVL.
@@ -46,9 +48,11 @@ Conversions:
   all in one component imports without components.
 - Not imported, and named in one warning per file with their lines:
   ``AFILE``/``AIRFOIL`` camber lines (the section is flat), ``CONTROL``,
-  ``CLAF``, ``CDCL``, ``BODY`` blocks, ``NOALBE``, ``NOLOAD``,
-  ``DESIGN`` and the symmetry flags ``iYsym``/``iZsym`` (morphwing flies
-  in free air).
+  ``CDCL``, ``BODY`` blocks, ``NOALBE``, ``NOLOAD``,
+  ``DESIGN``, ``iZsym`` (a ground plane; morphwing flies in free air) and
+  ``iYsym = -1``. ``iYsym = 1`` (a symmetry plane at y = 0) mirrors every
+  surface, with a warning (AVL then keeps only the symmetric part of an
+  asymmetric flow).
 - The header's Mach number is a run case's (a warning names it when not
   0): ``OperatingPoint(mach=...)`` gives AVL's Prandtl-Glauert lattice.
 - The header's optional ``CDp`` becomes ``[drag] cd0`` (both a profile drag
@@ -79,12 +83,11 @@ from ..description.geometry import TWIST_MODELS, Section, Surface
 from ..errors import ConfigError, MorphwingWarning
 
 # Keywords are recognized by their first four characters, as AVL does.
-_DATA_LINES = {"CONT": 1, "CLAF": 1, "CDCL": 1, "DESI": 1, "AFIL": 1}
+_DATA_LINES = {"CONT": 1, "CDCL": 1, "DESI": 1, "AFIL": 1}
 _FLAGS = {"NOAL", "NOLO"}
 #: The keywords read but not imported, by their first four characters.
 _DROPPED = {
     "CONT": "CONTROL (no control surfaces: give a hinged body instead)",
-    "CLAF": "CLAF",
     "CDCL": "CDCL (no profile drag polar: use [drag])",
     "DESI": "DESIGN",
     "AFIL": "AFILE (the section is flat)",
@@ -180,8 +183,11 @@ def import_avl(path: str | Path, twist_model: str = "normal") -> Aircraft:
             stacklevel=2,
         )
     isym = numbers(lines[2], 3, "iYsym iZsym Zsym")
-    if isym[0] != 0.0 or isym[1] != 0.0:
-        drop("iYsym/iZsym symmetry (free air)", lines[2])
+    wall = isym[0] == 1.0  # a symmetry plane at y = 0: every surface with its image
+    if isym[0] not in (0.0, 1.0):
+        drop(f"iYsym = {isym[0]:g} (an antisymmetric plane; imported in free air)", lines[2])
+    if isym[1] != 0.0:
+        drop(f"iZsym = {isym[1]:g} (a ground plane; imported in free air)", lines[2])
     sref, cref, bref = numbers(lines[3], 3, "Sref Cref Bref")[:3]
     xref, yref, zref = numbers(lines[4], 3, "Xref Yref Zref")[:3]
     k = 5
@@ -236,6 +242,12 @@ def import_avl(path: str | Path, twist_model: str = "normal") -> Aircraft:
         elif key == "ANGL":
             cur.angle = numbers(lines[k], 1, "dAinc (deg)")[0]
             k += 1
+        elif key == "CLAF":
+            if not cur.sections:
+                raise fail(line, "CLAF must follow a SECTION")
+            value = numbers(lines[k], 1, "CLaf")[0]
+            cur.sections[-1]["claf"] = value
+            k += 1
         elif key == "NOWA":
             cur.wake = False
         elif key in ("COMP", "INDE"):
@@ -281,6 +293,22 @@ def import_avl(path: str | Path, twist_model: str = "normal") -> Aircraft:
         if b.component is None:
             b.component = number
         number += 2 if b.ydup is not None else 1
+    if wall:
+        doubled = [b.name for b in blocks if b.ydup is not None]
+        if doubled:
+            raise ConfigError(
+                f"{path}: iYsym = 1 and YDUPLICATE on {', '.join(doubled)}: the symmetry plane already "
+                "images every surface; give one or the other"
+            )
+        for b in blocks:
+            b.ydup = 0.0
+        warnings.warn(
+            f"{path}:{lines[2].number}: iYsym = 1 (a symmetry plane at y = 0) is imported as every surface "
+            "mirrored: the same numbers in symmetric flight; with sideslip or roll and yaw rates AVL keeps "
+            "only the flow's symmetric part, morphwing the whole",
+            MorphwingWarning,
+            stacklevel=2,
+        )
     surfaces = [_surface(path, b, twist_model) for b in blocks]
     if len({s.component for s in surfaces}) == 1:
         surfaces = [dataclasses.replace(s, component=None) for s in surfaces]
@@ -320,6 +348,7 @@ def _surface(path: Path, b: _SurfaceBlock, twist_model: str) -> Surface:
                 chord=s["chord"] * sx,
                 twist_deg=s["ainc"] + b.angle,
                 camber=s["camber"],
+                claf=s.get("claf", 1.0),
             )
         )
     layout = "intervals"
@@ -501,6 +530,8 @@ def aircraft_to_avl(aircraft: Aircraft, q=None) -> str:
                 out += ["SECTION", line + "   ! Xle Yle Zle Chord Ainc [Nspan Sspace]"]
                 if sec.camber is not None:
                     out += ["NACA", _naca_digits(sec.camber)]
+                if sec.claf != 1.0:
+                    out += ["CLAF", f"{sec.claf:.12g}"]
     if geometric:
         warnings.warn(
             f"surfaces {', '.join(geometric)}: their twist or camber is geometric in morphwing; AVL applies "
