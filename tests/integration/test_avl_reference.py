@@ -7,11 +7,12 @@ files beside them at their own Mach numbers (0, and 0.6 for the
 Prandtl-Glauert lattice of compressible.avl): totals, strip forces and
 stability derivatives at three run cases each, with sideslip and
 stability-axis rates. The files are the project's
-own: two written by hand to cover AVL's keywords (spacing laws cosine, sine
+own: written by hand, two to cover AVL's keywords (spacing laws cosine, sine
 and blends chordwise and spanwise, per-section and surface-level counts, an
 anisotropic SCALE, TRANSLATE, ANGLE, Ainc, NACA camber, YDUPLICATE, a
 centreline fin, COMPONENT and INDEX, CONTROL lines, comments, annotations,
-abbreviated keywords, a Fortran D exponent, a NOWAKE plate), two written by
+abbreviated keywords, a Fortran D exponent, a NOWAKE plate, CLAF), one at
+Mach 0.6 and one on a symmetry plane (iYsym = 1); and two written by
 ``aircraft_to_avl`` from this repository's aircraft.
 """
 

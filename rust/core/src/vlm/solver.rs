@@ -63,11 +63,21 @@ fn horseshoe_column(
         .min(px.len())
         .min(py.len())
         .min(pz.len());
-    for i in 0..m {
-        let v = horseshoe([s * px[i], py[i], pz[i]], a, b, d, core);
-        vx[i] = s * v[0];
-        vy[i] = v[1];
-        vz[i] = v[2];
+    if s == 1.0 {
+        // incompressible: the kernel as it is (the hot loop)
+        for i in 0..m {
+            let v = horseshoe([px[i], py[i], pz[i]], a, b, d, core);
+            vx[i] = v[0];
+            vy[i] = v[1];
+            vz[i] = v[2];
+        }
+    } else {
+        for i in 0..m {
+            let v = horseshoe([s * px[i], py[i], pz[i]], a, b, d, core);
+            vx[i] = s * v[0];
+            vy[i] = v[1];
+            vz[i] = v[2];
+        }
     }
     if let Some(tc) = targets.filter(|_| !lat.component.is_empty()) {
         let (cj, rc) = (lat.component[j], lat.component_core[j]);
@@ -120,17 +130,28 @@ fn normalwash_column(
 ) {
     let (a, b) = kernel_leg(lat, j);
     let (d, core, s) = (lat.trailing, lat.core[j], lat.stretch);
-    let m = col.len().min(p[0].len()).min(p[1].len()).min(p[2].len());
-    let m = m.min(nrm[0].len()).min(nrm[1].len()).min(nrm[2].len());
     crate::simd::dispatch(
         #[inline(always)]
         || {
-            for i in 0..m {
-                let v = horseshoe([s * p[0][i], p[1][i], p[2][i]], a, b, d, core);
-                col[i] = s * v[0] * nrm[0][i] + v[1] * nrm[1][i] + v[2] * nrm[2][i];
+            // the bounds inside the closure, so that the loops vectorize
+            let m = col.len().min(p[0].len()).min(p[1].len()).min(p[2].len());
+            let m = m.min(nrm[0].len()).min(nrm[1].len()).min(nrm[2].len());
+            if s == 1.0 {
+                // incompressible: the kernel as it is (the hot loop)
+                for i in 0..m {
+                    let v = horseshoe([p[0][i], p[1][i], p[2][i]], a, b, d, core);
+                    col[i] = v[0] * nrm[0][i] + v[1] * nrm[1][i] + v[2] * nrm[2][i];
+                }
+            } else {
+                for i in 0..m {
+                    let v = horseshoe([s * p[0][i], p[1][i], p[2][i]], a, b, d, core);
+                    col[i] = s * v[0] * nrm[0][i] + v[1] * nrm[1][i] + v[2] * nrm[2][i];
+                }
             }
         },
     );
+    let m = col.len().min(p[0].len()).min(p[1].len()).min(p[2].len());
+    let m = m.min(nrm[0].len()).min(nrm[1].len()).min(nrm[2].len());
     if let Some(tc) = targets.filter(|_| !lat.component.is_empty()) {
         let (cj, rc) = (lat.component[j], lat.component_core[j]);
         for i in 0..m.min(tc.len()) {
