@@ -12,12 +12,17 @@ import signal
 
 
 def start(module: str, function: str) -> None:
-    """Lower this process's priority (where the system allows it), ignore
-    Ctrl-C (the caller stops the process), then import ``module`` and call
-    its ``function`` (the process's own start-up)."""
+    """Lower this process's priority (where the system allows it: Linux's
+    idle scheduling class, which runs it only on a core nothing else wants,
+    else the lowest niceness), ignore Ctrl-C (the caller stops the
+    process), then import ``module`` and call its ``function`` (the
+    process's own start-up)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     try:
-        os.nice(10)
+        os.sched_setscheduler(0, os.SCHED_IDLE, os.sched_param(0))
     except (AttributeError, OSError):
-        pass
+        try:
+            os.nice(19)
+        except (AttributeError, OSError):
+            pass
     getattr(importlib.import_module(module), function)()
