@@ -663,7 +663,9 @@ impl SteadySolver {
         let n = self.lattice.len();
         for (i, _) in self.lattice.sum_row.iter().enumerate().filter(|(_, &s)| s) {
             for c in 0..k {
-                rhs[c * n + i] = 0.0;
+                if let Some(v) = rhs.get_mut(c * n + i) {
+                    *v = 0.0;
+                }
             }
         }
         self.system.solve_in_place(rhs, k);
