@@ -501,9 +501,9 @@ def aircraft_to_avl(aircraft: Aircraft, q=None) -> str:
             laws = list(reversed(laws)) if image else laws
             chord_law = _avl_law(s.chordwise_spacing, False, approximate, s.name)
             whole = s.spanwise_layout == "surface"
-            head = f"{s.chordwise} {chord_law:g}"
+            head = f"{s.chordwise} {chord_law:.12g}"
             if whole:
-                head += f" {sum(counts)} {laws[0]:g}   ! Nchordwise Cspace Nspanwise Sspace"
+                head += f" {sum(counts)} {laws[0]:.12g}   ! Nchordwise Cspace Nspanwise Sspace"
             else:
                 head += "   ! Nchordwise Cspace"
             out += ["#", "SURFACE", name_of(name, "surface"), head]
@@ -526,7 +526,7 @@ def aircraft_to_avl(aircraft: Aircraft, q=None) -> str:
                 le = (r @ le + t) / unscale
                 line = f"{avl(le)} {sec.chord:.12g} {sec.twist_deg + extra:.12g}"
                 if i < len(sections) - 1 and not whole:
-                    line += f" {counts[i]} {laws[i]:g}"
+                    line += f" {counts[i]} {laws[i]:.12g}"
                 out += ["SECTION", line + "   ! Xle Yle Zle Chord Ainc [Nspan Sspace]"]
                 if sec.camber is not None:
                     out += ["NACA", _naca_digits(sec.camber)]
