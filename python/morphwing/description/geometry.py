@@ -460,6 +460,7 @@ class Surface:
             )
         span = self.spanwise
         if self.spanwise_layout == "surface":
+            self._spanwise_axes()  # sections apart in y-z, before the layout measures them
             if len(set(spac_t)) != 1:
                 raise ConfigError(
                     f"surface {self.name!r}: spacing = {spac!r} is invalid: with spanwise_layout = "
