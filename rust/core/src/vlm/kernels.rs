@@ -171,9 +171,13 @@ pub fn horseshoe(p: [f64; 3], a: [f64; 3], b: [f64; 3], d: [f64; 3], core: f64) 
 /// ```
 ///
 /// with `t` the bound leg's unit direction and `h` each point's offset
-/// from the leg's line. Finite everywhere for `rc > 0`.
+/// from the leg's line. Finite everywhere for `rc > 0`; `rc = 0` (a bound
+/// leg with no width in the y-z plane) is the bare [`horseshoe`].
 #[inline(always)]
 pub fn horseshoe_cored(p: [f64; 3], a: [f64; 3], b: [f64; 3], d: [f64; 3], rc: f64) -> [f64; 3] {
+    if rc.is_nan() || rc <= 0.0 {
+        return horseshoe(p, a, b, d, 0.0);
+    }
     let rc4 = rc * rc * rc * rc;
     let r1 = sub(p, a);
     let r2 = sub(p, b);
