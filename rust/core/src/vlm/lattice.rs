@@ -280,6 +280,13 @@ impl Lattice {
                 ec[0] * eb[1] - ec[1] * eb[0],
             ];
             let size = norm(big);
+            if !(size > 0.0 && size.is_finite()) {
+                return Err(CoreError::DegeneratePanel {
+                    panel: i,
+                    reason: "its bound leg lies along its turned chord: the incidence leaves no normal"
+                        .into(),
+                });
+            }
             for k in 0..3 {
                 self.normal[k][i] = big[k] / size;
             }
