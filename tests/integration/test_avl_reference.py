@@ -92,8 +92,7 @@ def _import(name: str) -> mw.Aircraft:
     cases."""
     expected = {"wing_tail_fin.avl": "CONTROL", "compressible.avl": "Mach 0.6 is a run-case value"}
     if name not in expected:
-        with _no_warning():
-            return mw.import_avl(DATA / name)
+        return mw.import_avl(DATA / name)  # any warning fails the test (filterwarnings = error)
     with pytest.warns(mw.MorphwingWarning, match=expected[name]):
         return mw.import_avl(DATA / name)
 
@@ -173,18 +172,6 @@ def test_aircraft_written_to_avl_give_avls_numbers(name):
         aircraft.to_avl(q) == mw.aircraft_to_avl(aircraft, q=q) == (DATA / name).read_text(encoding="utf-8")
     )
     _check(aircraft, q, REFERENCE["files"][name], name)
-
-
-class _no_warning:
-    def __enter__(self):
-        import warnings
-
-        self._catch = warnings.catch_warnings()
-        self._catch.__enter__()
-        warnings.simplefilter("error")
-
-    def __exit__(self, *exc):
-        return self._catch.__exit__(*exc)
 
 
 #: AVL's stability derivatives (its ``ST`` names) and morphwing's.

@@ -267,8 +267,13 @@ class Aircraft:
         return sum(s.n_panels for s in self.surfaces)
 
     def meshes(self) -> list[SurfaceMesh]:
-        """Panel grids of every surface (mirror images after their surface)."""
-        return [m for s in self.surfaces for m in s.mesh()]
+        """Panel grids of every surface (mirror images after their surface),
+        in each surface's body frame; made once per aircraft."""
+        meshes = self.__dict__.get("_meshes")
+        if meshes is None:
+            meshes = [m for s in self.surfaces for m in s.mesh()]
+            object.__setattr__(self, "_meshes", meshes)
+        return list(meshes)
 
     def panel_grids(self) -> list[tuple[str, int, int]]:
         """(name, chordwise, spanwise) panel counts of each grid, in panel
@@ -347,7 +352,8 @@ class Aircraft:
         without bodies is rigid)."""
         local = self.__dict__.get("_local_corners")  # each mesh's corners in its body's frame, made once
         if local is None:
-            local = [(s.body, m.panel_corners()) for s in self.surfaces for m in s.mesh()]
+            bodies = [s.body for s in self.surfaces for _ in range(2 if s.mirror else 1)]
+            local = [(b, m.panel_corners()) for b, m in zip(bodies, self.meshes(), strict=True)]
             object.__setattr__(self, "_local_corners", local)
         if not self.bodies:
             return np.concatenate([c for _, c in local], axis=0)
@@ -445,9 +451,11 @@ class Aircraft:
         return np.array([math.inf if r is None else r for r in rates])
 
     def __getstate__(self) -> dict:
-        """Pickled without the compiled Rust model (a cache, rebuilt on use)."""
+        """Pickled without its caches (the compiled Rust model, the meshes and
+        their corners, rebuilt on use)."""
         state = dict(self.__dict__)
-        state.pop("_model", None)
+        for cache in ("_model", "_meshes", "_local_corners"):
+            state.pop(cache, None)
         return state
 
     def compile(self) -> _core.MultibodyModel:

@@ -23,6 +23,7 @@ x-z plane).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -317,18 +318,8 @@ def stability_derivatives(
         columns[var] = col
 
     # Control derivatives: the lattice moved by each joint, at the same flight
-    # condition (``analyze`` takes the velocity of O: V_ref - omega x x_ref).
-    w0 = np.asarray(op.rates, dtype=float)
-    v_o = op.velocity_body - np.cross(w0, xref)
-    s_o = float(np.linalg.norm(v_o))
-    op_o = OperatingPoint(
-        speed=s_o,
-        alpha_deg=math.degrees(math.atan2(v_o[2], v_o[0])),
-        beta_deg=math.degrees(math.asin(max(-1.0, min(1.0, v_o[1] / s_o)))),
-        rates=op.rates,
-        density=op.density,
-        mach=op.mach,
-    )
+    # condition (the velocity is the reference point's, the rates about it).
+    op_o = dataclasses.replace(op, about=tuple(float(x) for x in xref))
     h = float(control_step)
     for j, name in enumerate(names if controls else ()):
         vals = {}
