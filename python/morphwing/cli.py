@@ -256,8 +256,9 @@ def _run_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--no-plots", action="store_true", help="write no figures")
     p.add_argument(
         "--aero",
-        choices=("quasi-steady", "quasi-unsteady", "none"),
-        help="aerodynamic model (default: the maneuver's, else quasi-steady)",
+        choices=("quasi-steady", "quasi-unsteady", "unsteady", "none"),
+        help="aerodynamic model (default: the maneuver's, else quasi-steady); unsteady: a wake shed into "
+        "the air every step (RK4, at a step that sheds rows no longer than half the shortest strip chord)",
     )
     p.add_argument(
         "--method", default="rk4", help="rk4 (default) or a scipy solve_ivp method (RK45, DOP853, ...)"

@@ -271,6 +271,52 @@ def strip_chords(aircraft: Aircraft, q: Vector | None = None) -> Vector:
     return np.linalg.norm(te - le, axis=1)
 
 
+def check_unsteady_surfaces(aircraft: Aircraft) -> None:
+    """Refuse surfaces the unsteady lattice does not model: ``wake = false``,
+    AVL's placements of the vortices, several components."""
+    closed = [s.name for s in aircraft.surfaces if not s.wake]
+    if closed:
+        raise InputError(
+            f"surfaces {', '.join(closed)}: wake = false (no wake shed) is a model of the steady and flight "
+            "lattices; the unsteady lattice sheds a wake from every surface: give them wake = true"
+        )
+    if aircraft.panel_placement() is not None or aircraft.panel_components() is not None:
+        raise InputError(
+            "the unsteady lattice places its rings on each panel's quarter chord and sees every surface "
+            "bare: give the surfaces named spacing laws (not AVL's numbers) and one component"
+        )
+
+
+def wake_core_radius(aircraft: Aircraft, wake: WakeOptions, q: Vector | None = None) -> float:
+    """The core radius of ``wake``'s filaments, m: the one given, else 5 % of
+    the mean strip chord for a free wake and none for a prescribed one."""
+    if wake.core_radius is not None:
+        return float(wake.core_radius)
+    return 0.05 * float(strip_chords(aircraft, q).mean()) if wake.free else 0.0
+
+
+def largest_wake_step(speed: float, chords: Vector) -> float:
+    """The largest step (s) at which a flight at ``speed`` (m/s) sheds rows no
+    longer than :data:`MAX_SHED_CHORDS` of the shortest of ``chords``
+    (m), rounded down to three digits."""
+    most = MAX_SHED_CHORDS * float(np.min(chords)) / speed
+    e = 10.0 ** (math.floor(math.log10(most)) - 2)
+    return math.floor(most / e) * e
+
+
+def check_wake_step(dt: float, speed: float, chords: Vector) -> None:
+    """Refuse a step ``dt`` (s) whose wake rows at ``speed`` (m/s) are longer
+    than :data:`MAX_SHED_CHORDS` of the shortest strip chord (``chords``, m),
+    naming the step to use."""
+    shed = speed * dt
+    if shed > MAX_SHED_CHORDS * float(np.min(chords)):
+        raise InputError(
+            f"dt = {dt:g} s is too large for the wake: each step sheds a row |V| dt = {shed:.4g} m long, "
+            f"more than {MAX_SHED_CHORDS:g} of the shortest strip chord ({float(np.min(chords)):.4g} m); "
+            f"use dt <= {largest_wake_step(speed, chords):.4g} s"
+        )
+
+
 def fly_prescribed(
     aircraft: Aircraft,
     motion: PrescribedMotion,
@@ -303,17 +349,7 @@ def fly_prescribed(
     _positive("t_end", t_end)
     _positive("dt", dt)
     _positive("density", density)
-    closed = [s.name for s in aircraft.surfaces if not s.wake]
-    if closed:
-        raise InputError(
-            f"surfaces {', '.join(closed)}: wake = false (no wake shed) is a model of the steady and flight "
-            "lattices; the unsteady lattice sheds a wake from every surface: give them wake = true"
-        )
-    if aircraft.panel_placement() is not None or aircraft.panel_components() is not None:
-        raise InputError(
-            "the unsteady lattice places its rings on each panel's quarter chord and sees every surface "
-            "bare: give the surfaces named spacing laws (not AVL's numbers) and one component"
-        )
+    check_unsteady_surfaces(aircraft)
     wake = wake or WakeOptions()
     steps = round(t_end / dt) + 1
     times = np.arange(steps) * dt
@@ -350,19 +386,8 @@ def fly_prescribed(
             f"velocity({samples[k]:g}) = {velocities[k].tolist()} is invalid: the body must move through "
             "the air in its x-z plane (the wake and the coefficients need a flight direction)"
         )
-    shed = float(speeds.max()) * dt
-    if shed > MAX_SHED_CHORDS * chords.min():
-        most = MAX_SHED_CHORDS * chords.min() / speeds.max()
-        e = 10.0 ** (math.floor(math.log10(most)) - 2)
-        suggest = math.floor(most / e) * e  # three digits, rounded down
-        raise InputError(
-            f"dt = {dt:g} s is too large for the wake: each step sheds a row |V| dt = {shed:.4g} m long, "
-            f"more than {MAX_SHED_CHORDS:g} of the shortest strip chord ({chords.min():.4g} m); "
-            f"use dt <= {suggest:.4g} s"
-        )
-    core = wake.core_radius
-    if core is None:
-        core = 0.05 * float(chords.mean()) if wake.free else 0.0
+    check_wake_step(dt, float(speeds.max()), chords)
+    core = wake_core_radius(aircraft, wake, q0)
     lattice = _core.UnsteadyLattice(
         aircraft.strip_of_panel(),
         free=wake.free,

@@ -5,6 +5,7 @@ above reads it, nothing here reads anything above."""
 
 from .aircraft import (
     AERO_MODES,
+    FLIGHT_AERO_MODES,
     JOINT_TYPES,
     Actuator,
     Aircraft,
@@ -21,6 +22,7 @@ from .geometry import Section, Surface, SurfaceMesh
 
 __all__ = [
     "AERO_MODES",
+    "FLIGHT_AERO_MODES",
     "G0",
     "JOINT_TYPES",
     "RHO_SEA_LEVEL",

@@ -28,8 +28,12 @@ from .geometry import Surface, SurfaceMesh
 Vec3 = tuple[float, float, float]
 JOINT_TYPES = ("revolute", "prismatic")
 
-#: The aerodynamic models an aircraft flies with (the flight kernel's).
+#: The aerodynamic models of one instant (the flight kernel's without a state
+#: of their own: trim, linear models, loads at an instant).
 AERO_MODES = ("quasi-steady", "quasi-unsteady", "none")
+#: The aerodynamic models a flight can be simulated with: those of one
+#: instant, and the unsteady lattice, whose shed wake is a state of the flight.
+FLIGHT_AERO_MODES = ("quasi-steady", "quasi-unsteady", "unsteady", "none")
 
 
 def _finite3(v: object) -> bool:

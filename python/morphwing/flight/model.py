@@ -11,8 +11,8 @@ rotation matrix of the quaternion (body to NED); g_b = C^T g with g = (0, 0,
 9.80665) in NED. Each joint follows its actuator, qddot = -2 zeta w qdot -
 w^2 (q - q_c(t)) (docs/physics.md section 4), whatever the loads.
 
-External loads: the vortex lattice (``aero``: quasi-steady, quasi-unsteady
-or none; :class:`LatticeOptions` for how it is solved), non-lifting drag at
+External loads: the vortex lattice (``aero``: quasi-steady, quasi-unsteady,
+unsteady or none; :class:`LatticeOptions` for how it is solved), non-lifting drag at
 the reference point (``aircraft.drag``), thrust along ``aircraft.thrust`` (a
 constant or a schedule of time, N), and any further loads through a callable.
 Air density comes from the ISA at the current altitude (or is held
@@ -46,7 +46,8 @@ from numpy.typing import NDArray
 
 from .. import _core
 from .._validate import cross
-from ..description.aircraft import AERO_MODES, Aircraft
+from ..aero.unsteady import WakeOptions, check_unsteady_surfaces, wake_core_radius
+from ..description.aircraft import AERO_MODES, FLIGHT_AERO_MODES, Aircraft
 from ..description.atmosphere import isa_density
 from ..errors import ConfigError, InputError
 
@@ -138,10 +139,13 @@ class LatticeOptions:
 
     Attributes:
         mode: ``"quasi-steady"`` (the circulation follows the instantaneous
-            boundary condition) or ``"quasi-unsteady"`` (plus the unsteady
+            boundary condition), ``"quasi-unsteady"`` (plus the unsteady
             pressure term rho A n d(dphi)/dt from the time derivative of the
             linear system, its part in the body accelerations an apparent
-            mass solved with them).
+            mass solved with them) or ``"unsteady"`` (ring vortices and a
+            wake shed into the air once per step, the wake a state of the
+            flight: RK4 at a fixed step only; ``reuse``, ``shape_tolerance``
+            and the interpolation do not apply).
         reuse: keep the factored lattice while the shape stays put and
             superpose unit solutions, refit it when the shape moves (default);
             False poses, assembles, factors and solves the lattice at every
@@ -162,6 +166,8 @@ class LatticeOptions:
         interpolation_step: step (rad, or m) of the settling stencil: built
             once the joints' estimated remaining travel is below half of it
             (error of order step^3); 0 for no stencil.
+        wake: the shed wake of ``"unsteady"`` (:class:`~morphwing.WakeOptions`;
+            default a prescribed wake, coarsened with distance).
     """
 
     mode: str = "quasi-steady"
@@ -169,12 +175,16 @@ class LatticeOptions:
     shape_tolerance: float = 1e-12
     interpolate: bool = True
     interpolation_step: float = 1e-4
+    wake: WakeOptions | None = None
 
     def __post_init__(self) -> None:
-        if self.mode not in ("quasi-steady", "quasi-unsteady"):
+        if self.mode not in ("quasi-steady", "quasi-unsteady", "unsteady"):
             raise InputError(
-                f"mode = {self.mode!r} is invalid: a lattice is 'quasi-steady' or 'quasi-unsteady'"
+                f"mode = {self.mode!r} is invalid: a lattice is 'quasi-steady', 'quasi-unsteady' or "
+                "'unsteady'"
             )
+        if self.wake is not None and not isinstance(self.wake, WakeOptions):
+            raise InputError(f"wake = {self.wake!r} is invalid: give a morphwing.WakeOptions")
         for name in ("shape_tolerance", "interpolation_step"):
             value = getattr(self, name)
             if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0.0):
@@ -187,8 +197,8 @@ def lattice_options(aero: str | LatticeOptions) -> LatticeOptions | None:
         return aero
     if aero == "none":
         return None
-    if aero not in AERO_MODES:
-        raise InputError(f"aero = {aero!r} is invalid: choose one of {', '.join(AERO_MODES)}")
+    if aero not in FLIGHT_AERO_MODES:
+        raise InputError(f"aero = {aero!r} is invalid: choose one of {', '.join(FLIGHT_AERO_MODES)}")
     return LatticeOptions(mode=aero)
 
 
@@ -203,13 +213,37 @@ def record_slices(n_joints: int) -> list[tuple[str, slice]]:
 
 
 def flight_kernel(
-    aircraft: Aircraft, lattice: LatticeOptions | None, *, gravity: bool = True, hessian: bool = True
+    aircraft: Aircraft,
+    lattice: LatticeOptions | None,
+    *,
+    gravity: bool = True,
+    hessian: bool = True,
+    dt: float | None = None,
+    steps: int = 0,
 ):
     """The Rust flight kernel (``_core.FlightKernel``) of ``aircraft``: its
     compiled model, its panels at q = 0 with their strips and bodies (if
-    ``lattice``), drag area, reference point and thrust line."""
+    ``lattice``), drag area, reference point and thrust line; an unsteady
+    lattice also needs the flight's fixed step ``dt`` (s) and its number of
+    ``steps``."""
     ac = aircraft
     kw: dict = {"aero": "none"}
+    if lattice is not None and lattice.mode == "unsteady":
+        check_unsteady_surfaces(aircraft)
+        if dt is None or not (math.isfinite(dt) and dt > 0.0):
+            raise InputError(
+                f"dt = {dt!r} is invalid: the unsteady lattice sheds one wake row per step of a fixed-step "
+                "flight and needs that step, > 0 s"
+            )
+        wake = lattice.wake or WakeOptions()
+        unsteady = dict(
+            dt=float(dt),
+            steps=int(steps),
+            wake_free=wake.free,
+            wake_core_radius=wake_core_radius(aircraft, wake),
+            wake_max_rows=wake.max_rows,
+            wake_coarsen=float(wake.coarsen),
+        )
     if lattice is not None:
         kw = {
             "corners": np.ascontiguousarray(ac.panel_corners(np.zeros(len(ac.joint_names))), dtype=float),
@@ -226,6 +260,10 @@ def flight_kernel(
             "components": ac.panel_components(),
             "no_wake": ac.panel_no_wake(),
         }
+        if lattice.mode == "unsteady":
+            for key in ("placement", "components", "no_wake"):
+                kw.pop(key)  # refused above when given
+            kw.update(unsteady)
     if ac.thrust is not None:
         kw["thrust_point"] = [float(v) for v in ac.thrust.point]
         kw["thrust_direction"] = [float(v) for v in ac.thrust.direction]
@@ -268,6 +306,9 @@ class FlightModel:
             moment about O N m), body axes.
         omega_scale: multiplies every actuator's natural frequency (the
             bandwidth studies of the paper's Figs. 10-11).
+        dt, steps: the fixed step (s) and number of steps of the flight, for
+            ``aero="unsteady"`` (its wake sheds one row per accepted step,
+            :meth:`advance`).
         hessian: False drops the second-order geometric terms of the element
             accelerations v'dot (so of F1 and M4), the paper's first-order
             approximation (its Eq. 34); the default keeps them (exact).
@@ -285,6 +326,8 @@ class FlightModel:
         loads: LoadsFn | None = None,
         omega_scale: float = 1.0,
         hessian: bool = True,
+        dt: float | None = None,
+        steps: int = 0,
     ) -> None:
         self.aircraft = aircraft
         self.hessian = bool(hessian)
@@ -339,7 +382,13 @@ class FlightModel:
             self.lattice is not None or self.aircraft.drag.cd0 or self.aircraft.drag.fuselage_area
         )
         #: The Rust state derivative (``_core.FlightKernel``), every mode.
-        self.kernel = flight_kernel(aircraft, self.lattice, gravity=gravity, hessian=self.hessian)
+        self.kernel = flight_kernel(
+            aircraft, self.lattice, gravity=gravity, hessian=self.hessian, dt=dt, steps=steps
+        )
+        #: Whether the aerodynamics has a state of its own (a shed wake),
+        #: which only a fixed-step integrator that reports its accepted steps
+        #: can advance.
+        self.stateful = self.aero_mode == "unsteady"
 
     def command(self, t: float, x: Vector) -> Vector:
         """The joint command q_c at (t, x), clipped to the angle limits (a
@@ -439,8 +488,8 @@ class FlightModel:
         return dx, rec, rho
 
     def advance(self, t: float, x: Vector, qddot: Vector) -> None:
-        """Tell the aerodynamics that the step to (t, x) was accepted (a model
-        with state of its own advances it; none of today's has one)."""
+        """Tell the aerodynamics that the step to (t, x) was accepted (the
+        unsteady lattice sheds its wake; the other models have no state)."""
         self.kernel.advance(t, x, qddot, self.air_density(x) if self._needs_air else 0.0)
 
     def record_fields(self) -> list[tuple[str, slice]]:

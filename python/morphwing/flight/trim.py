@@ -113,6 +113,8 @@ def trim(
     alpha_limit_deg: float = ALPHA_LIMIT_DEG,
     tolerance: float = 1e-10,
     max_iterations: int = 40,
+    aero: str = "quasi-steady",
+    dt: float | None = None,
 ) -> TrimResult:
     """Trim ``aircraft`` for steady level flight at ``speed`` (m/s) and
     ``altitude`` (m).
@@ -124,7 +126,14 @@ def trim(
         alpha_limit_deg: largest |alpha| accepted, deg.
         tolerance: on the largest longitudinal residual, in units of g
             (m/s^2 / 9.80665, and rad/s^2 / 9.80665).
+        aero: the lattice trimmed: ``"quasi-steady"`` (default) or
+            ``"unsteady"``, the unsteady lattice's steady flight (its wake
+            laid along the flight path, rings instead of horseshoes: the
+            state an unsteady flight starts from at rest), with ``dt`` the
+            flight's step (its wake rows' length).
     """
+    if aero not in ("quasi-steady", "unsteady"):
+        raise InputError(f"aero = {aero!r} is invalid: trim the 'quasi-steady' or the 'unsteady' lattice")
 
     if not (isinstance(speed, int | float) and math.isfinite(speed) and speed > 0.0):
         raise InputError(f"speed = {speed!r} is invalid: it must be a finite number > 0 m/s")
@@ -156,7 +165,16 @@ def trim(
             raise InputError(
                 f"q = {q!r} is invalid: give {len(names)} finite numbers, one per joint ({', '.join(names)})"
             )
-    flight = FlightModel(aircraft, aero="quasi-steady", gravity=True, thrust=1.0, density=atm.density)
+    flight = FlightModel(
+        aircraft,
+        aero=aero,
+        gravity=True,
+        thrust=1.0,
+        density=atm.density,
+        dt=dt if aero == "unsteady" else None,
+        steps=1,
+    )
+    restart = aero == "unsteady"  # each state its own steady wake
     lay = flight.layout
     direction = np.asarray(aircraft.thrust.direction)
     held = np.zeros(len(names))  # the joints held where they are (qddot = 0)
@@ -166,6 +184,8 @@ def trim(
         q = q0 + gains * delta
         v, quat = _level_state(alpha, speed)
         x = flight.initial_state(velocity_body=v, attitude=quat, position_ned=(0, 0, -altitude), q=q)
+        if restart:
+            flight.kernel.restart()
         dx = flight.kernel.derivative(x, held, atm.density, float(thrust))
         return np.concatenate([dx[lay.velocity_body], dx[lay.omega_body]]) / G0
 

@@ -50,7 +50,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..description.aircraft import AERO_MODES, Aircraft
+from ..description.aircraft import FLIGHT_AERO_MODES, Aircraft
 from ..description.commands import SmoothStep
 from ..errors import ConfigError, InputError, MorphwingWarning
 from .aircraft_file import Node
@@ -298,7 +298,7 @@ def parse_maneuver(data: dict[str, Any], source: str = "<maneuver>") -> Maneuver
         if root.has("dt")
         else None
     )
-    aero = root.string("aero", choices=AERO_MODES) if root.has("aero") else None
+    aero = root.string("aero", choices=FLIGHT_AERO_MODES) if root.has("aero") else None
     trim = None
     if root.has("trim"):
         tn = root.table("trim")

@@ -44,7 +44,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..description.aircraft import AERO_MODES, Aircraft
+from ..aero.unsteady import check_wake_step, largest_wake_step, strip_chords
+from ..description.aircraft import FLIGHT_AERO_MODES, Aircraft
 from ..description.commands import JointCommands
 from ..errors import InputError, MorphwingWarning, SimulationError
 from ..flight.model import FlightModel, LatticeOptions
@@ -129,6 +130,17 @@ def _check_step(aircraft: Aircraft, dt: float, omega_scale: float) -> None:
         )
 
 
+def _wake_attr(aero: str | LatticeOptions) -> str:
+    """How the run's wake is modelled, for its attributes."""
+    mode = aero if isinstance(aero, str) else aero.mode
+    if mode != "unsteady":
+        return "along -x of the body frame"
+    free = isinstance(aero, LatticeOptions) and aero.wake is not None and aero.wake.free
+    return "shed into the air every step, " + (
+        "free (moved by the induced velocity)" if free else "prescribed"
+    )
+
+
 def simulate(
     aircraft: Aircraft,
     maneuver: Maneuver | str | Any = None,
@@ -157,16 +169,21 @@ def simulate(
             (``"flatten"``, ``"flatten-slow"``, ``"turn"``), a TOML path, or
             None (hold the joints; pass ``commands`` for other schedules).
         t_end: duration, s (default: the maneuver's).
-        dt: RK4 step, s (default: the maneuver's, else 0.005).
-        aero: ``"quasi-steady"`` (default), ``"quasi-unsteady"``, ``"none"``, or
-            :class:`~morphwing.flight.LatticeOptions` (the lattice's mode and
-            how the kernel reuses it).
+        dt: RK4 step, s (default: the maneuver's, else 0.005; with
+            ``aero="unsteady"`` that step divided by the smallest whole number
+            that sheds wake rows no longer than half the shortest strip chord
+            at the starting speed).
+        aero: ``"quasi-steady"`` (default), ``"quasi-unsteady"``,
+            ``"unsteady"`` (a wake shed into the air every step, RK4 only),
+            ``"none"``, or :class:`~morphwing.flight.LatticeOptions` (the
+            lattice's mode, how the kernel reuses it, the unsteady wake).
         gravity: include gravity.
         thrust: True: the trim thrust (0 without trim); False: none; a number
             (N) or a callable of t.
         trim: None (trim if the maneuver declares ``[trim]`` and no
             ``initial`` is given), True, False, a ``TrimResult``, or
-            ``{"speed": m/s, "altitude": m}``.
+            ``{"speed": m/s, "altitude": m}`` (with ``aero="unsteady"``,
+            trimmed on the unsteady lattice's steady flight).
         initial: state overrides: ``attitude`` (scalar-first quaternion),
             ``velocity_body``, ``omega_body``, ``q``, ``qdot``,
             ``position_ned`` or ``altitude``; applied over the trim state.
@@ -194,6 +211,8 @@ def simulate(
     t_end = float(t_end if t_end is not None else (man.t_end if man is not None else math.nan))
     if not (math.isfinite(t_end) and t_end > 0):
         raise InputError(f"t_end = {t_end!r} is invalid: give a duration > 0 s (or a maneuver that has one)")
+    dt_given = dt is not None
+    output_given = output_dt is not None
     dt = float(dt if dt is not None else (man.dt if man is not None and man.dt else 0.005))
     if not (math.isfinite(dt) and 0 < dt <= t_end):
         raise InputError(f"dt = {dt!r} is invalid: it must be > 0 s and <= t_end = {t_end:g} s")
@@ -213,8 +232,14 @@ def simulate(
     aero = aero if aero is not None else (man.aero if man is not None and man.aero else "quasi-steady")
     if method not in INTEGRATORS:
         raise InputError(f"method = {method!r} is invalid: choose one of {', '.join(INTEGRATORS)}")
-    if not isinstance(aero, LatticeOptions) and aero not in AERO_MODES:
-        raise InputError(f"aero = {aero!r} is invalid: choose one of {', '.join(AERO_MODES)}")
+    if not isinstance(aero, LatticeOptions) and aero not in FLIGHT_AERO_MODES:
+        raise InputError(f"aero = {aero!r} is invalid: choose one of {', '.join(FLIGHT_AERO_MODES)}")
+    mode = aero if isinstance(aero, str) else aero.mode
+    if mode == "unsteady" and method != "rk4":
+        raise InputError(
+            f"method = {method!r} is invalid with aero = 'unsteady': the wake sheds one row per step of a "
+            "fixed-step integrator; use method = 'rk4'"
+        )
     if method == "rk4":
         _check_step(aircraft, dt, man.omega_scale if man is not None else 1.0)
     if initial is not None:
@@ -225,8 +250,32 @@ def simulate(
     # Starting state: trim, then the overrides.
     spec = _resolve_trim(trim, man, initial)
     trimmed = spec if isinstance(spec, TrimResult) else None
+    stepped = False  # whether the unsteady lattice's step is chosen
+
+    def wake_step(speed: float, q: Vector) -> None:
+        """The unsteady lattice's step at ``speed``: the given one checked,
+        else the maneuver's divided until its rows are short enough."""
+        nonlocal dt, output_dt, stepped
+        chords = strip_chords(aircraft, q)
+        if dt_given:
+            check_wake_step(dt, speed, chords)
+        elif speed > 0.0:
+            dt /= math.ceil(dt / largest_wake_step(speed, chords) - 1e-9)
+            if not output_given:
+                output_dt = dt * max(1, round(OUTPUT_DT / dt))
+        stepped = True
+
     if isinstance(spec, TrimSpec):
-        trimmed = trim_aircraft(aircraft, spec.speed, spec.altitude, alpha_limit_deg=alpha_limit_deg)
+        if mode == "unsteady":
+            wake_step(spec.speed, aircraft.q0)
+        trimmed = trim_aircraft(
+            aircraft,
+            spec.speed,
+            spec.altitude,
+            alpha_limit_deg=alpha_limit_deg,
+            aero="unsteady" if mode == "unsteady" else "quasi-steady",
+            dt=dt,
+        )
     nj = len(aircraft.joint_names)
     state: dict[str, Any] = {
         "attitude": (1.0, 0.0, 0.0, 0.0),
@@ -281,6 +330,8 @@ def simulate(
         thrust_value = 0.0
     else:
         thrust_value = thrust  # type: ignore[assignment]
+    if mode == "unsteady" and not stepped:
+        wake_step(float(np.linalg.norm(state["velocity_body"])), q_start)
     flight = FlightModel(
         aircraft,
         cmd,
@@ -289,6 +340,8 @@ def simulate(
         thrust=thrust_value,
         omega_scale=man.omega_scale if man is not None else 1.0,
         hessian=hessian,
+        dt=dt if mode == "unsteady" else None,
+        steps=round(t_end / dt) if mode == "unsteady" else 0,
     )
     x0 = flight.initial_state(
         **{k: state[k] for k in ("velocity_body", "omega_body", "attitude", "position_ned", "q", "qdot")}
@@ -298,14 +351,14 @@ def simulate(
         "aircraft": aircraft.name,
         "maneuver": man.name if man is not None else "",
         "joint_types": [aircraft.joint_types[n] for n in aircraft.joint_names],
-        "aero": aero if isinstance(aero, str) else aero.mode,
+        "aero": mode,
         "method": method,
         "dt": dt,
         "output_dt": output_dt,
         "t_end": t_end,
         "gravity": int(bool(gravity)),
         "hessian": int(bool(hessian)),
-        "wake": "along -x of the body frame",
+        "wake": _wake_attr(aero),
         "omega_scale": man.omega_scale if man is not None else 1.0,
         "phases": [[p.name, p.t0, p.t1] for p in man.phases] if man is not None else [],
     }

@@ -4,9 +4,10 @@ use std::sync::{Arc, Mutex};
 
 use morphwing_core::flight::{
     Actuators as CoreActuators, AeroModel, Flight, FlightEvaluation, FlightOptions, LatticeOptions, Loads,
-    Panels, Surroundings,
+    Panels, Surroundings, UnsteadyOptions,
 };
 use morphwing_core::record::{self, Size};
+use morphwing_core::vlm::unsteady::WakeOptions;
 use numpy::{PyArray1, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -19,14 +20,16 @@ use crate::model::MultibodyModel;
 type Pair<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
 
 /// The aerodynamic models, as the Python API spells them.
-const AERO_MODELS: [&str; 3] = ["none", "quasi-steady", "quasi-unsteady"];
+const AERO_MODELS: [&str; 4] = ["none", "quasi-steady", "quasi-unsteady", "unsteady"];
 
 /// The state derivative of an aircraft in flight in one call (docs/physics.md
 /// sections 3 to 6), as the stages of `morphwing_core::flight`, with the
 /// aerodynamic model `aero`: "none", "quasi-steady" (the lattice reused
 /// while the shape stays put, refitted, mirrored or interpolated when it
-/// moves) or "quasi-unsteady" (plus the unsteady pressure term and its
-/// apparent mass).
+/// moves), "quasi-unsteady" (plus the unsteady pressure term and its
+/// apparent mass) or "unsteady" (ring vortices and a wake shed once per
+/// accepted step, `advance`; `dt` the flight's fixed step, `steps` its
+/// number, `wake_*` the wake's options as `UnsteadyLattice`'s).
 ///
 /// `corners` (n, 4, 3) float64 in F at q = 0, `strips` (n,) int64 and
 /// `panel_body` (n,) int64 give the lattice (all three, or none for the
@@ -101,6 +104,8 @@ impl FlightKernel {
         reference_point = [0.0; 3], thrust_point = [0.0; 3], thrust_direction = [1.0, 0.0, 0.0],
         reuse = true, shape_tolerance = 1e-12, interpolate = true, interpolation_step = 1e-4,
         incidence = None, placement = None, components = None, no_wake = None,
+        dt = 0.0, steps = 0, wake_free = false, wake_core_radius = 0.0, wake_max_rows = 200,
+        wake_coarsen = 0.25,
     ))]
     #[allow(clippy::too_many_arguments)] // one keyword per option of the kernel
     fn new(
@@ -125,6 +130,12 @@ impl FlightKernel {
         placement: Option<&Bound<'_, PyAny>>,
         components: Option<&Bound<'_, PyAny>>,
         no_wake: Option<&Bound<'_, PyAny>>,
+        dt: f64,
+        steps: usize,
+        wake_free: bool,
+        wake_core_radius: f64,
+        wake_max_rows: usize,
+        wake_coarsen: f64,
     ) -> PyResult<Self> {
         let panels = match (corners, strips, panel_body) {
             (None, None, None) => None,
@@ -185,6 +196,16 @@ impl FlightKernel {
             ("none", false) => AeroModel::None,
             ("quasi-steady", true) => AeroModel::QuasiSteady(lattice),
             ("quasi-unsteady", true) => AeroModel::QuasiUnsteady(lattice),
+            ("unsteady", true) => AeroModel::Unsteady(UnsteadyOptions {
+                wake: WakeOptions {
+                    free: wake_free,
+                    core_radius: wake_core_radius,
+                    max_rows: wake_max_rows,
+                    coarsen: wake_coarsen,
+                },
+                dt,
+                steps,
+            }),
             ("none", true) => {
                 return Err(InputError::new_err(
                     "aero = 'none' takes no lattice: leave corners, strips and panel_body out",
@@ -307,7 +328,34 @@ impl FlightKernel {
         })
     }
 
-    /// The aerodynamic model: "none", "quasi-steady" or "quasi-unsteady".
+    /// Forget the aerodynamics' own state: the next evaluation of an unsteady
+    /// lattice lays the wake of a steady flight at its state (as at the
+    /// first evaluation).
+    fn restart(&self) -> PyResult<()> {
+        self.run(|k| {
+            k.restart();
+            Ok(())
+        })
+    }
+
+    /// The shed wake of an unsteady lattice, or None: `(nodes, gamma)`, the
+    /// nodes (rows + 1, n_strips, 2, 3) in earth (NED) axes, m (row 0 the
+    /// shedding line of the last step), the ring circulations (rows,
+    /// n_strips), m^2/s.
+    fn wake<'py>(&self, py: Python<'py>) -> PyResult<Option<(Bound<'py, PyAny>, Bound<'py, PyAny>)>> {
+        let Some((nodes, gamma, ns)) = self.run(|k| Ok(k.wake()))? else {
+            return Ok(None);
+        };
+        let rows = gamma.len() / ns.max(1);
+        let nodes = PyArray1::from_vec(py, nodes)
+            .reshape([rows + 1, ns, 2, 3])?
+            .into_any();
+        let gamma = PyArray1::from_vec(py, gamma).reshape([rows, ns])?.into_any();
+        Ok(Some((nodes, gamma)))
+    }
+
+    /// The aerodynamic model: "none", "quasi-steady", "quasi-unsteady" or
+    /// "unsteady".
     #[getter]
     fn aero(&self) -> PyResult<&'static str> {
         self.run(|k| Ok(k.aero_name()))

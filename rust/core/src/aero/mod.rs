@@ -8,18 +8,23 @@
 //! * [`quasi_unsteady`]: the quasi-steady lattice plus the unsteady pressure
 //!   term `rho A n d(dphi)/dt`, whose part in the body accelerations is an
 //!   apparent mass that the coupled solve moves to its left-hand side.
+//! * [`unsteady`]: ring vortices and a wake shed once per accepted step, the
+//!   wake the stage's own state, the unsteady term's apparent mass in the
+//!   coupled solve as above.
 //!
-//! A new model (a shed-wake lattice, a derivative model) is one more file
+//! A new model (a derivative model, another wake) is one more file
 //! here implementing [`Aerodynamics`], and one more arm of
 //! [`crate::flight::AeroModel`].
 
 pub mod none;
 pub mod quasi_steady;
 pub mod quasi_unsteady;
+pub mod unsteady;
 
 pub use none::Vacuum;
 pub use quasi_steady::{LatticeOptions, QuasiSteady};
 pub use quasi_unsteady::QuasiUnsteady;
+pub use unsteady::{Unsteady, UnsteadyOptions};
 
 use crate::error::CoreResult;
 use crate::model::{add, cross};
@@ -95,10 +100,15 @@ impl Panels {
     }
 }
 
-/// The motion the aerodynamics sees at one instant: the body's velocity and
-/// rates, the joints' coordinates, rates and accelerations, the air.
+/// The motion the aerodynamics sees at one instant: the body's pose,
+/// velocity and rates, the joints' coordinates, rates and accelerations, the
+/// air.
 #[derive(Debug, Clone, Copy)]
 pub struct Motion<'a> {
+    /// Rotation from body to earth (NED) axes, and the NED position of O, m
+    /// (a wake shed into the air needs where the body is).
+    pub rotation: [[f64; 3]; 3],
+    pub position: V3,
     /// V_f, m/s, and omega, rad/s, body axes.
     pub velocity: V3,
     pub omega: V3,
@@ -222,8 +232,19 @@ pub trait Aerodynamics: std::fmt::Debug + Send {
     fn stats(&self) -> LatticeStats;
 
     /// Advance the model's own state over an accepted step ending at time
-    /// `t` in state `motion` (no model of today has one).
+    /// `t` in state `motion` (the unsteady lattice sheds its wake).
     fn advance(&mut self, _t: f64, _motion: &Motion<'_>) -> CoreResult<()> {
         Ok(())
+    }
+
+    /// Forget the model's own state: the next evaluation starts afresh (the
+    /// unsteady lattice lays the wake of a steady flight at that state).
+    fn restart(&mut self) {}
+
+    /// The model's shed wake, if it has one: its nodes (`(rows + 1) x
+    /// n_strips x 2 x 3`, earth axes, m), ring circulations (`rows x
+    /// n_strips`, m^2/s) and number of strips.
+    fn wake(&self) -> Option<(Vec<f64>, Vec<f64>, usize)> {
+        None
     }
 }

@@ -10,7 +10,7 @@
 //! 2. the mass sums of the multibody model at (q, qdot, qddot)
 //!    (`model::Model::evaluate`);
 //! 3. [`Flight::external_loads`]: the aerodynamics (an [`Aerodynamics`]
-//!    model: none, quasi-steady, quasi-unsteady), non-lifting drag, thrust
+//!    model: none, quasi-steady, quasi-unsteady, unsteady), non-lifting drag, thrust
 //!    and the caller's further loads;
 //! 4. [`Flight::solve`] ([`equations`]): the coupled 6 x 6 equations about O (the
 //!    aerodynamics' apparent mass on the left-hand side), the morphing
@@ -29,12 +29,12 @@ pub mod actuators;
 pub mod equations;
 
 pub use crate::aero::{
-    AeroLoads, Aerodynamics, LatticeOptions, LatticeStats, Loads, Motion, Panels, PointLoads,
+    AeroLoads, Aerodynamics, LatticeOptions, LatticeStats, Loads, Motion, Panels, PointLoads, UnsteadyOptions,
 };
 pub use actuators::Actuators;
 pub use equations::Accelerations;
 
-use crate::aero::{QuasiSteady, QuasiUnsteady, Vacuum, V3};
+use crate::aero::{QuasiSteady, QuasiUnsteady, Unsteady, Vacuum, V3};
 use crate::error::{check_finite, check_len, CoreError, CoreResult};
 use crate::model::{
     mat_vec, scale, BodyMotion, Configuration, GeneralizedForces, Model, PointForces, Workspace,
@@ -57,6 +57,8 @@ pub enum AeroModel {
     QuasiSteady(LatticeOptions),
     /// The quasi-steady lattice with the unsteady pressure term.
     QuasiUnsteady(LatticeOptions),
+    /// Ring vortices with a wake shed once per accepted step.
+    Unsteady(UnsteadyOptions),
 }
 
 /// Everything of the aircraft besides the model and its aerodynamics.
@@ -173,6 +175,7 @@ impl Flight {
             AeroModel::QuasiUnsteady(o) => {
                 Box::new(QuasiUnsteady::new(Arc::clone(&model), lattice(panels)?, o)?)
             }
+            AeroModel::Unsteady(o) => Box::new(Unsteady::new(Arc::clone(&model), lattice(panels)?, o)?),
         };
         Self::with_aerodynamics(model, aero, opts)
     }
@@ -251,6 +254,17 @@ impl Flight {
         self.aero.circulation()
     }
 
+    /// Forget the aerodynamics' own state (see [`Aerodynamics::restart`]).
+    pub fn restart(&mut self) {
+        self.aero.restart();
+    }
+
+    /// The aerodynamics' shed wake, if it has one (see
+    /// [`Aerodynamics::wake`]).
+    pub fn wake(&self) -> Option<(Vec<f64>, Vec<f64>, usize)> {
+        self.aero.wake()
+    }
+
     /// The state derivative at state `x` with joint accelerations `qddot`
     /// in `surroundings`; with `joint_loads`, also the generalized actuator
     /// forces.
@@ -293,6 +307,8 @@ impl Flight {
         self.ws.hessian = self.opts.hessian;
         self.model.evaluate(&cfg, &mut self.ws)?;
         let motion = Motion {
+            rotation: kin.rotation,
+            position: [x[0], x[1], x[2]],
             velocity: kin.velocity,
             omega: kin.omega,
             q,
@@ -444,9 +460,13 @@ impl Flight {
         let nj = self.model.n_joints();
         check_len("state", x, self.state_len(), 1)?;
         check_len("qddot", qddot, nj, 1)?;
+        check_finite("state", x)?;
+        let kin = self.kinematics(x)?;
         let motion = Motion {
-            velocity: [x[7], x[8], x[9]],
-            omega: [x[10], x[11], x[12]],
+            rotation: kin.rotation,
+            position: [x[0], x[1], x[2]],
+            velocity: kin.velocity,
+            omega: kin.omega,
             q: &x[RIGID_STATE..RIGID_STATE + nj],
             qdot: &x[RIGID_STATE + nj..RIGID_STATE + 2 * nj],
             qddot,

@@ -216,6 +216,15 @@ pub fn horseshoe_cored(p: [f64; 3], a: [f64; 3], b: [f64; 3], d: [f64; 3], rc: f
     ]
 }
 
+/// `|r1 x r2|^2 / (|r1| |r2|)^2` (the squared sine of the angle a filament
+/// subtends) below which a point lies on the filament's line to round-off:
+/// its velocity is zero there (a bound leg at its own force point), not the
+/// round-off of the cross product times a small core's `1 / delta^2`
+/// (about 1e-4 m/s per unit circulation at a core of 1e-6 of the leg). A
+/// point this close to a line, beside it, is within 2.5e-13 of the
+/// filament's length of it.
+pub const ON_LINE: f64 = 1e-24;
+
 /// Velocity at `p` induced by the finite filament `a -> b`, unit
 /// circulation, with a smoothed core: the Biot-Savart velocity times
 /// `h^2 / (h^2 + delta^2)`, `h` the distance from the filament's line (a
@@ -236,9 +245,9 @@ pub fn segment_smoothed(p: [f64; 3], a: [f64; 3], b: [f64; 3], delta: f64) -> [f
     let n12 = n1 * n2;
     let c12 = dot(r1, r2);
     let d2l2 = delta * delta * l2;
-    // on the filament's line the velocity is zero (c = 0), inside the core
-    // by the smoothing, beyond the ends by the bare kernel
-    let scale = if n1 == 0.0 || n2 == 0.0 || c2 == 0.0 {
+    // on the filament's line the velocity is zero (c = 0 to round-off),
+    // inside the core by the smoothing, beyond the ends by the bare kernel
+    let scale = if n1 == 0.0 || n2 == 0.0 || c2 <= ON_LINE * n12 * n12 {
         0.0
     } else if c12 >= 0.0 {
         // beyond the ends: the cancellation-free form, times the smoothing
@@ -259,7 +268,7 @@ pub fn semi_infinite_smoothed(p: [f64; 3], a: [f64; 3], d: [f64; 3], delta: f64)
     let c = cross(d, r);
     let c2 = dot(c, c);
     let e = dot(d, r);
-    let scale = if n == 0.0 || c2 == 0.0 {
+    let scale = if n == 0.0 || c2 <= ON_LINE * n * n {
         0.0
     } else if e <= 0.0 {
         INV_4PI / (n * (n - e)) * (c2 / (c2 + delta * delta))

@@ -44,7 +44,7 @@
 //!
 //! [`shed`]: UnsteadyLattice::shed
 
-use super::kernels::{segment_smoothed, semi_infinite_smoothed, CORE_FRACTION};
+use super::kernels::{segment_smoothed, semi_infinite_smoothed, CORE_FRACTION, ON_LINE};
 
 const INV_4PI: f64 = 0.25 * std::f64::consts::FRAC_1_PI;
 use super::linear::MixedLu;
@@ -185,7 +185,9 @@ impl Filaments {
                 } else {
                     n12 * smooth
                 };
-                let zero = n12 == 0.0 || c2 == 0.0;
+                // on the filament's line to round-off (a bound leg at its own
+                // force point): zero, not round-off times the core's 1/delta^2
+                let zero = n12 == 0.0 || c2 <= ON_LINE * n12 * n12;
                 let k = if zero { 0.0 } else { g * INV_4PI * num / den };
                 vx[i] += k * c[0];
                 vy[i] += k * c[1];
@@ -258,6 +260,31 @@ fn mat_t_vec(m: &[[f64; 3]; 3], v: V3) -> V3 {
     ]
 }
 
+/// The node rows of a steady wake of `rows` rings after coarsening by
+/// `coarsen` ([`UnsteadyLattice::coarsen`] applied until nothing merges),
+/// as the steps' travel of each node row behind the shedding line: row 0 and
+/// row 1 at 0 (the newest ring of zero length), row `r` of the uncoarsened
+/// wake at `r - 1`.
+fn coarsened_rows(rows: usize, coarsen: f64) -> Vec<f64> {
+    let mut at: Vec<f64> = (0..=rows).map(|r| r.saturating_sub(1) as f64).collect();
+    if coarsen > 0.0 {
+        loop {
+            let before = at.len();
+            let mut r = 1;
+            while r + 2 < at.len() {
+                if at[r + 2] - at[r] <= coarsen * at[r] {
+                    at.remove(r + 1);
+                }
+                r += 1;
+            }
+            if at.len() == before {
+                break;
+            }
+        }
+    }
+    at
+}
+
 /// Bytes of memory available to this process (Linux's `MemAvailable`), if
 /// known.
 fn available_memory() -> Option<f64> {
@@ -290,6 +317,87 @@ pub struct Instant<'a> {
     /// The flight's time step, s (it places the shedding line).
     pub dt: f64,
 }
+
+/// The body and the lattice at one instant of a flight whose caller owns
+/// the clock ([`UnsteadyLattice::solve_flight`]): as [`Instant`] without
+/// the time and the step.
+#[derive(Debug, Clone, Copy)]
+pub struct Pose<'a> {
+    /// Panel corners `n x 4 x 3`, m, body axes, and their velocities
+    /// relative to the body axes, m/s.
+    pub corners: &'a [f64],
+    pub corner_rates: &'a [f64],
+    /// Velocity of O, m/s, and angular velocity, rad/s, body axes.
+    pub velocity: V3,
+    pub omega: V3,
+    /// Rotation from body to earth axes and the position of O, m.
+    pub rotation: [[f64; 3]; 3],
+    pub position: V3,
+}
+
+impl Pose<'_> {
+    fn check(&self, n: usize) -> CoreResult<()> {
+        check_len("corners", self.corners, n, 12)?;
+        check_len("corner_rates", self.corner_rates, n, 12)?;
+        check_finite("corners", self.corners)?;
+        check_finite("corner_rates", self.corner_rates)?;
+        check_finite("velocity", &self.velocity)?;
+        check_finite("omega", &self.omega)?;
+        check_finite("position", &self.position)?;
+        let rot: Vec<f64> = self.rotation.iter().flatten().copied().collect();
+        check_finite("rotation", &rot)?;
+        orthonormal(&self.rotation)
+    }
+
+    /// Earth-axes image of a body-axes point.
+    fn earth(&self, p: V3) -> V3 {
+        add(mat_vec(&self.rotation, p), self.position)
+    }
+
+    /// Velocity of panel `i`'s point with corner weights `w`, relative to
+    /// the body axes.
+    fn rate(&self, i: usize, w: [f64; 4]) -> V3 {
+        let mut v = [0.0; 3];
+        for (c, wc) in w.iter().enumerate() {
+            for k in 0..3 {
+                v[k] += wc * self.corner_rates[12 * i + 3 * c + k];
+            }
+        }
+        v
+    }
+
+    /// The air's velocity relative to the body-axes point `p` moving at
+    /// `rdot` relative to the body: `-(V + omega x p + rdot)`.
+    fn onset(&self, p: V3, rdot: V3) -> V3 {
+        scale(add(add(self.velocity, cross(self.omega, p)), rdot), -1.0)
+    }
+}
+
+/// How [`UnsteadyLattice::solve_flight`] takes the circulations' rate at
+/// zero body accelerations, `d/dt (b - A G)` at fixed `G`, in two parts.
+///
+/// * The body's motion through the wake: `sum_k w_k b(P_k) - (sum_k w_k)
+///   b(P)` over the instant advanced along its rigid motion (`advanced`:
+///   poses `P_k` with the instant's shape, weights `w_k`, 1/s). A
+///   difference over the flight's step rather than an instantaneous
+///   derivative: the wake is resolved only to its rows, and the vorticity
+///   shed at the last step recedes over the next as a line a fraction of a
+///   panel chord from the trailing edge's collocation points, a wash far
+///   from linear within the step; its mean rate over the step is the
+///   lattice's, as the shedding scheme is.
+/// * The shape's motion (`shape`: the instant with the joints moved by
+///   `-h` and `+h` seconds along their motion, the body held): a central
+///   difference, the joints being slow against the air.
+#[derive(Debug, Clone)]
+pub struct Rates<'a> {
+    pub advanced: Vec<(Pose<'a>, f64)>,
+    pub shape: Option<(Pose<'a>, Pose<'a>, f64)>,
+}
+
+/// Corner weights of the collocation point (three-quarter chord, mid-span)
+/// and of the force point (the bound leg's midpoint, quarter chord).
+const W_COLLOCATION: [f64; 4] = [0.125, 0.125, 0.375, 0.375];
+const W_FORCE: [f64; 4] = [0.375, 0.375, 0.125, 0.125];
 
 /// The shedding line lies this fraction of the air's travel over one step
 /// behind the trailing edge (docs/physics.md, section 5, the unsteady
@@ -340,6 +448,16 @@ pub struct UnsteadyLattice {
     /// Scratch: the wake's filaments in earth axes and the rings' in body axes.
     wake_fil: Filaments,
     bound_fil: Filaments,
+    /// The flight's wake without its newest ring (rows 1 on, fixed in the
+    /// air over a step), earth axes, and whether it is up to date.
+    committed: Filaments,
+    committed_fresh: bool,
+    /// Systems made so far (factored or refitted), and the one whose unit
+    /// rates `units` (`n x 6`, column-major: dG/dt per unit Vdot_f and
+    /// omegadot) hold.
+    system_generation: u64,
+    units_generation: u64,
+    units: Vec<f64>,
 }
 
 impl UnsteadyLattice {
@@ -447,6 +565,11 @@ impl UnsteadyLattice {
             refits: 0,
             wake_fil: Filaments::default(),
             bound_fil: Filaments::default(),
+            committed: Filaments::default(),
+            committed_fresh: false,
+            system_generation: 0,
+            units_generation: u64::MAX,
+            units: Vec::new(),
         })
     }
 
@@ -571,22 +694,109 @@ impl UnsteadyLattice {
         Ok(true)
     }
 
+    /// Where each strip's shedding line lies behind its trailing edge's
+    /// ends at `pose`, over a step of `dt` (body axes): a quarter of the
+    /// air's travel past them ([`SHED_FRACTION`]).
+    pub fn shed_offsets(&self, pose: &Pose<'_>, dt: f64) -> Vec<[V3; 2]> {
+        self.last_panel
+            .iter()
+            .map(|&last| {
+                [0, 1].map(|side| {
+                    let o = 12 * last + 3 * (2 + side);
+                    let at = |v: &[f64]| [v[o], v[o + 1], v[o + 2]];
+                    let air = pose.onset(at(pose.corners), at(pose.corner_rates));
+                    scale(air, SHED_FRACTION * dt)
+                })
+            })
+            .collect()
+    }
+
+    /// Pose the lattice at `corners` with each strip's shedding line at its
+    /// trailing edge's ends plus `offsets`; factor the ring system of a new
+    /// shape, refit that of moved shedding lines.
+    fn place(&mut self, corners: &[f64], offsets: &[[V3; 2]]) -> CoreResult<()> {
+        if offsets.len() != self.n_strips() {
+            return Err(CoreError::Shape {
+                name: "shedding offsets",
+                expected: format!("{} strips", self.n_strips()),
+                got: format!("{}", offsets.len()),
+            });
+        }
+        check_finite(
+            "shedding offsets",
+            &offsets.iter().flatten().flatten().copied().collect::<Vec<_>>(),
+        )?;
+        let moved = self.pose(corners)?;
+        let posed = self.lattice.take().ok_or_else(not_posed)?;
+        let mut line_moved = moved;
+        for (s, &last) in self.last_panel.iter().enumerate() {
+            for side in 0..2 {
+                let o = 12 * last + 3 * (2 + side);
+                let te = [corners[o], corners[o + 1], corners[o + 2]];
+                let p = add(te, offsets[s][side]);
+                if p != self.shed_line[s][side] {
+                    self.shed_line[s][side] = p;
+                    line_moved = true;
+                }
+            }
+        }
+        let made = if moved || self.system.is_none() {
+            self.update_rings(&posed);
+            let a = self.ring_matrix(&posed);
+            MixedLu::new(a, self.n).map(|sys| {
+                self.system = Some(sys);
+                self.factorizations += 1;
+                self.system_generation += 1;
+            })
+        } else if line_moved {
+            // only the trailing-edge rings changed: their columns anew, the
+            // factors of the last shape borrowed (refined, factored afresh
+            // only when they no longer carry the solve)
+            self.update_rings(&posed);
+            let (mut a, factors) = self.system.take().ok_or_else(not_posed)?.into_parts();
+            let delta = CORE_FRACTION * mean_bound_length(&posed);
+            for &j in &self.last_panel {
+                self.ring_column(&posed, delta, j, &mut a[j * self.n..(j + 1) * self.n]);
+            }
+            MixedLu::refit(a, factors).map(|sys| {
+                self.system = Some(sys);
+                self.refits += 1;
+                self.system_generation += 1;
+            })
+        } else {
+            Ok(())
+        };
+        if made.is_err() {
+            self.system = None;
+            self.corners.clear(); // pose afresh next time
+        }
+        self.lattice = Some(posed);
+        made
+    }
+
     /// The rings' corners (front a, front b, back b, back a) from the
     /// lattice's bound legs and the shedding lines.
     fn update_rings(&mut self, lat: &Lattice) {
+        self.rings = self.rings_of(lat, &self.shed_line);
+    }
+
+    /// The rings of `lat` with the shedding lines `shed_line`.
+    fn rings_of(&self, lat: &Lattice, shed_line: &[[V3; 2]]) -> Vec<[V3; 4]> {
         let at = |soa: &[Vec<f64>; 3], k: usize| [soa[0][k], soa[1][k], soa[2][k]];
-        for i in 0..self.n {
-            let s = self.strip[i];
-            let c = lat.chord_index[i];
-            let panels = &self.strip_panels[s];
-            let (ba, bb) = if c + 1 < panels.len() {
-                let j = panels[c + 1];
-                (at(&lat.bound_a, j), at(&lat.bound_b, j))
-            } else {
-                (self.shed_line[s][0], self.shed_line[s][1])
-            };
-            self.rings[i] = [at(&lat.bound_a, i), at(&lat.bound_b, i), bb, ba];
-        }
+        (0..self.n)
+            .map(|i| {
+                let s = self.strip[i];
+                let c = lat.chord_index[i];
+                let panels = &self.strip_panels[s];
+                let (ba, bb) = if c + 1 < panels.len() {
+                    let j = panels[c + 1];
+                    (at(&lat.bound_a, j), at(&lat.bound_b, j))
+                } else {
+                    (shed_line[s][0], shed_line[s][1])
+                };
+                [at(&lat.bound_a, i), at(&lat.bound_b, i), bb, ba]
+            })
+            .collect()
     }
 
     /// Column-major normal-wash matrix of the rings at the collocation points.
@@ -621,17 +831,22 @@ impl UnsteadyLattice {
 
     /// The rings' net filaments with circulations `gamma`, body axes.
     fn bound_filaments(&self, gamma: &[f64], out: &mut Filaments) {
+        self.bound_filaments_of(&self.rings, gamma, out);
+    }
+
+    /// The net filaments of `rings` with circulations `gamma`.
+    fn bound_filaments_of(&self, rings: &[[V3; 4]], gamma: &[f64], out: &mut Filaments) {
         out.clear();
         for (panels, &last) in self.strip_panels.iter().zip(&self.last_panel) {
             let mut ahead = 0.0;
             for &i in panels {
-                let r = self.rings[i];
+                let r = rings[i];
                 out.push(r[0], r[1], gamma[i] - ahead); // bound leg
                 out.push(r[1], r[2], gamma[i]); // side b, downstream
                 out.push(r[3], r[0], gamma[i]); // side a, upstream
                 ahead = gamma[i];
             }
-            let r = self.rings[last];
+            let r = rings[last];
             out.push(r[2], r[3], gamma[last]); // the shedding line, b -> a
         }
     }
@@ -645,19 +860,34 @@ impl UnsteadyLattice {
 
     /// The wake's net filaments, earth axes, into `fil`.
     fn wake_filaments_into(&self, fil: &mut Filaments) {
+        self.wake_filaments_part(None, true, true, fil);
+    }
+
+    /// Part of the wake's net filaments, earth axes, into `fil`: with
+    /// `newest` the newest ring's front and sides (those that follow node
+    /// row 0, here `row0` if given, `2 n_strips` nodes), with `rest`
+    /// everything else (fixed in the air between two sheddings).
+    fn wake_filaments_part(&self, row0: Option<&[V3]>, newest: bool, rest: bool, fil: &mut Filaments) {
         fil.clear();
         let ns = self.n_strips();
         let g = |r: usize, s: usize| self.wake_gamma[r * ns + s];
+        let node = |r: usize, s: usize, side: usize| match row0 {
+            Some(p) if r == 0 => p[2 * s + side],
+            _ => self.node(r, s, side),
+        };
         for s in 0..ns {
             for r in 0..self.rows {
-                let (a0, b0) = (self.node(r, s, 0), self.node(r, s, 1));
-                let (a1, b1) = (self.node(r + 1, s, 0), self.node(r + 1, s, 1));
+                if (r == 0 && !newest) || (r > 0 && !rest) {
+                    continue;
+                }
+                let (a0, b0) = (node(r, s, 0), node(r, s, 1));
+                let (a1, b1) = (node(r + 1, s, 0), node(r + 1, s, 1));
                 let before = if r == 0 { 0.0 } else { g(r - 1, s) };
                 fil.push(a0, b0, g(r, s) - before); // front, a -> b
                 fil.push(b0, b1, g(r, s)); // side b, downstream
                 fil.push(a1, a0, g(r, s)); // side a, upstream
             }
-            if self.rows > 0 {
+            if self.rows > 0 && rest {
                 let r = self.rows;
                 let (a, b) = (self.node(r, s, 0), self.node(r, s, 1));
                 let last = g(r - 1, s);
@@ -727,47 +957,18 @@ impl UnsteadyLattice {
                 rule: "the time step must be finite and > 0 s",
             });
         }
-        let moved = self.pose(inst.corners)?;
+        let pose = Pose {
+            corners: inst.corners,
+            corner_rates: inst.corner_rates,
+            velocity: inst.velocity,
+            omega: inst.omega,
+            rotation: inst.rotation,
+            position: inst.position,
+        };
+        let offsets = self.shed_offsets(&pose, inst.dt);
+        self.place(inst.corners, &offsets)?;
         let ns = self.n_strips();
         let posed = self.lattice.take().ok_or_else(not_posed)?;
-        // the shedding line: a quarter of the air's travel past the
-        // trailing edge over one step behind it
-        let mut line_moved = moved;
-        for (s, &last) in self.last_panel.iter().enumerate() {
-            for side in 0..2 {
-                let o = 12 * last + 3 * (2 + side);
-                let te = [inst.corners[o], inst.corners[o + 1], inst.corners[o + 2]];
-                let rdot = [
-                    inst.corner_rates[o],
-                    inst.corner_rates[o + 1],
-                    inst.corner_rates[o + 2],
-                ];
-                let air = scale(add(add(inst.velocity, cross(inst.omega, te)), rdot), -1.0);
-                let p = add(te, scale(air, SHED_FRACTION * inst.dt));
-                if p != self.shed_line[s][side] {
-                    self.shed_line[s][side] = p;
-                    line_moved = true;
-                }
-            }
-        }
-        if moved || self.system.is_none() {
-            self.update_rings(&posed);
-            let a = self.ring_matrix(&posed);
-            self.system = Some(MixedLu::new(a, self.n)?);
-            self.factorizations += 1;
-        } else if line_moved {
-            // only the trailing-edge rings changed: their columns anew, the
-            // factors of the last shape borrowed (refined, factored afresh
-            // only when they no longer carry the solve)
-            self.update_rings(&posed);
-            let (mut a, factors) = self.system.take().ok_or_else(not_posed)?.into_parts();
-            let delta = CORE_FRACTION * mean_bound_length(&posed);
-            for &j in &self.last_panel {
-                self.ring_column(&posed, delta, j, &mut a[j * self.n..(j + 1) * self.n]);
-            }
-            self.system = Some(MixedLu::refit(a, factors)?);
-            self.refits += 1;
-        }
         // node row 0: the shedding line now, earth axes
         if self.nodes.is_empty() {
             self.nodes = vec![[0.0; 3]; 2 * ns];
@@ -941,7 +1142,447 @@ impl UnsteadyLattice {
         self.history.insert(0, (self.time, self.gamma.clone()));
         self.history.truncate(2);
         self.solved = false;
+        self.committed_fresh = false;
         Ok(())
+    }
+
+    // ----- The wake as the state of a flight (crate::aero::unsteady) -----
+
+    /// Start a flight's wake as that of a steady flight at `pose` flown
+    /// forever: `rows` rings per strip (at most `max_rows`, coarsened as the
+    /// options say, then the far wake) along the paths of the shedding
+    /// lines' ends over steps of `dt`, each carrying its strip's
+    /// trailing-edge circulation, solved together with the rings; the
+    /// newest ring of zero length, as just after a [`Self::shed`].
+    /// Replaces any wake.
+    pub fn start_steady(
+        &mut self,
+        pose: &Pose<'_>,
+        offsets: &[[V3; 2]],
+        dt: f64,
+        rows: usize,
+    ) -> CoreResult<()> {
+        pose.check(self.n)?;
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(CoreError::InvalidArgument {
+                name: "dt",
+                value: dt,
+                rule: "the time step must be finite and > 0 s",
+            });
+        }
+        if self.options.max_rows == 1 {
+            return Err(CoreError::InvalidArgument {
+                name: "max_rows",
+                value: 1.0,
+                rule: "a flight's wake keeps 0 (all) or at least 2 rings per strip",
+            });
+        }
+        // the shedding lines first (the wake's nodes start on them)
+        self.place(pose.corners, offsets)?;
+        let n = self.n;
+        let ns = self.n_strips();
+        let max = self.options.max_rows;
+        let rows = if max > 0 { rows.min(max) } else { rows }.max(2);
+        // node rows along the straight paths of the shedding lines' ends,
+        // `steps[r]` steps' travel behind them, coarsened as a flight would
+        // have (the merges decided on the steps, whole numbers, so that the
+        // wake is a smooth function of the state)
+        let steps = coarsened_rows(rows, self.options.coarsen);
+        let rows = steps.len() - 1;
+        let mut nodes = vec![[0.0; 3]; (rows + 1) * 2 * ns];
+        for s in 0..ns {
+            for side in 0..2 {
+                let o = 12 * self.last_panel[s] + 3 * (2 + side);
+                let rdot = [
+                    pose.corner_rates[o],
+                    pose.corner_rates[o + 1],
+                    pose.corner_rates[o + 2],
+                ];
+                let p = self.shed_line[s][side];
+                let u = mat_vec(&pose.rotation, scale(pose.onset(p, rdot), -1.0));
+                let e = pose.earth(p);
+                for (r, &k) in steps.iter().enumerate() {
+                    nodes[(r * ns + s) * 2 + side] = sub(e, scale(u, k * dt));
+                }
+            }
+        }
+        self.nodes = nodes;
+        self.rows = rows;
+        self.wake_gamma = vec![0.0; rows * ns];
+        self.far = true;
+        let lat = self.lattice.take().ok_or_else(not_posed)?;
+        // the rings and their wake in one system: each strip's wake rings at
+        // unit circulation added to its trailing-edge ring's column
+        let mut a = self.ring_matrix(&lat);
+        let delta = CORE_FRACTION * mean_bound_length(&lat);
+        let colloc: Vec<V3> = (0..n).map(|i| [0, 1, 2].map(|d| lat.collocation[d][i])).collect();
+        let normal: Vec<V3> = (0..n).map(|i| [0, 1, 2].map(|d| lat.normal[d][i])).collect();
+        self.lattice = Some(lat);
+        let colloc_earth: Vec<V3> = colloc.iter().map(|p| pose.earth(*p)).collect();
+        let mut fil = Filaments::default();
+        for s in 0..ns {
+            self.wake_gamma.iter_mut().for_each(|g| *g = 0.0);
+            for r in 0..self.rows {
+                self.wake_gamma[r * ns + s] = 1.0;
+            }
+            self.wake_filaments_into(&mut fil);
+            let mut v = vec![[0.0; 3]; n];
+            fil.add_velocity(&colloc_earth, delta, &mut v);
+            let j = self.last_panel[s];
+            for i in 0..n {
+                a[j * n + i] += dot(mat_t_vec(&pose.rotation, v[i]), normal[i]);
+            }
+        }
+        let system = MixedLu::new(a, n)?;
+        let mut g: Vec<f64> = (0..n)
+            .map(|i| -dot(pose.onset(colloc[i], pose.rate(i, W_COLLOCATION)), normal[i]))
+            .collect();
+        system.solve_in_place(&mut g, 1);
+        check_finite("circulation", &g)?;
+        for r in 0..self.rows {
+            for s in 0..ns {
+                self.wake_gamma[r * ns + s] = g[self.last_panel[s]];
+            }
+        }
+        self.gamma = g;
+        self.history.clear();
+        self.committed_fresh = false;
+        self.solved = false;
+        Ok(())
+    }
+
+    /// Solve the lattice at `pose` in a flight whose caller advances the
+    /// wake ([`Self::start_steady`], then [`Self::shed`] once per accepted
+    /// step). The wake's rows 1 on stay where the last shedding left them,
+    /// fixed in the air; its newest ring joins them to this instant's
+    /// shedding lines (each strip's trailing edge plus `offsets`, body axes,
+    /// held over a step; see [`Self::shed_offsets`]) with the trailing-edge
+    /// circulations of the last step, so that the vorticity shed since lies
+    /// on the shedding lines. Gives the ring circulations ([`Self::gamma`])
+    /// and the Kutta-Joukowski forces ([`Self::forces`]).
+    ///
+    /// With `rates`, also the circulations' rate at zero body accelerations
+    /// ([`Self::gamma_rate`]) and per unit body acceleration
+    /// ([`Self::unit_rates`]), from `A dG/dt = d/dt (b - A G)` at fixed `G`
+    /// solved with this instant's system ([`Rates`] says how each part of
+    /// the derivative is taken). Without, the rate is zero.
+    pub fn solve_flight(
+        &mut self,
+        pose: &Pose<'_>,
+        offsets: &[[V3; 2]],
+        density: f64,
+        rates: Option<&Rates<'_>>,
+    ) -> CoreResult<()> {
+        pose.check(self.n)?;
+        if !(density.is_finite() && density > 0.0) {
+            return Err(CoreError::InvalidArgument {
+                name: "density",
+                value: density,
+                rule: "the air density must be finite and > 0 kg/m^3",
+            });
+        }
+        if let Some(r) = rates {
+            for (p, w) in &r.advanced {
+                p.check(self.n)?;
+                check_finite("advanced pose weight", &[*w])?;
+                if p.corners != pose.corners {
+                    return Err(CoreError::InvalidArgument {
+                        name: "advanced pose",
+                        value: 0.0,
+                        rule: "an advanced pose moves the body only: its corners must be the instant's",
+                    });
+                }
+            }
+            if let Some((m, p, h)) = &r.shape {
+                m.check(self.n)?;
+                p.check(self.n)?;
+                if !(h.is_finite() && *h > 0.0) {
+                    return Err(CoreError::InvalidArgument {
+                        name: "h",
+                        value: *h,
+                        rule: "the step of the shape's central difference must be finite and > 0 s",
+                    });
+                }
+            }
+        }
+        if self.rows < 2 {
+            return Err(CoreError::InvalidArgument {
+                name: "wake rows",
+                value: self.rows as f64,
+                rule: "a flight's wake must be started (start_steady) before it is solved",
+            });
+        }
+        self.solved = false;
+        self.place(pose.corners, offsets)?;
+        let lat = self.lattice.take().ok_or_else(not_posed)?;
+        let result = self.solve_flight_posed(&lat, pose, offsets, density, rates);
+        self.lattice = Some(lat);
+        result
+    }
+
+    /// The geometry of an instant whose shape may differ from the posed
+    /// one: its collocation points and normals, its rings if its shape
+    /// differs, and its shedding lines (body axes).
+    #[allow(clippy::type_complexity)]
+    fn geometry_of(
+        &self,
+        lat: &Lattice,
+        ps: &Pose<'_>,
+        offsets: &[[V3; 2]],
+    ) -> CoreResult<(Vec<V3>, Vec<V3>, Option<Vec<[V3; 4]>>, Vec<[V3; 2]>)> {
+        let n = self.n;
+        let soa = |l: &Lattice, a: fn(&Lattice) -> &[Vec<f64>; 3]| -> Vec<V3> {
+            let v = a(l);
+            (0..n).map(|i| [v[0][i], v[1][i], v[2][i]]).collect()
+        };
+        if ps.corners == self.corners.as_slice() {
+            return Ok((
+                soa(lat, |l| &l.collocation),
+                soa(lat, |l| &l.normal),
+                None,
+                self.shed_line.clone(),
+            ));
+        }
+        let mut ls = Lattice::new(ps.corners, &self.strip, [-1.0, 0.0, 0.0])?;
+        if !self.incidence.is_empty() {
+            ls = ls.with_incidence(&self.incidence)?;
+        }
+        let line: Vec<[V3; 2]> = self
+            .last_panel
+            .iter()
+            .zip(offsets)
+            .map(|(&last, off)| {
+                [0, 1].map(|side| {
+                    let o = 12 * last + 3 * (2 + side);
+                    add([ps.corners[o], ps.corners[o + 1], ps.corners[o + 2]], off[side])
+                })
+            })
+            .collect();
+        let rings = self.rings_of(&ls, &line);
+        Ok((
+            soa(&ls, |l| &l.collocation),
+            soa(&ls, |l| &l.normal),
+            Some(rings),
+            line,
+        ))
+    }
+
+    fn solve_flight_posed(
+        &mut self,
+        lat: &Lattice,
+        pose: &Pose<'_>,
+        offsets: &[[V3; 2]],
+        density: f64,
+        rates: Option<&Rates<'_>>,
+    ) -> CoreResult<()> {
+        let n = self.n;
+        if !self.committed_fresh {
+            let mut fil = std::mem::take(&mut self.committed);
+            self.wake_filaments_part(None, false, true, &mut fil);
+            self.committed = fil;
+            self.committed_fresh = true;
+        }
+        let delta = CORE_FRACTION * mean_bound_length(lat);
+        let soa = |v: &[Vec<f64>; 3]| -> Vec<V3> { (0..n).map(|i| [v[0][i], v[1][i], v[2][i]]).collect() };
+        let colloc = soa(&lat.collocation);
+        let normal = soa(&lat.normal);
+        let fpts = soa(&lat.force_point);
+        // node row 0 is this instant's shedding line (what a shed keeps)
+        for (s, line) in self.shed_line.clone().iter().enumerate() {
+            for side in 0..2 {
+                self.nodes[2 * s + side] = pose.earth(line[side]);
+            }
+        }
+        // the instants whose wake velocities are needed, each with its
+        // points (body axes) and shedding lines: this one (collocation and
+        // force points), the advanced ones, the shape's shifted ones
+        struct Group<'g> {
+            pose: &'g Pose<'g>,
+            points: Vec<V3>,
+            line: Vec<[V3; 2]>,
+        }
+        let mut groups: Vec<Group<'_>> = vec![Group {
+            pose,
+            points: colloc.iter().chain(&fpts).copied().collect(),
+            line: self.shed_line.clone(),
+        }];
+        let mut shaped = Vec::new();
+        if let Some(r) = rates {
+            for (p, _) in &r.advanced {
+                groups.push(Group {
+                    pose: p,
+                    points: colloc.clone(),
+                    line: self.shed_line.clone(),
+                });
+            }
+            if let Some((m, p, _)) = &r.shape {
+                for ps in [m, p] {
+                    let (c, nr, rings, line) = self.geometry_of(lat, ps, offsets)?;
+                    groups.push(Group {
+                        pose: ps,
+                        points: c.clone(),
+                        line,
+                    });
+                    shaped.push((ps, c, nr, rings));
+                }
+            }
+        }
+        // the wake's velocity at every point, body axes of its instant: the
+        // rows fixed over the step in one sum, each instant's newest ring
+        let earth: Vec<V3> = groups
+            .iter()
+            .flat_map(|g| g.points.iter().map(|p| g.pose.earth(*p)))
+            .collect();
+        let mut w = vec![[0.0; 3]; earth.len()];
+        self.committed.add_velocity(&earth, delta, &mut w);
+        let mut fil = Filaments::default();
+        let mut start = 0;
+        let mut spans = Vec::with_capacity(groups.len());
+        for g in &groups {
+            let end = start + g.points.len();
+            let row0: Vec<V3> = g.line.iter().flat_map(|l| l.map(|p| g.pose.earth(p))).collect();
+            self.wake_filaments_part(Some(&row0), true, false, &mut fil);
+            fil.add_velocity(&earth[start..end], delta, &mut w[start..end]);
+            for u in &mut w[start..end] {
+                *u = mat_t_vec(&g.pose.rotation, *u);
+            }
+            spans.push(start..end);
+            start = end;
+        }
+        let system = self.system.as_ref().ok_or_else(not_posed)?;
+        // the circulations
+        let onset_wash = |ps: &Pose<'_>, c: &[V3], nr: &[V3], wk: &[[f64; 3]]| -> Vec<f64> {
+            (0..n)
+                .map(|i| -dot(add(ps.onset(c[i], ps.rate(i, W_COLLOCATION)), wk[i]), nr[i]))
+                .collect()
+        };
+        let b_main = onset_wash(pose, &colloc, &normal, &w[..n]);
+        let mut gamma = b_main.clone();
+        system.solve_in_place(&mut gamma, 1);
+        check_finite("circulation", &gamma)?;
+        // their rates per unit body acceleration: b = n . (V + omega x x_c + ...)
+        if self.units_generation != self.system_generation {
+            let mut units = vec![0.0; 6 * n];
+            for i in 0..n {
+                let xn = cross(colloc[i], normal[i]);
+                for d in 0..3 {
+                    units[d * n + i] = normal[i][d];
+                    units[(3 + d) * n + i] = xn[d];
+                }
+            }
+            system.solve_in_place(&mut units, 6);
+            check_finite("unit circulation rates", &units)?;
+            self.units = units;
+            self.units_generation = self.system_generation;
+        }
+        // their rate at zero body accelerations: d/dt (b - A G) at fixed G
+        let mut rate = vec![0.0; n];
+        if let Some(r) = rates {
+            // the body's motion through the wake: the weighted advanced
+            // instants (the shape and the system as now)
+            let mut main_weight = 0.0;
+            for (k, (p, weight)) in r.advanced.iter().enumerate() {
+                let b = onset_wash(p, &colloc, &normal, &w[spans[1 + k].clone()]);
+                for i in 0..n {
+                    rate[i] += weight * b[i];
+                }
+                main_weight -= weight;
+            }
+            for i in 0..n {
+                rate[i] += main_weight * b_main[i];
+            }
+            // the shape's motion: a central difference, the body held
+            if let Some((.., h)) = &r.shape {
+                let first = 1 + r.advanced.len();
+                for (k, (ps, c, nr, rings)) in shaped.iter().enumerate() {
+                    let sign = if k == 0 { -1.0 } else { 1.0 };
+                    let b = onset_wash(ps, c, nr, &w[spans[first + k].clone()]);
+                    let mut ag = vec![[0.0; 3]; n];
+                    if let Some(rg) = rings {
+                        self.bound_filaments_of(rg, &gamma, &mut fil);
+                        fil.add_velocity(c, delta, &mut ag);
+                    }
+                    for i in 0..n {
+                        // a shape like this one has this one's A G = b_main
+                        let ag_i = if rings.is_some() {
+                            dot(ag[i], nr[i])
+                        } else {
+                            b_main[i]
+                        };
+                        rate[i] += sign * (b[i] - ag_i) / (2.0 * h);
+                    }
+                }
+            }
+            check_finite("circulation rate", &rate)?;
+            system.solve_in_place(&mut rate, 1);
+        }
+        // Kutta-Joukowski forces with the local velocity at the force points
+        self.bound_filaments(&gamma, &mut fil);
+        let mut v_local = vec![[0.0; 3]; n];
+        fil.add_velocity(&fpts, delta, &mut v_local);
+        let mut ahead = vec![0.0; n];
+        for panels in &self.strip_panels {
+            for pair in panels.windows(2) {
+                ahead[pair[1]] = gamma[pair[0]];
+            }
+        }
+        let jump = self.potential_jump(&rate, 1);
+        for i in 0..n {
+            let v = add(
+                add(v_local[i], w[n + i]),
+                pose.onset(fpts[i], pose.rate(i, W_FORCE)),
+            );
+            let l = sub(
+                [lat.bound_b[0][i], lat.bound_b[1][i], lat.bound_b[2][i]],
+                [lat.bound_a[0][i], lat.bound_a[1][i], lat.bound_a[2][i]],
+            );
+            let f = scale(cross(v, l), density * (gamma[i] - ahead[i]));
+            let fu = scale(normal[i], density * lat.area[i] * jump[i]);
+            self.force[3 * i..3 * i + 3].copy_from_slice(&f);
+            self.force_unsteady[3 * i..3 * i + 3].copy_from_slice(&fu);
+        }
+        self.gamma = gamma;
+        self.dgamma = rate;
+        self.solved = true;
+        Ok(())
+    }
+
+    /// The rates of the circulations per unit body acceleration of the last
+    /// [`Self::solve_flight`]: `n x 6`, column-major, columns Vdot_f then
+    /// omegadot (body axes), m^2/s^2 per m/s^2 or rad/s^2.
+    pub fn unit_rates(&self) -> &[f64] {
+        &self.units
+    }
+
+    /// The rate of the potential jump over each panel from `k` columns of
+    /// ring-circulation rates (`n x k`, column-major): a quarter of the ring
+    /// ahead's (up to the bound leg) and three quarters of its own.
+    pub fn potential_jump(&self, rates: &[f64], k: usize) -> Vec<f64> {
+        let n = self.n;
+        let mut out = vec![0.0; n * k];
+        for c in 0..k {
+            let (r, o) = (&rates[c * n..(c + 1) * n], &mut out[c * n..(c + 1) * n]);
+            for panels in &self.strip_panels {
+                let mut ahead = 0.0;
+                for &i in panels {
+                    o[i] = 0.25 * ahead + 0.75 * r[i];
+                    ahead = r[i];
+                }
+            }
+        }
+        out
+    }
+
+    /// The circulation of each panel's bound segment, `G_k - G_(k-1)` (the
+    /// horseshoe lattice's), of the last solve.
+    pub fn bound_circulation(&self) -> Vec<f64> {
+        let mut out = self.gamma.clone();
+        for panels in &self.strip_panels {
+            for pair in panels.windows(2) {
+                out[pair[1]] = self.gamma[pair[1]] - self.gamma[pair[0]];
+            }
+        }
+        out
     }
 
     /// Merge adjacent wake rings where the merged ring is short against its
