@@ -12,24 +12,12 @@ from morphwing.description.atmosphere import G0
 from morphwing.flight import FlightModel, quaternion_to_matrix
 from morphwing.flight.loads import EXACT_TERMS
 from reference.composition import Composition, lattice_point_forces
+from reference.dynamics import element_masses, kinetic_energy
 
 
 @pytest.fixture(scope="module")
 def gull():
     return mw.gull_wing()
-
-
-def element_masses(ac: mw.Aircraft) -> np.ndarray:
-    """Element masses in the compiled model's order (bodies topologically)."""
-    by_name = {b.name: b for b in ac.bodies}
-    return np.concatenate([by_name[n].mass_elements()[:, 0] for n in ac.body_order])
-
-
-def kinetic_energy(ac, masses, q, qdot, v, w) -> float:
-    """T = 1/2 sum m_e |V_f + omega x r_e + v'_e|^2 (docs/physics.md section 6)."""
-    pos, _, _, vel, _ = ac.compile().element_kinematics(q, qdot, np.zeros_like(q))
-    u = v[None, :] + np.cross(w[None, :], pos) + vel
-    return 0.5 * float(np.sum(masses * np.einsum("ei,ei->e", u, u)))
 
 
 def random_state(ac, seed):

@@ -161,3 +161,16 @@ def solve_accelerations(
         morphing_moment_m3=m3,
         morphing_moment_m4=m4,
     )
+
+
+def element_masses(ac) -> NDArray[np.float64]:
+    """Element masses in the compiled model's order (bodies topologically)."""
+    by_name = {b.name: b for b in ac.bodies}
+    return np.concatenate([by_name[n].mass_elements()[:, 0] for n in ac.body_order])
+
+
+def kinetic_energy(ac, masses, q, qdot, v, w) -> float:
+    """T = 1/2 sum m_e |V_f + omega x r_e + v'_e|^2 (docs/physics.md section 6)."""
+    pos, _, _, vel, _ = ac.compile().element_kinematics(q, qdot, np.zeros_like(q))
+    u = v[None, :] + np.cross(w[None, :], pos) + vel
+    return 0.5 * float(np.sum(masses * np.einsum("ei,ei->e", u, u)))

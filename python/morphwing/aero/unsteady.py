@@ -68,12 +68,19 @@ class WakeOptions:
             line (default 0.25; 0 never merges): the far wake in fewer,
             longer rings, its cost growing with the logarithm of its
             length.
+        step: in a flight (``simulate(aero="unsteady")``), the wake's own
+            step, s: a row is shed at each accepted step ending at a whole
+            multiple of it, and the wake holds between (default: the flight's
+            step; a whole multiple of it). Its rows, |V| step long, set the
+            wake's resolution; the flight's step then only sets RK4's.
+            :func:`fly_prescribed` sheds every step and refuses it.
     """
 
     free: bool = False
     core_radius: float | None = None
     max_rows: int = 200
     coarsen: float = 0.25
+    step: float | None = None
 
     def __post_init__(self) -> None:
         if self.core_radius is not None and not (math.isfinite(self.core_radius) and self.core_radius >= 0.0):
@@ -81,6 +88,10 @@ class WakeOptions:
         ok = isinstance(self.coarsen, int | float) and not isinstance(self.coarsen, bool)
         if not (ok and 0.0 <= self.coarsen <= 1.0):
             raise InputError(f"coarsen = {self.coarsen!r} is invalid: it must be within [0, 1] (0: never)")
+        if self.step is not None and not (
+            isinstance(self.step, int | float) and math.isfinite(self.step) and self.step > 0.0
+        ):
+            raise InputError(f"step = {self.step!r} is invalid: the wake's step must be a number of seconds > 0")
         if isinstance(self.max_rows, bool) or not isinstance(self.max_rows, int) or self.max_rows < 0:
             raise InputError(
                 f"max_rows = {self.max_rows!r} is invalid: it must be an integer >= 0 (0: no limit)"
@@ -351,6 +362,11 @@ def fly_prescribed(
     _positive("density", density)
     check_unsteady_surfaces(aircraft)
     wake = wake or WakeOptions()
+    if wake.step is not None:
+        raise InputError(
+            f"wake.step = {wake.step!r} is invalid here: fly_prescribed sheds a row every step dt "
+            "(the wake's step is an option of a flight, simulate(aero='unsteady'))"
+        )
     steps = round(t_end / dt) + 1
     times = np.arange(steps) * dt
     nj = len(aircraft.joint_names)

@@ -236,9 +236,16 @@ def flight_kernel(
                 "flight and needs that step, > 0 s"
             )
         wake = lattice.wake or WakeOptions()
+        step = float(dt) if wake.step is None else float(wake.step)
+        multiple = step / float(dt)
+        if abs(multiple - round(multiple)) > 1e-6 or round(multiple) < 1:
+            raise InputError(
+                f"wake.step = {wake.step!r} is invalid: the wake's step must be a whole multiple of the "
+                f"flight's step dt = {dt:g} s"
+            )
         unsteady = dict(
-            dt=float(dt),
-            steps=int(steps),
+            dt=step,
+            steps=int(math.ceil(steps / round(multiple))),
             wake_free=wake.free,
             wake_core_radius=wake_core_radius(aircraft, wake),
             wake_max_rows=wake.max_rows,

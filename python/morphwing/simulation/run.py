@@ -252,12 +252,21 @@ def simulate(
     trimmed = spec if isinstance(spec, TrimResult) else None
     stepped = False  # whether the unsteady lattice's step is chosen
 
+    wake = aero.wake if isinstance(aero, LatticeOptions) else None
+    shed_step = wake.step if wake is not None else None
+
     def wake_step(speed: float, q: Vector) -> None:
         """The unsteady lattice's step at ``speed``: the given one checked,
         else the maneuver's divided until its rows are short enough."""
         nonlocal dt, output_dt, stepped
         chords = strip_chords(aircraft, q)
-        if dt_given:
+        if shed_step is not None:
+            check_wake_step(shed_step, speed, chords)
+            if not dt_given:  # the largest step no longer than the maneuver's that divides it
+                dt = shed_step / math.ceil(shed_step / dt - 1e-9)
+                if not output_given:
+                    output_dt = dt * max(1, round(OUTPUT_DT / dt))
+        elif dt_given:
             check_wake_step(dt, speed, chords)
         elif speed > 0.0:
             dt /= math.ceil(dt / largest_wake_step(speed, chords) - 1e-9)
@@ -274,7 +283,7 @@ def simulate(
             spec.altitude,
             alpha_limit_deg=alpha_limit_deg,
             aero="unsteady" if mode == "unsteady" else "quasi-steady",
-            dt=dt,
+            dt=shed_step or dt,
         )
     nj = len(aircraft.joint_names)
     state: dict[str, Any] = {

@@ -36,10 +36,12 @@ use std::sync::Arc;
 pub struct UnsteadyOptions {
     /// The shed wake.
     pub wake: WakeOptions,
-    /// The flight's fixed time step, s: one wake row is shed per step.
+    /// The wake's step, s: one wake row is shed at each accepted step of the
+    /// flight that ends at a whole multiple of it (the flight's step, or a
+    /// whole multiple of that).
     pub dt: f64,
-    /// Steps the flight will take (to refuse, before allocating, a wake
-    /// that would not fit in memory).
+    /// Rows the flight will shed (to refuse, before allocating, a wake that
+    /// would not fit in memory).
     pub steps: usize,
 }
 
@@ -442,7 +444,11 @@ impl Aerodynamics for Unsteady {
         Some((l.wake_nodes(), l.wake_gamma().to_vec(), l.n_strips()))
     }
 
-    fn advance(&mut self, _t: f64, m: &Motion<'_>) -> CoreResult<()> {
+    fn advance(&mut self, t: f64, m: &Motion<'_>) -> CoreResult<()> {
+        let k = t / self.options.dt;
+        if !t.is_finite() || (k - k.round()).abs() > 1e-6 {
+            return Ok(()); // not a step of the wake: the committed wake holds
+        }
         self.solve(m, false)?;
         self.lattice.shed(self.options.dt, &m.rotation, m.position)?;
         let pose = make_pose(&self.corners[0], &self.rates[0], m, m.rotation, m.position);
