@@ -91,7 +91,7 @@ class WakeOptions:
         if self.step is not None and not (
             isinstance(self.step, int | float) and math.isfinite(self.step) and self.step > 0.0
         ):
-            raise InputError(f"step = {self.step!r} is invalid: the wake's step must be a number of seconds > 0")
+            raise InputError(f"step = {self.step!r} is invalid: the wake's step must be a time > 0 s")
         if isinstance(self.max_rows, bool) or not isinstance(self.max_rows, int) or self.max_rows < 0:
             raise InputError(
                 f"max_rows = {self.max_rows!r} is invalid: it must be an integer >= 0 (0: no limit)"

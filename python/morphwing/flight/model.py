@@ -245,7 +245,7 @@ def flight_kernel(
             )
         unsteady = dict(
             dt=step,
-            steps=int(math.ceil(steps / round(multiple))),
+            steps=math.ceil(steps / round(multiple)),
             wake_free=wake.free,
             wake_core_radius=wake_core_radius(aircraft, wake),
             wake_max_rows=wake.max_rows,
