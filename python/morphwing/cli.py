@@ -261,6 +261,11 @@ def _run_parser(sub: argparse._SubParsersAction) -> None:
         "the air every step (RK4, at a step that sheds rows no longer than half the shortest strip chord)",
     )
     p.add_argument(
+        "--wake-at",
+        help="with --aero unsteady: comma-separated times (s) at which to write the lattice and its wake "
+        "(wake_<t>.vtu for ParaView, wake_<t>.png unless --no-plots)",
+    )
+    p.add_argument(
         "--method", default="rk4", help="rk4 (default) or a scipy solve_ivp method (RK45, DOP853, ...)"
     )
     p.add_argument("--no-progress", action="store_true", help="hide the progress bar")
@@ -438,6 +443,13 @@ def _run(args: argparse.Namespace) -> int:
     aircraft = _aircraft(args.aircraft) or gull_wing()
     maneuver = load_maneuver(args.maneuver)
     out = args.out or Path("results") / maneuver.name
+    wake_at: list[float] = []
+    for item in (args.wake_at or "").split(","):
+        if item.strip():
+            try:
+                wake_at.append(float(item))
+            except ValueError:
+                raise InputError(f"--wake-at {args.wake_at!r} is invalid: give times in s (15,16)") from None
     failed = figure_error = None
     figures: list[Path] = []
     with contextlib.ExitStack() as stack:
@@ -454,6 +466,7 @@ def _run(args: argparse.Namespace) -> int:
                 aero=args.aero,
                 method=args.method,
                 progress=False if args.no_progress else None,
+                wake_at=wake_at,
             )
         except SimulationError as e:
             result, failed = e.result, e
@@ -461,6 +474,21 @@ def _run(args: argparse.Namespace) -> int:
         # The figures are drawn in the figure processes while the files are written here.
         figures_done = workers.submit(result, out, aircraft) if workers is not None and len(result) else None
         written = [result.save(out / f"result.{f}").name for f in formats]
+        for t_w, snapshot in sorted(result.wakes.items()):
+            written.append(snapshot.write_vtk(out / f"wake_{t_w:g}.vtu").name)
+            if not args.no_plots:
+                import matplotlib.pyplot as plt
+
+                from .plotting import plot_wake
+
+                fig = plot_wake(
+                    snapshot,
+                    title=f"{maneuver.name}: the lattice and its near wake at {t_w:g} s",
+                    extent=3.0 * aircraft.reference.span,
+                )
+                fig.savefig(out / f"wake_{t_w:g}.png", dpi=110)
+                plt.close(fig)
+                written.append(f"wake_{t_w:g}.png")
         summary = _summary(result)
         (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
         text = _summary_text(summary)

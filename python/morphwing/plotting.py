@@ -11,6 +11,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+from .errors import InputError
+
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
@@ -106,13 +108,17 @@ def plot_aircraft(aircraft, q=None, title: str | None = None) -> Figure:
     return fig
 
 
-def plot_wake(snapshot, title: str | None = None) -> Figure:
+def plot_wake(snapshot, title: str | None = None, extent: float | None = None) -> Figure:
     """The lattice and its shed wake at one instant (a
     :class:`~morphwing.aero.unsteady.WakeSnapshot`) in 3D, earth axes drawn
     with z up: the panels grey, the wake rings coloured by their
-    circulation (m^2/s)."""
+    circulation (m^2/s). ``extent`` (m): draw only the wake rings whose
+    nodes all lie within that distance of the lattice's centre (a flight's
+    near wake; default the whole wake)."""
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
+    if extent is not None and not (math.isfinite(extent) and extent > 0.0):
+        raise InputError(f"extent = {extent!r} is invalid: it must be a distance > 0 m")
     up = np.array([1.0, 1.0, -1.0])
     fig = plt.figure(figsize=(9.0, 6.0))
     fig.subplots_adjust(left=0.0, right=1.0, bottom=0.1, top=0.95)
@@ -121,8 +127,13 @@ def plot_wake(snapshot, title: str | None = None) -> Figure:
     ax.add_collection3d(Poly3DCollection(quads, facecolor="0.75", edgecolor="0.3", linewidths=0.2))
     pts = [quads.reshape(-1, 3)]
     g = snapshot.wake_gamma
+    if g.size and extent is not None:
+        centre = snapshot.panel_corners.reshape(-1, 3).mean(axis=0)
+        far = np.linalg.norm(snapshot.wake_nodes - centre, axis=-1).max(axis=(1, 2))  # per node row
+        rows = int(np.argmax(far > extent)) if np.any(far > extent) else len(far)
+        g = g[: max(rows - 1, 0)]
     if g.size:
-        nd = snapshot.wake_nodes * up
+        nd = snapshot.wake_nodes[: g.shape[0] + 1] * up
         wq = np.stack([nd[:-1, :, 0], nd[:-1, :, 1], nd[1:, :, 1], nd[1:, :, 0]], axis=2).reshape(-1, 4, 3)
         lim = float(np.abs(g).max()) or 1.0
         cmap = plt.get_cmap("coolwarm")

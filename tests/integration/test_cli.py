@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -131,3 +132,28 @@ def test_the_shipped_aircraft_is_named_on_every_command(tmp_path, capsys):
         main(["plot", str(out / "result.nc"), "--aircraft", "gull-wing", "--out", str(tmp_path / "p")]) == 0
     )
     assert main(["aero", "no-such-aircraft", "--speed", "70", "--alpha-deg", "2"]) == 2
+
+
+def test_run_on_the_unsteady_lattice_writes_its_wake(tmp_path, capsys):
+    """morphwing run --aero unsteady --wake-at: the run on the unsteady
+    lattice (its step chosen for the wake, in the summary), the wake at each
+    time as a VTK file and a figure; a bad time list is one line of error."""
+    import re
+
+    text = (Path(mw.__file__).parent / "data" / "gull_wing.toml").read_text()
+    coarse = re.sub(
+        r"^(chordwise|spanwise) = (\d+)",
+        lambda m: f"{m[1]} = {3 if m[1] == 'chordwise' else max(2, int(m[2]) // 3)}",
+        text,
+        flags=re.M,
+    )
+    (tmp_path / "coarse.toml").write_text(coarse)
+    out = tmp_path / "out"
+    args = ["run", "flatten", "--aircraft", str(tmp_path / "coarse.toml"), "--aero", "unsteady"]
+    assert main([*args, "--t-end", "0.05", "--wake-at", "0.05", "--out", str(out), "--no-progress"]) == 0
+    assert (out / "wake_0.05.vtu").is_file() and (out / "wake_0.05.png").is_file()
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["aero"] == "unsteady"
+    capsys.readouterr()
+    assert main([*args, "--t-end", "0.05", "--wake-at", "soon", "--out", str(out)]) == 2
+    assert "--wake-at 'soon' is invalid" in capsys.readouterr().err

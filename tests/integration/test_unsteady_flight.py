@@ -269,3 +269,38 @@ def test_bad_input_is_refused_with_the_rule(coarse_gull):
     data["surface"][0]["wake"] = False
     with pytest.raises(InputError, match="wake = false"):
         FlightModel(parse_aircraft(data), aero="unsteady", dt=1e-3, steps=1)
+
+
+def test_the_wake_of_a_flight_is_kept_drawn_and_written(coarse_gull, tmp_path):
+    """simulate(wake_at=...) keeps the lattice and its wake at the steps
+    nearest the times asked for: the lattice where the flight put it (its
+    centre at the recorded position), the newest wake row on the shedding
+    lines behind the trailing edges, the rings' circulations the bound
+    legs' summed from the leading edge; a VTK file ParaView reads and a
+    figure of the near wake."""
+    meshio = pytest.importorskip("meshio")
+    from morphwing.plotting import plot_wake
+
+    r = mw.simulate(coarse_gull, "flatten", t_end=0.05, aero="unsteady", wake_at=[0.02, 0.05], progress=False)
+    assert sorted(r.wakes) == [0.02, 0.05]
+    snap = r.wakes[0.05]
+    n = len(coarse_gull.strip_of_panel())
+    assert snap.panel_corners.shape == (n, 4, 3) and snap.gamma.shape == (n,)
+    rows, ns = snap.wake_gamma.shape
+    assert snap.wake_nodes.shape == (rows + 1, ns, 2, 3) and ns == len(set(coarse_gull.strip_of_panel()))
+    # the lattice flew with the body: O at the recorded position
+    body = coarse_gull.panel_corners(r.q[-1]).reshape(-1, 3)
+    earth = snap.panel_corners.reshape(-1, 3)
+    rot = mw.flight.quaternion_to_matrix(r.attitude[-1])
+    np.testing.assert_allclose(earth, body @ rot.T + r.position_ned[-1], atol=1e-12)
+    # the newest row lies behind the trailing edges (earth x decreasing backwards in level flight)
+    assert snap.wake_nodes[0, :, :, 0].max() < earth[:, 0].max()
+    path = snap.write_vtk(tmp_path / "wake.vtu")
+    mesh = meshio.read(path)
+    assert mesh.cell_data["circulation"][0].size == n + rows * ns
+    fig = plot_wake(snap, extent=3.0 * coarse_gull.reference.span)
+    assert fig.axes
+    with pytest.raises(InputError, match="only aero = 'unsteady' sheds a wake"):
+        mw.simulate(coarse_gull, "flatten", t_end=0.05, wake_at=[0.02], progress=False)
+    with pytest.raises(InputError, match=r"a wake time must lie within \[0, 0.05\] s"):
+        mw.simulate(coarse_gull, "flatten", t_end=0.05, aero="unsteady", wake_at=[0.1], progress=False)

@@ -56,10 +56,33 @@ def progress_bar(total: float, enabled: bool | None, desc: str):
     )
 
 
-def run_rk4(flight, recorder, x0, t_end, *, dt, output_dt, alpha_limit, v0, progress, attrs, **_):
+def wake_snapshot(flight: FlightModel, t: float, x: Vector):
+    """The lattice and the shed wake of ``flight``'s unsteady lattice at its
+    last evaluation, state ``x`` (earth = NED axes)."""
+    from ..aero.unsteady import WakeSnapshot
+    from ..flight.model import quaternion_to_matrix
+
+    lay = flight.layout
+    ac = flight.aircraft
+    rot = quaternion_to_matrix(x[lay.attitude])
+    corners = ac.panel_corners(x[lay.q]) @ rot.T + x[lay.position_ned]
+    bound = np.asarray(flight.kernel.circulation(), dtype=float)
+    strips = ac.strip_of_panel()
+    gamma = np.empty_like(bound)
+    for s in np.unique(strips):  # the rings' circulations: the bound legs' summed from the leading edge
+        idx = np.nonzero(strips == s)[0]
+        gamma[idx] = np.cumsum(bound[idx])
+    nodes, wake_gamma = flight.kernel.wake()
+    return WakeSnapshot(
+        time=float(t), panel_corners=corners, gamma=gamma, wake_nodes=nodes, wake_gamma=wake_gamma
+    )
+
+
+def run_rk4(flight, recorder, x0, t_end, *, dt, output_dt, alpha_limit, v0, progress, attrs, wake_at=(), **_):
     """RK4 at the fixed step ``dt`` from ``x0`` to ``t_end``, recording every
     ``output_dt`` into ``recorder(n)`` (``add`` per output time, ``result``
-    at the end), stopping at the first failure with its time and reason."""
+    at the end), stopping at the first failure with its time and reason;
+    with an unsteady lattice, the wake at the steps nearest ``wake_at``."""
     n = round(t_end / dt)
     if abs(n * dt - t_end) > 1e-9 * t_end:
         raise InputError(f"dt = {dt:g} s must divide t_end = {t_end:g} s")
@@ -75,6 +98,8 @@ def run_rk4(flight, recorder, x0, t_end, *, dt, output_dt, alpha_limit, v0, prog
     t = 0.0
     bar = progress_bar(t_end, progress, f"{attrs['maneuver'] or 'simulation'} ({attrs['aero']})")
     recorded = False  # whether the state at t is in the record
+    snap_steps = {round(t_w / dt): float(t_w) for t_w in wake_at}
+    wakes = {}
     try:
         for k in range(n + 1):
             t = round(k * dt, 12)  # grid times exact to 1e-12 s, so commands at them line up
@@ -89,6 +114,8 @@ def run_rk4(flight, recorder, x0, t_end, *, dt, output_dt, alpha_limit, v0, prog
                     recorded = True
                 else:
                     k1 = flight.derivative_at(t, x, qdd)
+                if k in snap_steps:
+                    wakes[snap_steps[k]] = wake_snapshot(flight, t, x)
             except MorphwingError as e:
                 reason = f"{type(e).__name__}: {e}"
                 break
@@ -117,6 +144,7 @@ def run_rk4(flight, recorder, x0, t_end, *, dt, output_dt, alpha_limit, v0, prog
         bar.close()
     attrs["lattice_stats"] = dict(flight.kernel.stats())
     result = rec.result(attrs)
+    result.wakes = wakes
     if reason is not None:
         result.status, result.failure_time, result.failure_reason = "failed", t, reason
     return result

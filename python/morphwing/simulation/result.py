@@ -65,6 +65,10 @@ class SimulationResult:
     status: str = "completed"
     failure_time: float | None = None
     failure_reason: str | None = None
+    #: With ``aero="unsteady"``: the lattice and its wake at each time asked
+    #: for (``simulate(wake_at=...)``, the step nearest it), by that time
+    #: (:class:`~morphwing.aero.unsteady.WakeSnapshot`, earth axes = NED).
+    wakes: dict[float, Any] = field(default_factory=dict)
 
     def __getattr__(self, name: str) -> Array:
         data = self.__dict__.get("data")

@@ -38,7 +38,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -161,6 +161,7 @@ def simulate(
     progress: bool | None = None,
     raise_on_failure: bool = True,
     hessian: bool = True,
+    wake_at: Sequence[float] = (),
 ) -> SimulationResult:
     """Fly ``aircraft`` through ``maneuver`` and record everything.
 
@@ -202,6 +203,10 @@ def simulate(
             in the element accelerations of the equations of motion (F1, M4)
             and in the joint loads (the paper's Eq. 34), so that the cost of
             the approximation can be seen against an exact run.
+        wake_at: with ``aero="unsteady"``, times (s) at which to keep the
+            lattice and its wake (``result.wakes``, at the steps nearest
+            them; ``WakeSnapshot.write_vtk`` for ParaView,
+            :func:`morphwing.plotting.plot_wake` for a figure).
     """
     man = as_maneuver(maneuver) if maneuver is not None and not callable(maneuver) else None
     if maneuver is not None and callable(maneuver) and not isinstance(maneuver, Maneuver):
@@ -235,6 +240,15 @@ def simulate(
     if not isinstance(aero, LatticeOptions) and aero not in FLIGHT_AERO_MODES:
         raise InputError(f"aero = {aero!r} is invalid: choose one of {', '.join(FLIGHT_AERO_MODES)}")
     mode = aero if isinstance(aero, str) else aero.mode
+    try:
+        wake_at = tuple(float(t) for t in wake_at)
+    except (TypeError, ValueError):
+        raise InputError(f"wake_at = {wake_at!r} is invalid: give times in seconds") from None
+    if wake_at and mode != "unsteady":
+        raise InputError(f"wake_at = {list(wake_at)} is invalid: only aero = 'unsteady' sheds a wake")
+    outside = [t for t in wake_at if not (math.isfinite(t) and 0.0 <= t <= t_end)]
+    if outside:
+        raise InputError(f"wake_at: {outside} is invalid: a wake time must lie within [0, {t_end:g}] s")
     if mode == "unsteady" and method != "rk4":
         raise InputError(
             f"method = {method!r} is invalid with aero = 'unsteady': the wake sheds one row per step of a "
@@ -389,6 +403,7 @@ def simulate(
         v0=v0,
         progress=progress,
         attrs=attrs,
+        **({"wake_at": wake_at} if wake_at else {}),
     )
     if result.status == "failed" and raise_on_failure:
         raise SimulationError(

@@ -1265,7 +1265,8 @@ impl UnsteadyLattice {
     /// ([`Self::gamma_rate`]) and per unit body acceleration
     /// ([`Self::unit_rates`]), from `A dG/dt = d/dt (b - A G)` at fixed `G`
     /// solved with this instant's system ([`Rates`] says how each part of
-    /// the derivative is taken). Without, the rate is zero.
+    /// the derivative is taken). Without, the circulations alone (what a
+    /// shedding needs): the rates and the forces keep their last values.
     pub fn solve_flight(
         &mut self,
         pose: &Pose<'_>,
@@ -1403,7 +1404,11 @@ impl UnsteadyLattice {
         }
         let mut groups: Vec<Group<'_>> = vec![Group {
             pose,
-            points: colloc.iter().chain(&fpts).copied().collect(),
+            points: if rates.is_some() {
+                colloc.iter().chain(&fpts).copied().collect()
+            } else {
+                colloc.clone()
+            },
             line: self.shed_line.clone(),
         }];
         let mut shaped = Vec::new();
@@ -1460,6 +1465,11 @@ impl UnsteadyLattice {
         let mut gamma = b_main.clone();
         system.solve_in_place(&mut gamma, 1);
         check_finite("circulation", &gamma)?;
+        let Some(r) = rates else {
+            self.gamma = gamma;
+            self.solved = true;
+            return Ok(());
+        };
         // their rates per unit body acceleration: b = n . (V + omega x x_c + ...)
         if self.units_generation != self.system_generation {
             let mut units = vec![0.0; 6 * n];
@@ -1477,7 +1487,7 @@ impl UnsteadyLattice {
         }
         // their rate at zero body accelerations: d/dt (b - A G) at fixed G
         let mut rate = vec![0.0; n];
-        if let Some(r) = rates {
+        {
             // the body's motion through the wake: the weighted advanced
             // instants (the shape and the system as now)
             let mut main_weight = 0.0;
