@@ -42,6 +42,14 @@ byte shuffle): 4.2 MB for the 60-s `flatten` (6001 times);
 `result.csv` (`--format nc,csv`) holds the same values as text, 21 MB for
 that run.
 
+**The wake.** A flight on the unsteady lattice (`aero="unsteady"`) keeps the
+lattice and its wake at the times `simulate(..., wake_at=[...])` asks for,
+in `result.wakes` (by time: a `WakeSnapshot` of the panel corners, ring
+circulations, wake nodes and wake ring circulations in NED axes), not in
+the files above; `morphwing run --wake-at` writes each as `wake_<t>.vtu`
+(ParaView) and `wake_<t>.png`. `result.attrs["wake"]` says how the run's
+wake was modelled.
+
 This page is generated from the outputs' one declaration
 (`morphwing.simulation.schema`, and `rust/core/src/record.rs` for the kernel's) by
 `python scripts/outputs_table.py`.
