@@ -304,3 +304,29 @@ def test_the_wake_of_a_flight_is_kept_drawn_and_written(coarse_gull, tmp_path):
         mw.simulate(coarse_gull, "flatten", t_end=0.05, wake_at=[0.02], progress=False)
     with pytest.raises(InputError, match=r"a wake time must lie within \[0, 0.05\] s"):
         mw.simulate(coarse_gull, "flatten", t_end=0.05, aero="unsteady", wake_at=[0.1], progress=False)
+
+
+def test_a_free_wake_sinks_behind_the_flying_aircraft(coarse_gull):
+    """Helmholtz: a free wake moves with the flow, and behind a lifting wing
+    the flow is the downwash: flown 0.05 s on a free wake, the gull-wing's
+    wake rows shed in flight lie below (NED z larger) those of the same
+    flight's prescribed wake, the older the lower (by 9 cm after 0.05 s,
+    measured), while the aircraft's
+    motion differs by less than 1e-3 of its speed (the downwash moves the
+    wake, not the lift)."""
+    free = LatticeOptions(mode="unsteady", wake=mw.WakeOptions(free=True))
+    runs = {}
+    for name, aero in (("free", free), ("prescribed", "unsteady")):
+        runs[name] = mw.simulate(
+            coarse_gull, "flatten", t_end=0.05, aero=aero, wake_at=[0.05], progress=False
+        )
+    a, b = runs["free"].wakes[0.05], runs["prescribed"].wakes[0.05]
+    # the rows shed in flight, within 0.05 s of travel of the shedding line
+    travel = np.linalg.norm(b.wake_nodes[:, :, :, :] - b.wake_nodes[0], axis=-1).max(axis=(1, 2))
+    rows = int(np.count_nonzero(travel < 0.05 * 70.0))
+    sink = (a.wake_nodes[1:rows, :, :, 2] - b.wake_nodes[1:rows, :, :, 2]).mean(axis=(1, 2))
+    assert rows > 10 and np.all(sink > 0.0)
+    assert np.all(np.diff(sink) > 0.0)
+    assert runs["free"].attrs["wake"].endswith("free (moved by the induced velocity)")
+    v_free, v_fixed = runs["free"].velocity_body[-1], runs["prescribed"].velocity_body[-1]
+    assert np.abs(v_free - v_fixed).max() < 1e-3 * np.linalg.norm(v_fixed)

@@ -1108,7 +1108,9 @@ impl UnsteadyLattice {
         }
         let ns = self.n_strips();
         if self.options.free {
-            // the rings in earth axes, then the velocity at every node
+            // the rings in earth axes, then the velocity at every node (the
+            // wake's filaments made afresh: a flight's solves keep them apart)
+            self.wake_filaments();
             let mut bf = Filaments::default();
             let mut bound = std::mem::take(&mut self.bound_fil);
             self.bound_filaments(&self.gamma.clone(), &mut bound);
@@ -1977,5 +1979,93 @@ mod tests {
         inst.rotation = I3;
         inst.density = 0.0;
         assert!(ul.solve(&inst).is_err());
+    }
+
+    /// docs/physics.md section 5, the unsteady lattice in flight: the wake
+    /// of a steady flight flown forever is a fixed point of the flight. Solved
+    /// again with that wake, the circulations are the start's; advanced one
+    /// step along the flight path, the wing sees the same wake (its rings all
+    /// carry the trailing-edge circulations: two straight side lines per
+    /// strip), so the rate of the circulations vanishes to round-off.
+    #[test]
+    fn steady_start_is_a_fixed_point() {
+        let (corners, strips) = wing(8.0, 8, 4);
+        let rates = vec![0.0; corners.len()];
+        let vel = [10.0, 0.0, 0.5];
+        let dt = 0.025;
+        let opts = WakeOptions {
+            coarsen: 0.25,
+            ..Default::default()
+        };
+        let mut ul = UnsteadyLattice::new(&strips, opts, 10).unwrap();
+        let pose = Pose {
+            corners: &corners,
+            corner_rates: &rates,
+            velocity: vel,
+            omega: [0.0; 3],
+            rotation: I3,
+            position: [0.0; 3],
+        };
+        let off = ul.shed_offsets(&pose, dt);
+        ul.start_steady(&pose, &off, dt, 200).unwrap();
+        assert!(ul.wake_rows() < 200 && ul.has_far_wake());
+        let g0 = ul.gamma().to_vec();
+        let big = g0.iter().fold(0.0f64, |a, g| a.max(g.abs()));
+        ul.solve_flight(&pose, &off, 1.2, None).unwrap();
+        let moved = ul
+            .gamma()
+            .iter()
+            .zip(&g0)
+            .fold(0.0f64, |a, (g, h)| a.max((g - h).abs()));
+        assert!(moved < 1e-12 * big, "{moved}");
+        let advanced = Pose {
+            position: scale(vel, dt),
+            ..pose
+        };
+        let r = Rates {
+            advanced: vec![(advanced, 1.0 / dt)],
+            shape: None,
+        };
+        ul.solve_flight(&pose, &off, 1.2, Some(&r)).unwrap();
+        let rate = ul.gamma_rate().iter().fold(0.0f64, |a, g| a.max(g.abs()));
+        assert!(rate < 1e-9 * big / dt, "{rate}");
+        assert_eq!(ul.unit_rates().len(), 6 * ul.len());
+    }
+
+    /// The steady start's rows are those the flight's coarsening would have
+    /// left of a wake of equal rows (coarsen applied until nothing merges),
+    /// decided on whole numbers of steps.
+    #[test]
+    fn steady_rows_are_the_flights_coarsening() {
+        let (_, strips) = wing(8.0, 2, 1);
+        let opts = WakeOptions {
+            coarsen: 0.25,
+            max_rows: 0,
+            ..Default::default()
+        };
+        let mut ul = UnsteadyLattice::new(&strips, opts, 10).unwrap();
+        let rows: usize = 120;
+        let ns = ul.n_strips();
+        ul.nodes = (0..=rows)
+            .flat_map(|r| {
+                let x = -(r.saturating_sub(1) as f64);
+                (0..ns).flat_map(move |s| [[x, s as f64, 0.0], [x, s as f64 + 1.0, 0.0]])
+            })
+            .collect();
+        ul.rows = rows;
+        ul.wake_gamma = vec![1.0; rows * ns];
+        loop {
+            let before = ul.rows;
+            ul.coarsen();
+            if ul.rows == before {
+                break;
+            }
+        }
+        let at = coarsened_rows(rows, 0.25);
+        assert_eq!(at.len(), ul.rows + 1);
+        for (r, &k) in at.iter().enumerate() {
+            assert_eq!(-ul.node(r, 0, 0)[0], k);
+        }
+        assert!(at.len() < 40 && at[0] == 0.0 && at[1] == 0.0);
     }
 }

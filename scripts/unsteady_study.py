@@ -1,0 +1,124 @@
+"""The wake's part in the actuator loads: the gull-wing's symmetric flattening
+flown on the quasi-steady and on the unsteady lattice, at actuator
+bandwidths up to the rate limit (docs/paper-reproduction.md, the unsteady
+lattice).
+
+The flattening of the shipped ``flatten`` maneuver (wings and winglets to 0
+at 15 s, back at 20 s) is flown here at 0.5 s and 3.0 s of a 5-s flight:
+before it the aircraft holds a trimmed steady flight, a fixed point of either
+lattice (trimmed on its own lattice), so nothing is lost by starting later.
+Each case prints the peak |Q_j| and |P_j| of the left wing and winglet joints
+and their energies, on both lattices; ``--out`` also writes the figure of the
+joint moments and powers.
+
+    python scripts/unsteady_study.py [--scales 0.5,0.75,1.0] [--out docs/figures]
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import numpy as np
+
+import morphwing as mw
+from morphwing.io.maneuver import parse_maneuver
+
+JOINTS = ("left_wing", "left_winglet")
+
+
+def maneuver(scale: float) -> mw.Maneuver:
+    """The flattening at 0.5 s and its return at 3.0 s, actuators at
+    ``scale`` times their natural frequency."""
+    moved = ["left_wing", "right_wing", "left_winglet", "right_winglet"]
+    return parse_maneuver(
+        {
+            "name": "flatten-early",
+            "t_end": 5.0,
+            "dt": 0.005,
+            "trim": {"speed": 70.0, "altitude": 1000.0},
+            "actuators": {"omega_scale": scale},
+            "command": [
+                {"joints": moved, "t": 0.5, "q_deg": 0.0},
+                {"joints": moved, "t": 3.0, "q_deg": "start"},
+            ],
+            "phase": [
+                {"name": "trimmed", "t0": 0.0, "t1": 0.5},
+                {"name": "flattening", "t0": 0.5, "t1": 3.0},
+                {"name": "return", "t0": 3.0, "t1": 5.0},
+            ],
+        }
+    )
+
+
+def peaks(r: mw.SimulationResult) -> dict[str, float]:
+    """Peak |Q_j| and |P_j|, energy drawn and returned of the left joints,
+    and the trim moment."""
+    out = {}
+    for name in JOINTS:
+        j = r.joint_names.index(name)
+        out[f"{name} Q_trim"] = float(r.joint_moment[0, j])
+        out[f"{name} |Q|max"] = float(np.abs(r.joint_moment[:, j]).max())
+        out[f"{name} |P|max"] = float(np.abs(r.joint_power[:, j]).max())
+        out[f"{name} drawn"] = float(r.joint_energy_drawn[-1, j])
+        out[f"{name} returned"] = float(r.joint_energy_returned[-1, j])
+    return out
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--scales", default="0.5,0.75,1.0", help="actuator bandwidth scales")
+    p.add_argument("--out", type=Path, help="write unsteady_flatten.png and the runs here")
+    args = p.parse_args()
+    ac = mw.gull_wing()
+    runs = {}
+    for scale in (float(s) for s in args.scales.split(",")):
+        for aero in ("quasi-steady", "unsteady"):
+            t0 = time.perf_counter()
+            r = mw.simulate(ac, maneuver(scale), aero=aero, progress=False)
+            wall = time.perf_counter() - t0
+            runs[scale, aero] = r
+            print(
+                f"omega_scale {scale:g}, {aero}: {wall:.1f} s wall for 5 s of flight (dt {r.attrs['dt']:g} s)"
+            )
+    print()
+    print(f"{'case':34s}" + "".join(f"{k:>22s}" for k in peaks(next(iter(runs.values())))))
+    for (scale, aero), r in runs.items():
+        print(f"{f'x{scale:g} {aero}':34s}" + "".join(f"{v:22.4f}" for v in peaks(r).values()))
+    print()
+    for scale in sorted({s for s, _ in runs}):
+        qs, un = peaks(runs[scale, "quasi-steady"]), peaks(runs[scale, "unsteady"])
+        rel = {k: (un[k] - qs[k]) / abs(qs[k]) for k in qs if abs(qs[k]) > 0}
+        print(
+            f"x{scale:g} unsteady vs quasi-steady: "
+            + ", ".join(f"{k} {100 * v:+.2f} %" for k, v in rel.items())
+        )
+    if args.out is not None:
+        import matplotlib.pyplot as plt
+
+        args.out.mkdir(parents=True, exist_ok=True)
+        scales = sorted({s for s, _ in runs})
+        fig, axes = plt.subplots(2, 2, figsize=(11.0, 6.5), sharex=True)
+        for col, name in enumerate(JOINTS):
+            j = ac.joint_names.index(name)
+            for scale, style in zip(scales, ("-", "--", ":", "-.")[: len(scales)], strict=True):
+                for aero, color in (("quasi-steady", "tab:blue"), ("unsteady", "tab:red")):
+                    r = runs[scale, aero]
+                    label = f"{aero}, bandwidth x{scale:g}"
+                    axes[0, col].plot(r.time, r.joint_moment[:, j], style, color=color, lw=1.0, label=label)
+                    axes[1, col].plot(r.time, r.joint_power[:, j], style, color=color, lw=1.0, label=label)
+            axes[0, col].set_title(f"{name}: joint moment Q_j (N m)")
+            axes[1, col].set_title(f"{name}: joint power P_j (W)")
+            axes[1, col].set_xlabel("t (s)")
+            for ax in axes[:, col]:
+                ax.grid(alpha=0.3)
+                ax.set_xlim(0.3, 4.5)
+        axes[0, 0].legend(fontsize=7)
+        fig.tight_layout()
+        fig.savefig(args.out / "unsteady_flatten.png", dpi=110)
+        print(f"wrote {args.out / 'unsteady_flatten.png'}")
+
+
+if __name__ == "__main__":
+    main()
