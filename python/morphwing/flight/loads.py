@@ -231,7 +231,15 @@ def joint_loads(
     if np.any(rows["density"] < 0.0):
         raise InputError(f"density = {density!r} is invalid: it must be a finite number >= 0 kg/m^3")
     if aero not in AERO_MODES:
-        raise InputError(f"aero = {aero!r} is invalid: choose one of {', '.join(AERO_MODES)}")
+        raise InputError(
+            f"aero = {aero!r} is invalid: choose one of {', '.join(AERO_MODES)}"
+            + (
+                " (the unsteady lattice's loads depend on its wake, a state of a flight: "
+                "simulate(aero='unsteady') records them)"
+                if aero == "unsteady"
+                else ""
+            )
+        )
     kernel = flight_kernel(
         aircraft, None if aero == "none" else LatticeOptions(mode=aero), gravity=gravity, hessian=hessian
     )

@@ -800,7 +800,15 @@ class _Plant:
         density: float | None,
     ) -> None:
         if aero not in AERO_MODES:
-            raise InputError(f"aero = {aero!r} is invalid: choose one of {', '.join(AERO_MODES)}")
+            raise InputError(
+                f"aero = {aero!r} is invalid: choose one of {', '.join(AERO_MODES)}"
+                + (
+                    " (the unsteady lattice's loads depend on its wake, a state of a flight: "
+                    "simulate(aero='unsteady') records them)"
+                    if aero == "unsteady"
+                    else ""
+                )
+            )
         if commands not in ("inputs", "frozen"):
             raise InputError(
                 f"commands = {commands!r} is invalid: 'inputs' (joints and actuators as states, their "

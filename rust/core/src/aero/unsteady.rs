@@ -14,13 +14,15 @@
 //!   fixed `G`, nothing lagged: its part in the body accelerations is the
 //!   six unit solutions `A^-1 [n, x_c x n]` (an apparent mass the coupled
 //!   solve moves to its left-hand side); the rest, with the body
-//!   accelerations zero, a central difference along the motion (the pose,
-//!   the joints' `q +- h qdot` and `qdot +- h qddot`).
-//! * **[`Aerodynamics::advance`]** solves the accepted state, sheds its
-//!   trailing-edge circulations as a new wake row (a free wake's nodes
-//!   moved with the velocity there) and places the next step's shedding
-//!   lines a quarter of the air's travel over a step behind the trailing
-//!   edges.
+//!   accelerations zero, the body's motion through the wake as its mean
+//!   over one wake step (the instant advanced one step) and the joints'
+//!   motion as a forward difference (`q + h qdot`, `qdot + h qddot`; see
+//!   [`crate::vlm::unsteady::Rates`]).
+//! * **[`Aerodynamics::advance`]**, at each accepted step ending a wake step,
+//!   solves the accepted state, sheds its trailing-edge circulations as a
+//!   new wake row (a free wake's nodes moved with the velocity there) and
+//!   places the shedding lines again if the air's velocity past the trailing
+//!   edges has changed by more than 10 %.
 //! * **The start** is a steady flight flown forever: at the first
 //!   evaluation the wake is laid along the path of the shedding lines and
 //!   solved with the rings ([`UnsteadyLattice::start_steady`]).
@@ -45,8 +47,8 @@ pub struct UnsteadyOptions {
     pub steps: usize,
 }
 
-/// Largest displacement of a lattice point over the central difference of
-/// the rate along the joints' motion, in shortest bound-leg lengths.
+/// Largest displacement of a lattice point over the difference of the rate
+/// along the joints' motion, in shortest bound-leg lengths.
 const SHIFT: f64 = 1e-5;
 
 /// The unsteady lattice as the flight kernel's aerodynamic stage.
@@ -68,9 +70,9 @@ pub struct Unsteady {
     shortest: f64,
     poses: Poses,
     /// Scratch: corners and corner rates of the instant, and of the
-    /// instants shifted back and forward.
-    corners: [Vec<f64>; 3],
-    rates: [Vec<f64>; 3],
+    /// instant with its joints moved on.
+    corners: [Vec<f64>; 2],
+    rates: [Vec<f64>; 2],
     /// The last evaluation: the potential-jump rates at zero body
     /// acceleration (`n`) and per unit acceleration (`n x 6`), the density,
     /// the Kutta-Joukowski forces and the bound circulations.
@@ -166,8 +168,8 @@ impl Unsteady {
             centroid0,
             shortest,
             poses,
-            corners: [vec![0.0; 12 * n], vec![0.0; 12 * n], vec![0.0; 12 * n]],
-            rates: [vec![0.0; 12 * n], vec![0.0; 12 * n], vec![0.0; 12 * n]],
+            corners: [vec![0.0; 12 * n], vec![0.0; 12 * n]],
+            rates: [vec![0.0; 12 * n], vec![0.0; 12 * n]],
             jump0: vec![0.0; n],
             jump_units: vec![0.0; 6 * n],
             density: None,
@@ -231,7 +233,7 @@ impl Unsteady {
         // the body's motion through the wake: its mean over the flight's
         // step (the instant advanced one step at zero body accelerations),
         // the rate of the lattice's own shedding; the shape's motion by a
-        // central difference
+        // forward difference
         let dt = self.options.dt;
         let advance = |k: f64| {
             let t = k * dt;
@@ -256,11 +258,9 @@ impl Unsteady {
             } else {
                 1e-4
             };
-            for (k, sign) in [(1usize, -1.0), (2, 1.0)] {
-                let qs: Vec<f64> = (0..nj).map(|j| m.q[j] + sign * h * m.qdot[j]).collect();
-                let rs: Vec<f64> = (0..nj).map(|j| m.qdot[j] + sign * h * m.qddot[j]).collect();
-                self.pose_corners(k, &qs, &rs)?;
-            }
+            let qs: Vec<f64> = (0..nj).map(|j| m.q[j] + h * m.qdot[j]).collect();
+            let rs: Vec<f64> = (0..nj).map(|j| m.qdot[j] + h * m.qddot[j]).collect();
+            self.pose_corners(1, &qs, &rs)?;
         }
         let (c0, r0) = (&self.corners[0], &self.rates[0]);
         let pose = make_pose(c0, r0, m, m.rotation, m.position);
@@ -269,7 +269,6 @@ impl Unsteady {
             shape: moving.then(|| {
                 (
                     make_pose(&self.corners[1], &self.rates[1], m, m.rotation, m.position),
-                    make_pose(&self.corners[2], &self.rates[2], m, m.rotation, m.position),
                     h,
                 )
             }),

@@ -385,13 +385,15 @@ impl Pose<'_> {
 ///   panel chord from the trailing edge's collocation points, a wash far
 ///   from linear within the step; its mean rate over the step is the
 ///   lattice's, as the shedding scheme is.
-/// * The shape's motion (`shape`: the instant with the joints moved by
-///   `-h` and `+h` seconds along their motion, the body held): a central
-///   difference, the joints being slow against the air.
+/// * The shape's motion (`shape`: the instant with the joints moved by `h`
+///   seconds along their motion, the body held, and `h`): a forward
+///   difference over a displacement of the lattice's points far below its
+///   panels (the joints are slow against the air), both residuals `b - A G`
+///   summed the same way.
 #[derive(Debug, Clone)]
 pub struct Rates<'a> {
     pub advanced: Vec<(Pose<'a>, f64)>,
-    pub shape: Option<(Pose<'a>, Pose<'a>, f64)>,
+    pub shape: Option<(Pose<'a>, f64)>,
 }
 
 /// Corner weights of the collocation point (three-quarter chord, mid-span)
@@ -1296,14 +1298,13 @@ impl UnsteadyLattice {
                     });
                 }
             }
-            if let Some((m, p, h)) = &r.shape {
-                m.check(self.n)?;
+            if let Some((p, h)) = &r.shape {
                 p.check(self.n)?;
                 if !(h.is_finite() && *h > 0.0) {
                     return Err(CoreError::InvalidArgument {
                         name: "h",
                         value: *h,
-                        rule: "the step of the shape's central difference must be finite and > 0 s",
+                        rule: "the step of the shape's difference must be finite and > 0 s",
                     });
                 }
             }
@@ -1422,16 +1423,14 @@ impl UnsteadyLattice {
                     line: self.shed_line.clone(),
                 });
             }
-            if let Some((m, p, _)) = &r.shape {
-                for ps in [m, p] {
-                    let (c, nr, rings, line) = self.geometry_of(lat, ps, offsets)?;
-                    groups.push(Group {
-                        pose: ps,
-                        points: c.clone(),
-                        line,
-                    });
-                    shaped.push((ps, c, nr, rings));
-                }
+            if let Some((ps, _)) = &r.shape {
+                let (c, nr, rings, line) = self.geometry_of(lat, ps, offsets)?;
+                groups.push(Group {
+                    pose: ps,
+                    points: c.clone(),
+                    line,
+                });
+                shaped.push((ps, c, nr, rings));
             }
         }
         // the wake's velocity at every point, body axes of its instant: the
@@ -1503,26 +1502,28 @@ impl UnsteadyLattice {
             for i in 0..n {
                 rate[i] += main_weight * b_main[i];
             }
-            // the shape's motion: a central difference, the body held
-            if let Some((.., h)) = &r.shape {
-                let first = 1 + r.advanced.len();
-                for (k, (ps, c, nr, rings)) in shaped.iter().enumerate() {
-                    let sign = if k == 0 { -1.0 } else { 1.0 };
-                    let b = onset_wash(ps, c, nr, &w[spans[first + k].clone()]);
-                    let mut ag = vec![[0.0; 3]; n];
-                    if let Some(rg) = rings {
-                        self.bound_filaments_of(rg, &gamma, &mut fil);
-                        fil.add_velocity(c, delta, &mut ag);
-                    }
-                    for i in 0..n {
-                        // a shape like this one has this one's A G = b_main
-                        let ag_i = if rings.is_some() {
-                            dot(ag[i], nr[i])
-                        } else {
-                            b_main[i]
-                        };
-                        rate[i] += sign * (b[i] - ag_i) / (2.0 * h);
-                    }
+            // the shape's motion: a forward difference, the body held
+            if let Some((_, h)) = &r.shape {
+                let (ps, c, nr, rings) = &shaped[0];
+                let b = onset_wash(ps, c, nr, &w[spans[1 + r.advanced.len()].clone()]);
+                let (ag_moved, ag_here) = if let Some(rg) = rings {
+                    // both A G by the same sum, so that their round-off cancels
+                    let mut moved = vec![[0.0; 3]; n];
+                    self.bound_filaments_of(rg, &gamma, &mut fil);
+                    fil.add_velocity(c, delta, &mut moved);
+                    let mut here = vec![[0.0; 3]; n];
+                    self.bound_filaments(&gamma, &mut fil);
+                    fil.add_velocity(&colloc, delta, &mut here);
+                    (
+                        (0..n).map(|i| dot(moved[i], nr[i])).collect::<Vec<_>>(),
+                        (0..n).map(|i| dot(here[i], normal[i])).collect::<Vec<_>>(),
+                    )
+                } else {
+                    // the same shape: the same A G (its b)
+                    (b_main.clone(), b_main.clone())
+                };
+                for i in 0..n {
+                    rate[i] += ((b[i] - ag_moved[i]) - (b_main[i] - ag_here[i])) / h;
                 }
             }
             check_finite("circulation rate", &rate)?;
