@@ -265,6 +265,18 @@ def test_bad_input_is_refused_with_the_rule(coarse_gull):
         LatticeOptions(mode="unsteadyy")
     with pytest.raises(InputError, match="trim the 'quasi-steady' or the 'unsteady' lattice"):
         mw.trim(coarse_gull, 70.0, aero="quasi-unsteady")
+    with pytest.raises(InputError, match="dt and wake are options of the unsteady lattice's trim"):
+        mw.trim(coarse_gull, 70.0, dt=1e-3)
+    with pytest.raises(InputError, match=r"wake.max_rows = 1 is invalid in a flight"):
+        FlightModel(
+            coarse_gull, aero=LatticeOptions(mode="unsteady", wake=mw.WakeOptions(max_rows=1)), dt=1e-3
+        )
+    stepped = LatticeOptions(mode="unsteady", wake=mw.WakeOptions(step=0.0015))
+    with pytest.raises(InputError, match=r"wake.step = 0.0015 s is invalid: it must divide t_end = 0.05 s"):
+        mw.simulate(coarse_gull, "flatten", t_end=0.05, aero=stepped, progress=False)
+    long_rows = LatticeOptions(mode="unsteady", wake=mw.WakeOptions(step=0.005))
+    with pytest.raises(InputError, match=r"wake.step = 0.005 s is too large for the wake.*use wake.step <="):
+        mw.simulate(coarse_gull, "flatten", t_end=0.05, aero=long_rows, progress=False)
     data = tomllib.loads((Path(mw.__file__).parent / "data" / "gull_wing.toml").read_text())
     data["surface"][0]["wake"] = False
     with pytest.raises(InputError, match="wake = false"):
@@ -273,11 +285,11 @@ def test_bad_input_is_refused_with_the_rule(coarse_gull):
 
 def test_the_wake_of_a_flight_is_kept_drawn_and_written(coarse_gull, tmp_path):
     """simulate(wake_at=...) keeps the lattice and its wake at the steps
-    nearest the times asked for: the lattice where the flight put it (its
-    centre at the recorded position), the newest wake row on the shedding
-    lines behind the trailing edges, the rings' circulations the bound
-    legs' summed from the leading edge; a VTK file ParaView reads and a
-    figure of the near wake."""
+    nearest the times asked for: the lattice where the flight put it, the
+    newest wake row on the shedding lines a quarter of a step's travel
+    behind the trailing edges (docs/physics.md section 5); a VTK file
+    ParaView reads (the lattice's and the wake's cells) and a figure of the
+    near wake only."""
     meshio = pytest.importorskip("meshio")
     from morphwing.plotting import plot_wake
 
@@ -288,18 +300,24 @@ def test_the_wake_of_a_flight_is_kept_drawn_and_written(coarse_gull, tmp_path):
     assert snap.panel_corners.shape == (n, 4, 3) and snap.gamma.shape == (n,)
     rows, ns = snap.wake_gamma.shape
     assert snap.wake_nodes.shape == (rows + 1, ns, 2, 3) and ns == len(set(coarse_gull.strip_of_panel()))
-    # the lattice flew with the body: O at the recorded position
-    body = coarse_gull.panel_corners(r.q[-1]).reshape(-1, 3)
-    earth = snap.panel_corners.reshape(-1, 3)
+    # the newest row is the shedding line: each strip's trailing edge plus a
+    # quarter of the air's travel over a step, -(1/4) dt V_f at the start
+    # (held since, no joint moving), in the body's axes at that time
     rot = mw.flight.quaternion_to_matrix(r.attitude[-1])
-    np.testing.assert_allclose(earth, body @ rot.T + r.position_ned[-1], atol=1e-12)
-    # the newest row lies behind the trailing edges (earth x decreasing backwards in level flight)
-    assert snap.wake_nodes[0, :, :, 0].max() < earth[:, 0].max()
+    strips = coarse_gull.strip_of_panel()
+    last = np.r_[np.nonzero(np.diff(strips))[0], len(strips) - 1]
+    te = snap.panel_corners[last][:, 2:4]  # (strips, [te_a, te_b], 3), NED
+    offset = rot @ (-0.25 * r.attrs["dt"] * r.velocity_body[0])
+    np.testing.assert_allclose(snap.wake_nodes[0], te + offset, atol=1e-9)
+    # the lattice where the flight put it: its root trailing edge at the recorded position's
+    body = coarse_gull.panel_corners(r.q[-1])
+    np.testing.assert_allclose(snap.panel_corners[0, 0], rot @ body[0, 0] + r.position_ned[-1], atol=1e-9)
     path = snap.write_vtk(tmp_path / "wake.vtu")
     mesh = meshio.read(path)
     assert mesh.cell_data["circulation"][0].size == n + rows * ns
-    fig = plot_wake(snap, extent=3.0 * coarse_gull.reference.span)
-    assert fig.axes
+    near = plot_wake(snap, extent=3.0 * coarse_gull.reference.span)
+    assert len(near.axes[0].collections) == 2  # the lattice and the wake
+    assert len(plot_wake(snap, extent=0.01).axes[0].collections) == 1  # no ring that close
     with pytest.raises(InputError, match="only aero = 'unsteady' sheds a wake"):
         mw.simulate(coarse_gull, "flatten", t_end=0.05, wake_at=[0.02], progress=False)
     with pytest.raises(InputError, match=r"a wake time must lie within \[0, 0.05\] s"):

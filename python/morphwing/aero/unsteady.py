@@ -315,16 +315,16 @@ def largest_wake_step(speed: float, chords: Vector) -> float:
     return math.floor(most / e) * e
 
 
-def check_wake_step(dt: float, speed: float, chords: Vector) -> None:
-    """Refuse a step ``dt`` (s) whose wake rows at ``speed`` (m/s) are longer
-    than :data:`MAX_SHED_CHORDS` of the shortest strip chord (``chords``, m),
-    naming the step to use."""
+def check_wake_step(dt: float, speed: float, chords: Vector, name: str = "dt") -> None:
+    """Refuse a step ``dt`` (s; the key ``name``) whose wake rows at
+    ``speed`` (m/s) are longer than :data:`MAX_SHED_CHORDS` of the shortest
+    strip chord (``chords``, m), naming the step to use."""
     shed = speed * dt
     if shed > MAX_SHED_CHORDS * float(np.min(chords)):
         raise InputError(
-            f"dt = {dt:g} s is too large for the wake: each step sheds a row |V| dt = {shed:.4g} m long, "
-            f"more than {MAX_SHED_CHORDS:g} of the shortest strip chord ({float(np.min(chords)):.4g} m); "
-            f"use dt <= {largest_wake_step(speed, chords):.4g} s"
+            f"{name} = {dt:g} s is too large for the wake: each step sheds a row |V| {name} = {shed:.4g} m "
+            f"long, more than {MAX_SHED_CHORDS:g} of the shortest strip chord ({float(np.min(chords)):.4g} "
+            f"m); use {name} <= {largest_wake_step(speed, chords):.4g} s"
         )
 
 

@@ -236,6 +236,10 @@ def flight_kernel(
                 "flight and needs that step, > 0 s"
             )
         wake = lattice.wake or WakeOptions()
+        if wake.max_rows == 1:
+            raise InputError(
+                "wake.max_rows = 1 is invalid in a flight: keep 0 (every row) or at least 2 rows per strip"
+            )
         step = float(dt) if wake.step is None else float(wake.step)
         multiple = step / float(dt)
         if abs(multiple - round(multiple)) > 1e-6 or round(multiple) < 1:
@@ -392,10 +396,6 @@ class FlightModel:
         self.kernel = flight_kernel(
             aircraft, self.lattice, gravity=gravity, hessian=self.hessian, dt=dt, steps=steps
         )
-        #: Whether the aerodynamics has a state of its own (a shed wake),
-        #: which only a fixed-step integrator that reports its accepted steps
-        #: can advance.
-        self.stateful = self.aero_mode == "unsteady"
 
     def command(self, t: float, x: Vector) -> Vector:
         """The joint command q_c at (t, x), clipped to the angle limits (a

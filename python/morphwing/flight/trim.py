@@ -17,17 +17,18 @@ raises :class:`~morphwing.errors.TrimError`.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..aero.steady import ALPHA_LIMIT_DEG
+from ..aero.unsteady import check_wake_step, strip_chords
 from ..description.aircraft import Aircraft
 from ..description.atmosphere import G0, isa
 from ..errors import ConfigError, InputError, TrimError
-from .model import FlightModel
+from .model import FlightModel, LatticeOptions
 
 Vector = NDArray[np.float64]
 
@@ -115,6 +116,7 @@ def trim(
     max_iterations: int = 40,
     aero: str = "quasi-steady",
     dt: float | None = None,
+    wake: Any = None,
 ) -> TrimResult:
     """Trim ``aircraft`` for steady level flight at ``speed`` (m/s) and
     ``altitude`` (m).
@@ -130,10 +132,13 @@ def trim(
             ``"unsteady"``, the unsteady lattice's steady flight (its wake
             laid along the flight path, rings instead of horseshoes: the
             state an unsteady flight starts from at rest), with ``dt`` the
-            flight's step (its wake rows' length).
+            wake's step (its rows' length) and ``wake`` its
+            :class:`~morphwing.WakeOptions` (those of the flight to come).
     """
     if aero not in ("quasi-steady", "unsteady"):
         raise InputError(f"aero = {aero!r} is invalid: trim the 'quasi-steady' or the 'unsteady' lattice")
+    if aero == "quasi-steady" and (dt is not None or wake is not None):
+        raise InputError("dt and wake are options of the unsteady lattice's trim (aero = 'unsteady')")
 
     if not (isinstance(speed, int | float) and math.isfinite(speed) and speed > 0.0):
         raise InputError(f"speed = {speed!r} is invalid: it must be a finite number > 0 m/s")
@@ -165,9 +170,18 @@ def trim(
             raise InputError(
                 f"q = {q!r} is invalid: give {len(names)} finite numbers, one per joint ({', '.join(names)})"
             )
+    lattice: Any = aero
+    if aero == "unsteady":
+        if dt is None or not (isinstance(dt, int | float) and math.isfinite(dt) and dt > 0.0):
+            raise InputError(
+                f"dt = {dt!r} is invalid: the unsteady lattice's trim needs its wake step, > 0 s"
+            )
+        check_wake_step(float(dt), float(speed), strip_chords(aircraft, q0))
+        if wake is not None:
+            lattice = LatticeOptions(mode="unsteady", wake=replace(wake, step=None))
     flight = FlightModel(
         aircraft,
-        aero=aero,
+        aero=lattice,
         gravity=True,
         thrust=1.0,
         density=atm.density,

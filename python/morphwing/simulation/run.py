@@ -275,7 +275,13 @@ def simulate(
         nonlocal dt, output_dt, stepped
         chords = strip_chords(aircraft, q)
         if shed_step is not None:
-            check_wake_step(shed_step, speed, chords)
+            check_wake_step(shed_step, speed, chords, name="wake.step")
+            k = t_end / shed_step
+            if abs(k - round(k)) > 1e-9 * max(k, 1.0):
+                raise InputError(
+                    f"wake.step = {shed_step:g} s is invalid: it must divide t_end = {t_end:g} s (the wake "
+                    "sheds at whole multiples of it)"
+                )
             if not dt_given:  # the largest step no longer than the maneuver's that divides it
                 dt = shed_step / math.ceil(shed_step / dt - 1e-9)
                 if not output_given:
@@ -296,8 +302,7 @@ def simulate(
             spec.speed,
             spec.altitude,
             alpha_limit_deg=alpha_limit_deg,
-            aero="unsteady" if mode == "unsteady" else "quasi-steady",
-            dt=shed_step or dt,
+            **({"aero": "unsteady", "dt": shed_step or dt, "wake": wake} if mode == "unsteady" else {}),
         )
     nj = len(aircraft.joint_names)
     state: dict[str, Any] = {
@@ -353,8 +358,17 @@ def simulate(
         thrust_value = 0.0
     else:
         thrust_value = thrust  # type: ignore[assignment]
-    if mode == "unsteady" and not stepped:
-        wake_step(float(np.linalg.norm(state["velocity_body"])), q_start)
+    if mode == "unsteady":
+        speed = float(np.linalg.norm(state["velocity_body"]))
+        if not stepped:
+            wake_step(speed, q_start)
+        else:  # chosen at the trim; the state may differ from it (initial=)
+            check_wake_step(
+                shed_step or dt,
+                speed,
+                strip_chords(aircraft, q_start),
+                name="wake.step" if shed_step else "dt",
+            )
     flight = FlightModel(
         aircraft,
         cmd,

@@ -90,27 +90,34 @@ impl Unsteady {
     /// component and a wake from every strip.
     pub fn new(model: Arc<Model>, panels: Arc<Panels>, options: UnsteadyOptions) -> CoreResult<Self> {
         let p = &*panels;
-        let refuse = |name: &'static str, rule: &'static str| {
+        // the value of each refusal: the first panel concerned
+        let refuse = |name: &'static str, panel: usize, rule: &'static str| {
             Err(CoreError::InvalidArgument {
                 name,
-                value: 1.0,
+                value: panel as f64,
                 rule,
             })
         };
         if !p.placement.is_empty() {
             return refuse(
-                "placement",
+                "placement (panel)",
+                0,
                 "the unsteady lattice puts its rings on the quarter-chord rule: give the surfaces named spacing laws",
             );
         }
-        if p.component.iter().any(|&c| c != p.component[0]) {
+        if let Some(k) = p.component.iter().position(|&c| c != p.component[0]) {
             return refuse(
-                "components",
+                "component (panel)",
+                k,
                 "the unsteady lattice sees all its panels as one component",
             );
         }
-        if p.no_wake.iter().any(|&w| w) {
-            return refuse("no_wake", "the unsteady lattice sheds a wake from every strip");
+        if let Some(k) = p.no_wake.iter().position(|&w| w) {
+            return refuse(
+                "no_wake (panel)",
+                k,
+                "the unsteady lattice sheds a wake from every strip",
+            );
         }
         if !(options.dt.is_finite() && options.dt > 0.0) {
             return Err(CoreError::InvalidArgument {
@@ -134,7 +141,13 @@ impl Unsteady {
                 rule: "each panel's body must be one of the model's",
             });
         }
-        let mut lattice = UnsteadyLattice::new(&p.strips, options.wake, options.steps)?;
+        let start_rows = if options.wake.max_rows > 0 {
+            options.wake.max_rows
+        } else {
+            200
+        };
+        // the memory guard counts the start's rows too
+        let mut lattice = UnsteadyLattice::new(&p.strips, options.wake, options.steps.max(start_rows))?;
         if !p.incidence.is_empty() {
             lattice = lattice.with_incidence(&p.incidence)?;
         }
@@ -153,16 +166,11 @@ impl Unsteady {
                 dot(l, l).sqrt()
             })
             .fold(f64::INFINITY, f64::min);
-        let max_rows = if options.wake.max_rows > 0 {
-            options.wake.max_rows
-        } else {
-            200
-        };
         let poses = model.poses(&vec![0.0; model.n_joints()])?;
         Ok(Self {
             lattice,
             options,
-            start_rows: max_rows,
+            start_rows,
             offsets: Vec::new(),
             force_point0,
             centroid0,
@@ -221,7 +229,7 @@ impl Unsteady {
         self.pose_corners(0, m.q, m.qdot)?;
         if self.offsets.is_empty() {
             let pose = make_pose(&self.corners[0], &self.rates[0], m, m.rotation, m.position);
-            let offsets = self.lattice.shed_offsets(&pose, self.options.dt);
+            let offsets = self.lattice.shed_offsets(&pose, self.options.dt)?;
             self.lattice
                 .start_steady(&pose, &offsets, self.options.dt, self.start_rows)?;
             self.offsets = offsets;
@@ -252,7 +260,10 @@ impl Unsteady {
         if moving {
             // no lattice point moving more than SHIFT shortest legs (joints
             // at rest but accelerating: the difference is exact for any h)
-            let speed = self.rates[0].iter().fold(0.0f64, |a, x| a.max(x.abs()));
+            let speed = self.rates[0]
+                .chunks(3)
+                .map(|u| dot([u[0], u[1], u[2]], [u[0], u[1], u[2]]).sqrt())
+                .fold(0.0f64, f64::max);
             h = if speed > 0.0 {
                 SHIFT * self.shortest / speed
             } else {
@@ -358,8 +369,8 @@ impl Aerodynamics for Unsteady {
             value: 0.0,
             rule: "the lattice must be solved first",
         })?;
-        self.jump0 = ul.potential_jump(ul.gamma_rate(), 1);
-        self.jump_units = ul.potential_jump(ul.unit_rates(), 6);
+        self.jump0 = ul.potential_jump(ul.gamma_rate(), 1)?;
+        self.jump_units = ul.potential_jump(ul.unit_rates(), 6)?;
         let kj = ul.forces();
         let centroid = ul.centroids();
         let rho = m.density;
@@ -439,6 +450,9 @@ impl Aerodynamics for Unsteady {
     }
 
     fn wake(&self) -> Option<(Vec<f64>, Vec<f64>, usize)> {
+        if self.offsets.is_empty() {
+            return None; // not started (or restarted): no wake of this flight yet
+        }
         let l = &self.lattice;
         Some((l.wake_nodes(), l.wake_gamma().to_vec(), l.n_strips()))
     }
@@ -451,7 +465,7 @@ impl Aerodynamics for Unsteady {
         self.solve(m, false)?;
         self.lattice.shed(self.options.dt, &m.rotation, m.position)?;
         let pose = make_pose(&self.corners[0], &self.rates[0], m, m.rotation, m.position);
-        let fresh = self.lattice.shed_offsets(&pose, self.options.dt);
+        let fresh = self.lattice.shed_offsets(&pose, self.options.dt)?;
         let moved = fresh.iter().zip(&self.offsets).any(|(a, b)| {
             (0..2).any(|side| {
                 let d = [0, 1, 2].map(|k| a[side][k] - b[side][k]);

@@ -699,8 +699,10 @@ impl UnsteadyLattice {
     /// Where each strip's shedding line lies behind its trailing edge's
     /// ends at `pose`, over a step of `dt` (body axes): a quarter of the
     /// air's travel past them ([`SHED_FRACTION`]).
-    pub fn shed_offsets(&self, pose: &Pose<'_>, dt: f64) -> Vec<[V3; 2]> {
-        self.last_panel
+    pub fn shed_offsets(&self, pose: &Pose<'_>, dt: f64) -> CoreResult<Vec<[V3; 2]>> {
+        pose.check(self.n)?;
+        Ok(self
+            .last_panel
             .iter()
             .map(|&last| {
                 [0, 1].map(|side| {
@@ -710,7 +712,7 @@ impl UnsteadyLattice {
                     scale(air, SHED_FRACTION * dt)
                 })
             })
-            .collect()
+            .collect())
     }
 
     /// Pose the lattice at `corners` with each strip's shedding line at its
@@ -967,7 +969,7 @@ impl UnsteadyLattice {
             rotation: inst.rotation,
             position: inst.position,
         };
-        let offsets = self.shed_offsets(&pose, inst.dt);
+        let offsets = self.shed_offsets(&pose, inst.dt)?;
         self.place(inst.corners, &offsets)?;
         let ns = self.n_strips();
         let posed = self.lattice.take().ok_or_else(not_posed)?;
@@ -1263,7 +1265,9 @@ impl UnsteadyLattice {
     /// held over a step; see [`Self::shed_offsets`]) with the trailing-edge
     /// circulations of the last step, so that the vorticity shed since lies
     /// on the shedding lines. Gives the ring circulations ([`Self::gamma`])
-    /// and the Kutta-Joukowski forces ([`Self::forces`]).
+    /// and the Kutta-Joukowski forces ([`Self::forces`]); with `rates`,
+    /// [`Self::unsteady_forces`] holds the unsteady term at zero body
+    /// accelerations (its part in them: [`Self::unit_rates`]).
     ///
     /// With `rates`, also the circulations' rate at zero body accelerations
     /// ([`Self::gamma_rate`]) and per unit body acceleration
@@ -1539,7 +1543,7 @@ impl UnsteadyLattice {
                 ahead[pair[1]] = gamma[pair[0]];
             }
         }
-        let jump = self.potential_jump(&rate, 1);
+        let jump = self.potential_jump(&rate, 1)?;
         for i in 0..n {
             let v = add(
                 add(v_local[i], w[n + i]),
@@ -1570,8 +1574,9 @@ impl UnsteadyLattice {
     /// The rate of the potential jump over each panel from `k` columns of
     /// ring-circulation rates (`n x k`, column-major): a quarter of the ring
     /// ahead's (up to the bound leg) and three quarters of its own.
-    pub fn potential_jump(&self, rates: &[f64], k: usize) -> Vec<f64> {
+    pub fn potential_jump(&self, rates: &[f64], k: usize) -> CoreResult<Vec<f64>> {
         let n = self.n;
+        check_len("rates", rates, n * k, 1)?;
         let mut out = vec![0.0; n * k];
         for c in 0..k {
             let (r, o) = (&rates[c * n..(c + 1) * n], &mut out[c * n..(c + 1) * n]);
@@ -1583,7 +1588,7 @@ impl UnsteadyLattice {
                 }
             }
         }
-        out
+        Ok(out)
     }
 
     /// The circulation of each panel's bound segment, `G_k - G_(k-1)` (the
@@ -2007,7 +2012,7 @@ mod tests {
             rotation: I3,
             position: [0.0; 3],
         };
-        let off = ul.shed_offsets(&pose, dt);
+        let off = ul.shed_offsets(&pose, dt).unwrap();
         ul.start_steady(&pose, &off, dt, 200).unwrap();
         assert!(ul.wake_rows() < 200 && ul.has_far_wake());
         let g0 = ul.gamma().to_vec();
