@@ -921,16 +921,15 @@ impl UnsteadyLattice {
     /// circulations, their rate and the panel forces.
     pub fn solve(&mut self, inst: &Instant<'_>) -> CoreResult<()> {
         let n = self.n;
-        check_len("corners", inst.corners, n, 12)?;
-        check_len("corner_rates", inst.corner_rates, n, 12)?;
-        check_finite("corners", inst.corners)?;
-        check_finite("corner_rates", inst.corner_rates)?;
-        check_finite("velocity", &inst.velocity)?;
-        check_finite("omega", &inst.omega)?;
-        check_finite("position", &inst.position)?;
-        let rot: Vec<f64> = inst.rotation.iter().flatten().copied().collect();
-        check_finite("rotation", &rot)?;
-        orthonormal(&inst.rotation)?;
+        let pose = Pose {
+            corners: inst.corners,
+            corner_rates: inst.corner_rates,
+            velocity: inst.velocity,
+            omega: inst.omega,
+            rotation: inst.rotation,
+            position: inst.position,
+        };
+        pose.check(n)?;
         if !(inst.density.is_finite() && inst.density > 0.0) {
             return Err(CoreError::InvalidArgument {
                 name: "density",
@@ -961,14 +960,6 @@ impl UnsteadyLattice {
                 rule: "the time step must be finite and > 0 s",
             });
         }
-        let pose = Pose {
-            corners: inst.corners,
-            corner_rates: inst.corner_rates,
-            velocity: inst.velocity,
-            omega: inst.omega,
-            rotation: inst.rotation,
-            position: inst.position,
-        };
         let offsets = self.shed_offsets(&pose, inst.dt)?;
         self.place(inst.corners, &offsets)?;
         let ns = self.n_strips();
@@ -1002,20 +993,9 @@ impl UnsteadyLattice {
         let area = lat.area.clone();
         let delta_bound = CORE_FRACTION * mean_bound_length(lat);
         // air velocity relative to the points, body axes: -(V + omega x r + rdot)
-        let rate = |i: usize, w: [f64; 4]| -> V3 {
-            let mut v = [0.0; 3];
-            for (c, wc) in w.iter().enumerate() {
-                for k in 0..3 {
-                    v[k] += wc * inst.corner_rates[12 * i + 3 * c + k];
-                }
-            }
-            v
-        };
-        let onset =
-            |p: V3, rdot: V3| -> V3 { scale(add(add(inst.velocity, cross(inst.omega, p)), rdot), -1.0) };
-        // collocation: 3/4 chord, mid-span; force point: 1/4 chord, mid-span
-        let w_col = [0.125, 0.125, 0.375, 0.375];
-        let w_force = [0.375, 0.375, 0.125, 0.125];
+        let rate = |i: usize, w: [f64; 4]| pose.rate(i, w);
+        let onset = |p: V3, rdot: V3| pose.onset(p, rdot);
+        let (w_col, w_force) = (W_COLLOCATION, W_FORCE);
         let wake_at = |points: &[V3], fil: &Filaments, delta: f64| -> Vec<V3> {
             let earth: Vec<V3> = points
                 .iter()
