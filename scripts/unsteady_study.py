@@ -8,9 +8,10 @@ at 15 s, back at 20 s) is flown here at 0.5 s and 3.0 s of a 5-s flight:
 before it the aircraft holds a trimmed steady flight, a fixed point of either
 lattice (trimmed on its own lattice), so nothing is lost by starting later.
 Each case prints the peak |Q_j| and |P_j| of the left wing and winglet joints
-and their energies, on both lattices, and how far the two differ while the
-joints move beyond the difference of their steady flights (the wake's lag);
-``--out`` also writes the figure of the joint moments and powers.
+and their energies, on both lattices, and the moments of the two lattices'
+steady flights (trimmed, and held flat at 2.9 s): the part of their
+difference that is not the wake's lag; ``--out`` also writes the figure of
+the joint moments and powers.
 
     python scripts/unsteady_study.py [--scales 0.5,0.75,1.0] [--out docs/figures]
 """
@@ -98,25 +99,6 @@ def main() -> None:
             f"x{scale:g} unsteady vs quasi-steady: "
             + ", ".join(f"{k} {100 * v:+.2f} %" for k, v in rel.items())
         )
-    # the wake's lag: the two lattices' difference while the joints move,
-    # beyond the difference of their steady flights (trimmed, held flat)
-    print()
-    for scale in sorted({s for s, _ in runs}):
-        a, b = runs[scale, "quasi-steady"], runs[scale, "unsteady"]
-        for name in JOINTS:
-            j = a.joint_names.index(name)
-            qa = np.interp(b.time, a.time, a.joint_moment[:, j])
-            diff = b.joint_moment[:, j] - qa
-            flat = int(np.searchsorted(b.time, 2.9))
-            steady = np.where(b.time < 3.0, np.where(b.time < 0.5, diff[0], diff[flat]), diff[-1])
-            lag = diff - steady
-            k = int(np.argmax(np.abs(lag)))
-            peak = float(np.abs(qa).max())
-            print(
-                f"x{scale:g} {name}: steady difference {diff[0]:+.3f} N m trimmed, {diff[flat]:+.3f} flat; "
-                f"beyond it at most {lag[k]:+.3f} N m at {b.time[k]:.2f} s ({100 * abs(lag[k]) / peak:.2f} % "
-                f"of the peak |Q|)"
-            )
     if args.save and args.out is not None:
         args.out.mkdir(parents=True, exist_ok=True)
         for (scale, aero), r in runs.items():
