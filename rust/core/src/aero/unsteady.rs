@@ -29,7 +29,7 @@
 
 use super::{AeroLoads, Aerodynamics, LatticeStats, LoadRate, Loads, Motion, Panels, PointLoads, V3};
 use crate::error::{CoreError, CoreResult};
-use crate::model::{add, cross, dot, mat_vec, scale, Model, Poses};
+use crate::model::{add, cross, dot, mat_mul, mat_vec, rotation, scale, Model, Poses};
 use crate::vlm::unsteady::{Pose, Rates, UnsteadyLattice, WakeOptions};
 use std::sync::Arc;
 
@@ -306,40 +306,14 @@ fn make_pose<'a>(
     }
 }
 
-/// `a b`.
-fn mat_mul(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
-    let mut out = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for j in 0..3 {
-            out[i][j] = (0..3).map(|k| a[i][k] * b[k][j]).sum();
-        }
-    }
-    out
-}
-
 /// The rotation by the vector `phi` (its direction the axis, its length the
-/// angle, rad): Rodrigues' formula.
+/// angle, rad).
 fn rotation_of(phi: V3) -> [[f64; 3]; 3] {
     let t = dot(phi, phi).sqrt();
-    let (s, c1) = if t < 1e-4 {
-        // the series, to round-off at such angles
-        (1.0 - t * t / 6.0, 0.5 - t * t / 24.0)
-    } else {
-        (t.sin() / t, (1.0 - t.cos()) / (t * t))
-    };
-    let k = [
-        [0.0, -phi[2], phi[1]],
-        [phi[2], 0.0, -phi[0]],
-        [-phi[1], phi[0], 0.0],
-    ];
-    let k2 = mat_mul(&k, &k);
-    let mut r = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for j in 0..3 {
-            r[i][j] = if i == j { 1.0 } else { 0.0 } + s * k[i][j] + c1 * k2[i][j];
-        }
+    if t == 0.0 {
+        return [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
     }
-    r
+    rotation(scale(1.0 / t, phi), t)
 }
 
 /// The shedding lines are placed afresh at an accepted step when the air's

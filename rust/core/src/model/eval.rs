@@ -36,7 +36,7 @@ pub(crate) fn scale(s: f64, a: V3) -> V3 {
 }
 
 /// 3x3 rotation by `angle` about the unit `axis` (Rodrigues), row-major.
-fn rotation(axis: V3, angle: f64) -> [[f64; 3]; 3] {
+pub(crate) fn rotation(axis: V3, angle: f64) -> [[f64; 3]; 3] {
     let (s, c) = angle.sin_cos();
     let t = 1.0 - c;
     let [x, y, z] = axis;
@@ -52,7 +52,8 @@ pub(crate) fn mat_vec(m: &[[f64; 3]; 3], v: V3) -> V3 {
     [dot(m[0], v), dot(m[1], v), dot(m[2], v)]
 }
 
-fn mat_mul(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+/// `a b` for row-major 3x3 matrices.
+pub(crate) fn mat_mul(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
     let mut out = [[0.0; 3]; 3];
     for i in 0..3 {
         for j in 0..3 {

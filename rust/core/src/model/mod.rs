@@ -14,7 +14,7 @@ mod eval;
 mod loads;
 mod masses;
 
-pub(crate) use eval::{add, cross, dot, mat_vec, scale, sub};
+pub(crate) use eval::{add, cross, dot, mat_mul, mat_vec, rotation, scale, sub};
 pub use eval::{Configuration, ElementKinematics, MassSums, PointKinematics, Poses, Workspace};
 pub use loads::{BodyMotion, GeneralizedForces, PointForces};
 pub use masses::{point_masses_from_inertia, MIN_PRINCIPAL_MOMENT_FRACTION};
