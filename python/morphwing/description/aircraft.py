@@ -36,6 +36,19 @@ AERO_MODES = ("quasi-steady", "quasi-unsteady", "none")
 FLIGHT_AERO_MODES = ("quasi-steady", "quasi-unsteady", "unsteady", "none")
 
 
+def check_instant_aero(aero: object) -> None:
+    """Refuse an ``aero`` that is not a model of one instant
+    (:data:`AERO_MODES`), saying why the unsteady lattice is not one."""
+    if aero not in AERO_MODES:
+        why = (
+            " (the unsteady lattice's loads depend on its wake, a state of a flight: "
+            "simulate(aero='unsteady') records them)"
+            if aero == "unsteady"
+            else ""
+        )
+        raise InputError(f"aero = {aero!r} is invalid: choose one of {', '.join(AERO_MODES)}{why}")
+
+
 def _finite3(v: object) -> bool:
     try:
         t = tuple(float(x) for x in v)  # type: ignore[union-attr]

@@ -27,10 +27,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..description.aircraft import Aircraft
+from ..description.aircraft import Aircraft, check_instant_aero
 from ..description.atmosphere import RHO_SEA_LEVEL
 from ..errors import InputError
-from .model import AERO_MODES, LatticeOptions, StateLayout, flight_kernel, record_slices
+from .model import LatticeOptions, StateLayout, flight_kernel, record_slices
 
 Vector = NDArray[np.float64]
 
@@ -230,16 +230,7 @@ def joint_loads(
         raise InputError(f"attitude = {attitude!r} is invalid: it must be a non-zero scalar-first quaternion")
     if np.any(rows["density"] < 0.0):
         raise InputError(f"density = {density!r} is invalid: it must be a finite number >= 0 kg/m^3")
-    if aero not in AERO_MODES:
-        raise InputError(
-            f"aero = {aero!r} is invalid: choose one of {', '.join(AERO_MODES)}"
-            + (
-                " (the unsteady lattice's loads depend on its wake, a state of a flight: "
-                "simulate(aero='unsteady') records them)"
-                if aero == "unsteady"
-                else ""
-            )
-        )
+    check_instant_aero(aero)
     kernel = flight_kernel(
         aircraft, None if aero == "none" else LatticeOptions(mode=aero), gravity=gravity, hessian=hessian
     )

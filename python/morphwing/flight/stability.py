@@ -35,7 +35,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..aero.steady import AeroModel, OperatingPoint
-from ..description.aircraft import AERO_MODES, Actuator, Aircraft
+from ..description.aircraft import Actuator, Aircraft, check_instant_aero
 from ..description.atmosphere import G0
 from ..errors import ConfigError, InputError, MorphwingError
 from .model import FlightModel, LatticeOptions, euler_to_quaternion, quaternion_to_euler
@@ -799,16 +799,7 @@ class _Plant:
         loads: Callable | None,
         density: float | None,
     ) -> None:
-        if aero not in AERO_MODES:
-            raise InputError(
-                f"aero = {aero!r} is invalid: choose one of {', '.join(AERO_MODES)}"
-                + (
-                    " (the unsteady lattice's loads depend on its wake, a state of a flight: "
-                    "simulate(aero='unsteady') records them)"
-                    if aero == "unsteady"
-                    else ""
-                )
-            )
+        check_instant_aero(aero)
         if commands not in ("inputs", "frozen"):
             raise InputError(
                 f"commands = {commands!r} is invalid: 'inputs' (joints and actuators as states, their "

@@ -930,13 +930,7 @@ impl UnsteadyLattice {
             position: inst.position,
         };
         pose.check(n)?;
-        if !(inst.density.is_finite() && inst.density > 0.0) {
-            return Err(CoreError::InvalidArgument {
-                name: "density",
-                value: inst.density,
-                rule: "the air density must be finite and > 0 kg/m^3",
-            });
-        }
+        check_air(inst.density)?;
         if !inst.time.is_finite() {
             return Err(CoreError::InvalidArgument {
                 name: "time",
@@ -1244,17 +1238,16 @@ impl UnsteadyLattice {
     /// shedding lines (each strip's trailing edge plus `offsets`, body axes,
     /// held over a step; see [`Self::shed_offsets`]) with the trailing-edge
     /// circulations of the last step, so that the vorticity shed since lies
-    /// on the shedding lines. Gives the ring circulations ([`Self::gamma`])
-    /// and the Kutta-Joukowski forces ([`Self::forces`]); with `rates`,
-    /// [`Self::unsteady_forces`] holds the unsteady term at zero body
-    /// accelerations (its part in them: [`Self::unit_rates`]).
+    /// on the shedding lines. Gives the ring circulations ([`Self::gamma`]).
     ///
-    /// With `rates`, also the circulations' rate at zero body accelerations
-    /// ([`Self::gamma_rate`]) and per unit body acceleration
-    /// ([`Self::unit_rates`]), from `A dG/dt = d/dt (b - A G)` at fixed `G`
-    /// solved with this instant's system ([`Rates`] says how each part of
-    /// the derivative is taken). Without, the circulations alone (what a
-    /// shedding needs): the rates and the forces keep their last values.
+    /// With `rates`, also the Kutta-Joukowski forces ([`Self::forces`]), the
+    /// circulations' rate at zero body accelerations ([`Self::gamma_rate`];
+    /// [`Self::unsteady_forces`] its unsteady term) and per unit body
+    /// acceleration ([`Self::unit_rates`]), from `A dG/dt = d/dt (b - A G)`
+    /// at fixed `G` solved with this instant's system ([`Rates`] says how
+    /// each part of the derivative is taken). Without, the circulations
+    /// alone (what a shedding needs): the rates and the forces keep their
+    /// last values.
     pub fn solve_flight(
         &mut self,
         pose: &Pose<'_>,
@@ -1263,13 +1256,7 @@ impl UnsteadyLattice {
         rates: Option<&Rates<'_>>,
     ) -> CoreResult<()> {
         pose.check(self.n)?;
-        if !(density.is_finite() && density > 0.0) {
-            return Err(CoreError::InvalidArgument {
-                name: "density",
-                value: density,
-                rule: "the air density must be finite and > 0 kg/m^3",
-            });
-        }
+        check_air(density)?;
         if let Some(r) = rates {
             for (p, w) in &r.advanced {
                 p.check(self.n)?;
@@ -1670,6 +1657,18 @@ fn mean_bound_length(lat: &Lattice) -> f64 {
         })
         .sum::<f64>()
         / n as f64
+}
+
+/// Refuse an air density that is not finite and > 0 kg/m^3.
+fn check_air(density: f64) -> CoreResult<()> {
+    if density.is_finite() && density > 0.0 {
+        return Ok(());
+    }
+    Err(CoreError::InvalidArgument {
+        name: "density",
+        value: density,
+        rule: "the air density must be finite and > 0 kg/m^3",
+    })
 }
 
 /// Refuse a rotation matrix that is not orthonormal to 1e-9.
