@@ -29,10 +29,15 @@ computed from those for all output times at once.
 `morphwing run --output-dt`): by default 10 ms (for the fixed-step RK4, the
 multiple of the step nearest it), which resolves the actuators (a natural
 frequency of 10 rad/s is sampled 63 times per period) and the flight modes.
-The shipped maneuvers step at 5 ms, so every second step is recorded: for
-`flatten` the peak |Q_j| is the same as in a record of every step
-(`output_dt = dt`; it falls on a command instant, which is an output time),
-the peak |P_j| within 0.6 % and the energies drawn and returned within 0.4 %.
+The shipped maneuvers step at 10 ms, so every step is recorded. Against a
+record every 2.5 ms (`dt = output_dt = 0.0025`), for `flatten` the peak |Q_j|
+is the same (it falls on a command instant, which is an output time), the
+peak |P_j| within 0.6 % and the energy drawn within 0.2 %. Where a joint
+reaches its rate limit (faster actuators, e.g. `omega_scale` 1.4), the step
+is split at that instant and the instant recorded twice, with the loads just
+before and just after the drop of its acceleration (the loads of all joints
+jump there, and a rate-limited motion's peak power lies at one side of the
+jump): those times are off the output grid, and `time` repeats there.
 Peaks and energies in summaries and `energy_by_phase` are those of the
 recorded times; `morphwing sweep` records every step.
 

@@ -50,19 +50,25 @@ def test_an_invalid_output_interval_is_refused_by_name(gull, value):
 
 
 def test_the_shipped_step_is_converged():
-    """RK4's error falls as dt^4: the shipped maneuvers' 5-ms step gives the
+    """RK4's error falls as dt^4: the shipped maneuvers' 10-ms step gives the
     joint moments of a 2.5-ms run over the trim and the first 1.5 s of the
-    flattening to below 1e-7 of their peak (7e-9 measured over the whole
-    60 s) and the body rates to 1e-6 of theirs (9e-8 measured)."""
+    flattening to below 3e-7 of their peak (1.3e-7 measured) and the body
+    rates to 3e-6 of theirs (1.2e-6 measured); halving the step divides the
+    error by about 2^4 (17 measured against the 2.5-ms run)."""
     ac = mw.gull_wing()
     man = mw.load_maneuver("flatten")
-    assert man.dt == pytest.approx(0.005)
-    coarse = mw.simulate(ac, man, t_end=16.5, progress=False)
-    fine = mw.simulate(ac, man, t_end=16.5, dt=0.0025, progress=False)
-    np.testing.assert_allclose(coarse.time, fine.time, atol=1e-12)
+    assert man.dt == pytest.approx(0.01)
+    runs = {
+        dt: mw.simulate(ac, man, t_end=16.5, dt=dt, output_dt=0.01, progress=False)
+        for dt in (None, 0.005, 0.0025)
+    }
+    fine = runs[0.0025]
+    np.testing.assert_allclose(runs[None].time, fine.time, atol=1e-12)
     peak = np.abs(fine.joint_moment).max()
-    assert np.abs(coarse.joint_moment - fine.joint_moment).max() < 1e-7 * peak
-    assert np.abs(coarse.omega_body - fine.omega_body).max() < 1e-6 * np.abs(fine.omega_body).max()
+    err = {dt: np.abs(runs[dt].joint_moment - fine.joint_moment).max() / peak for dt in (None, 0.005)}
+    assert err[None] < 3e-7
+    assert 11.0 < err[None] / err[0.005] < 22.0
+    assert np.abs(runs[None].omega_body - fine.omega_body).max() < 3e-6 * np.abs(fine.omega_body).max()
 
 
 def test_netcdf_is_compressed_and_reloads_as_saved(gull, tmp_path):

@@ -388,6 +388,8 @@ class FlightModel:
         self.limited = bool(
             np.isfinite(self.q_min).any() or np.isfinite(self.q_max).any() or np.isfinite(self.rate_max).any()
         )
+        #: Whether a joint has a finite rate limit (whose engagement the RK4 runner locates).
+        self.rate_limited = bool(np.isfinite(self.rate_max).any())
         self._last_command: tuple[CommandFn, float, float, Vector] | None = None
         self._needs_air = bool(
             self.lattice is not None or self.aircraft.drag.cd0 or self.aircraft.drag.fuselage_area
@@ -428,6 +430,13 @@ class FlightModel:
         the angle and rate limits enforced."""
         qc = self.command(t, x) if self.commands_take_state else self.command(t, None)  # type: ignore[arg-type]
         return self.actuator_accelerations(q, qdot, qc)
+
+    def law_accelerations(self, t: float, q: Vector, qdot: Vector) -> Vector:
+        """The actuator law -2 zeta w qdot - w^2 (q - q_c(t)) without the
+        rate and angle limits (commands of time alone): the left limit of
+        the joint accelerations at the instant a rate limit engages."""
+        qc = self.command(t, None)  # type: ignore[arg-type]
+        return -2.0 * self.zeta * self.omega_n * qdot - self.omega_n**2 * (q - qc)
 
     def actuator_accelerations(self, q: Vector, qdot: Vector, qc: Vector) -> Vector:
         """The actuator law at command ``qc`` (clipped to the angle limits):

@@ -170,15 +170,18 @@ def trim(
             raise InputError(
                 f"q = {q!r} is invalid: give {len(names)} finite numbers, one per joint ({', '.join(names)})"
             )
-    lattice: Any = aero
+    # The trim's shapes differ by the trim joints' Newton and difference
+    # steps: each is solved exactly (no interpolants along paths it does not fly).
+    lattice: Any = LatticeOptions(mode="quasi-steady", interpolate=False)
     if aero == "unsteady":
         if dt is None or not (isinstance(dt, int | float) and math.isfinite(dt) and dt > 0.0):
             raise InputError(
                 f"dt = {dt!r} is invalid: the unsteady lattice's trim needs its wake step, > 0 s"
             )
         check_wake_step(float(dt), float(speed), strip_chords(aircraft, q0))
-        if wake is not None:
-            lattice = LatticeOptions(mode="unsteady", wake=replace(wake, step=None))
+        lattice = (
+            "unsteady" if wake is None else LatticeOptions(mode="unsteady", wake=replace(wake, step=None))
+        )
     flight = FlightModel(
         aircraft,
         aero=lattice,

@@ -20,37 +20,50 @@ from ..flight.model import FlightModel
 Vector = NDArray[np.float64]
 
 
-def rk4_step(flight: FlightModel, t: float, x: Vector, dt: float, k1: Vector | None = None) -> Vector:
+def joint_step(flight: FlightModel, t: float, y: Vector, dt: float, rates=None):
+    """The joints' own RK4 step on y = [q, qdot] from t over dt, for
+    commands of time alone: ``(y_end, j1, commands)`` with ``y_end`` before
+    the joint limits are applied, ``j1`` the rates at (t, y) and
+    ``commands`` the command at t, t + dt/2 and t + dt (its left limit, so
+    that a step command at a grid time acts from the next step on and RK4
+    keeps its fourth order across it). ``rates(y, q_c)`` defaults to the
+    actuators' (``_core.Actuators.rates``, with their limits)."""
+    tm, te = t + dt / 2, t + dt * (1.0 - 1e-9)
+    qc0, qcm, qce = flight.command(t, None), flight.command(tm, None), flight.command(te, None)
+    rates = rates or flight.actuators.rates
+    h2 = dt / 2
+    j1 = rates(y, qc0)
+    j2 = rates(y + h2 * j1, qcm)
+    j3 = rates(y + h2 * j2, qcm)
+    j4 = rates(y + dt * j3, qce)
+    return y + (dt / 6) * (j1 + j4 + 2.0 * (j2 + j3)), j1, (qc0, qcm, qce)
+
+
+def rk4_step(
+    flight: FlightModel, t: float, x: Vector, dt: float, k1: Vector | None = None, rates=None
+) -> Vector:
     """One classical fourth-order Runge-Kutta step; the quaternion is
     renormalized and the joint limits applied after it.
 
     With commands of time alone the actuators do not depend on the
     flight, so the step is partitioned: the joints take their own RK4
-    step first (the same stages as the coupled step), and the flight's
-    stages at t + dt/2 both see the joints' cubic-Hermite midpoint,
-    which is fourth-order accurate like the stages themselves. The
-    shape then changes twice per step (at t + dt/2 and t + dt) instead
-    of four times, and each shape serves two evaluations of the lattice.
-    ``k1``, if given, must be the derivative at (t, x).
+    step first (:func:`joint_step`), and the flight's stages at t + dt/2
+    both see the joints' cubic-Hermite midpoint, which is fourth-order
+    accurate like the stages themselves. The shape then changes twice per
+    step (at t + dt/2 and t + dt) instead of four times, and each shape
+    serves two evaluations of the lattice. ``k1``, if given, must be the
+    derivative at (t, x); ``rates`` replaces the actuators' rates in the
+    joints' step (as in :func:`joint_step`).
     """
     if flight.commands_take_state:
         return coupled_rk4_step(flight, t, x, dt, k1)
     nj = flight.layout.n_joints
     joints = slice(13, 13 + 2 * nj)  # [q, qdot] (StateLayout.q, .qdot)
     tm, te = t + dt / 2, t + dt * (1.0 - 1e-9)
-    # The last stage takes the command's left limit at t + dt, so a step
-    # command at a grid time acts from the next step on and RK4 keeps its
-    # fourth order across it.
-    qc0, qcm, qce = flight.command(t, x), flight.command(tm, x), flight.command(te, x)
-    rates = flight.actuators.rates
+    rates = rates or flight.actuators.rates
     h2 = dt / 2
-    # The joints' own RK4 step on y = [q, qdot].
     y = x[joints]
-    j1 = rates(y, qc0)
-    j2 = rates(y + h2 * j1, qcm)
-    j3 = rates(y + h2 * j2, qcm)
-    j4 = rates(y + dt * j3, qce)
-    yn = y + (dt / 6) * (j1 + j4 + 2.0 * (j2 + j3))
+    yn, j1, (_, qcm, qce) = joint_step(flight, t, y, dt, rates)
     if flight.limited:
         yn = flight.actuators.limit_joints(yn)
     jn = rates(yn, qce)
@@ -75,6 +88,102 @@ def rk4_step(flight: FlightModel, t: float, x: Vector, dt: float, k1: Vector | N
     att = xn[3:7]  # StateLayout.attitude
     att /= math.sqrt(float(att @ att))
     return xn
+
+
+#: A joint within this fraction of its rate limit rides it (no new engagement).
+RIDING = 1e-9
+
+
+def free_rates(flight: FlightModel, free: Vector):
+    """The actuators' rates (``_core.Actuators.rates``) with the joints of
+    mask ``free`` following the law without its limits: their rates before
+    they reach a rate limit, which RK4's stages may overshoot."""
+    nj = flight.layout.n_joints
+    w, zeta = flight.omega_n[free], flight.zeta[free]
+    limited = flight.actuators.rates
+
+    def rates(y: Vector, qc: Vector) -> Vector:
+        out = limited(y, qc)
+        q, qd = y[:nj][free], y[nj:][free]
+        out[nj:][free] = -2.0 * zeta * w * qd - w * w * (q - qc[free])
+        return out
+
+    return rates
+
+
+def _first(crossed, dt: float) -> float | None:
+    """The first h in (0, dt] at which ``crossed(h)`` holds (it holds at dt
+    and not at 0), by bisection to 1e-12 of dt; None if within 1e-9 of
+    either end."""
+    lo, hi = 0.0, dt
+    while hi - lo > 1e-12 * dt:
+        mid = 0.5 * (lo + hi)
+        if crossed(mid):
+            hi = mid
+        else:
+            lo = mid
+    return hi if 1e-9 * dt < hi < dt * (1.0 - 1e-9) else None
+
+
+def rate_limit_event(flight: FlightModel, t: float, x: Vector, dt: float):
+    """The first instant within the step from (t, x) over ``dt`` (commands of
+    time alone) where a joint's rate limit engages or releases:
+    ``(h, kind, joints, rates)``, its time from t, ``"engage"`` or
+    ``"release"``, the mask of the joints concerned and the rates of the
+    step up to it; or None.
+
+    - Engage: a joint below its limit reaches it on its own RK4 path
+      (:func:`joint_step`, with the law unlimited until then:
+      :func:`free_rates`). Its acceleration drops there from the law's value
+      to zero (docs/physics.md section 4), and every joint's load jumps.
+    - Release: a joint riding its limit (its angle advancing at the limit
+      rate) finds the law's acceleration turning inward. Its acceleration is
+      continuous there, its rate of change is not.
+
+    A step split at these instants keeps RK4's order on both sides."""
+    if flight.commands_take_state or not flight.rate_limited:
+        return None
+    nj = flight.layout.n_joints
+    y = x[13 : 13 + 2 * nj]  # [q, qdot] (StateLayout.q, .qdot)
+    q, qd, limit = y[:nj], y[nj:], flight.rate_max
+    riding = np.isfinite(limit) & (np.abs(qd) >= limit * (1.0 - RIDING))
+    found = None
+    if riding.any():
+        w, zeta, sign = flight.omega_n, flight.zeta, np.sign(qd)
+
+        def outward(h: float) -> Vector:  # the law's acceleration along qdot, on the riding path
+            qc = flight.command(t + min(h, dt * (1.0 - 1e-9)), None)
+            return (-2.0 * zeta * w * qd - w * w * (q + qd * h - qc)) * sign
+
+        holding = riding & (outward(0.0) > 0.0)  # the others leave their limit already
+
+        def released(h: float) -> bool:
+            return bool((holding & (outward(h) <= 0.0)).any())
+
+        if holding.any() and released(dt):
+            h = _first(released, dt)
+            if h is not None:
+                found = (h, "release", holding & (outward(h) <= 1e-9 * w * w * limit), flight.actuators.rates)
+                dt = h  # an engagement must come before it
+    # A bound on the actuator law first (_core.Actuators.may_engage): a step
+    # in which no joint can reach its limit is not searched.
+    commands = [flight.command(t + f * dt, None) for f in (0.0, 0.5, 1.0 - 1e-9)]
+    if not flight.actuators.may_engage(y, commands, dt, RIDING):
+        return found
+    free = np.isfinite(limit) & ~riding
+    search = free_rates(flight, free)
+
+    def excess(h: float) -> Vector:
+        end = joint_step(flight, t, y, h, search)[0][nj:]
+        return np.where(free, np.abs(end) - limit, -np.inf)
+
+    if excess(dt).max() < 0.0:
+        return found
+    h = _first(lambda h: excess(h).max() >= 0.0, dt)
+    if h is None:
+        return found
+    engaging = excess(h) >= -RIDING * limit
+    return h, "engage", engaging, free_rates(flight, engaging)
 
 
 def coupled_rk4_step(flight: FlightModel, t: float, x: Vector, dt: float, k1: Vector | None = None) -> Vector:

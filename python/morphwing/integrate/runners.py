@@ -16,7 +16,7 @@ from numpy.typing import NDArray
 
 from ..errors import InputError, MorphwingError
 from ..flight.model import FlightModel
-from .rk4 import rk4_step
+from .rk4 import rate_limit_event, rk4_step
 
 Vector = NDArray[np.float64]
 
@@ -82,7 +82,15 @@ def run_rk4(flight, recorder, x0, t_end, *, dt, output_dt, alpha_limit, v0, prog
     """RK4 at the fixed step ``dt`` from ``x0`` to ``t_end``, recording every
     ``output_dt`` into ``recorder(n)`` (``add`` per output time, ``result``
     at the end), stopping at the first failure with its time and reason;
-    with an unsteady lattice, the wake at the steps nearest ``wake_at``."""
+    with an unsteady lattice, the wake at the steps nearest ``wake_at``.
+
+    With commands of time alone, a step in which a joint's rate limit
+    engages or releases is split at that instant
+    (:func:`~morphwing.integrate.rk4.rate_limit_event`), so that RK4 keeps
+    its order across it; an engagement is recorded twice, with the accelerations
+    just before and just after it (the loads jump there: the peaks of a
+    rate-limited motion); the unsteady lattice, whose wake is shed at whole
+    steps, steps through it."""
     n = round(t_end / dt)
     if abs(n * dt - t_end) > 1e-9 * t_end:
         raise InputError(f"dt = {dt:g} s must divide t_end = {t_end:g} s")
@@ -93,6 +101,7 @@ def run_rk4(flight, recorder, x0, t_end, *, dt, output_dt, alpha_limit, v0, prog
         )
     rec = recorder(flight, n // every + 2)
     lay = flight.layout
+    split = flight.rate_limited and not flight.commands_take_state and flight.aero_mode != "unsteady"
     x = x0.copy()
     reason = None
     t = 0.0
@@ -100,6 +109,7 @@ def run_rk4(flight, recorder, x0, t_end, *, dt, output_dt, alpha_limit, v0, prog
     recorded = False  # whether the state at t is in the record
     snap_steps = {round(t_w / dt): float(t_w) for t_w in wake_at}
     wakes = {}
+    engagements = 0
     try:
         for k in range(n + 1):
             t = round(k * dt, 12)  # grid times exact to 1e-12 s, so commands at them line up
@@ -121,12 +131,39 @@ def run_rk4(flight, recorder, x0, t_end, *, dt, output_dt, alpha_limit, v0, prog
                 break
             if k == n:
                 break
+            t_next = round((k + 1) * dt, 12)
             try:
-                x_new = rk4_step(flight, t, x, dt, k1)
+                while split:  # the instants within the step where a rate limit engages or releases
+                    found = rate_limit_event(flight, t, x, t_next - t)
+                    if found is None:
+                        break
+                    h, kind, joints, rates = found
+                    x_e = rk4_step(flight, t, x, h, k1, rates)
+                    reason = check_state(x_e, flight, alpha_limit, v0)
+                    if reason is not None:
+                        break
+                    t, x, recorded = t + h, x_e, False
+                    qdd = flight.joint_accelerations(t, x[lay.q], x[lay.qdot], x)
+                    flight.advance(t, x, qdd)
+                    if kind == "release":  # the accelerations are continuous there
+                        k1 = flight.derivative_at(t, x, qdd)
+                        continue
+                    # Both sides of the drop: the loads just before (the
+                    # engaging joint's peak) and just after (the other
+                    # joints' loads jump with its acceleration).
+                    left = np.where(joints, flight.law_accelerations(t, x[lay.q], x[lay.qdot]), qdd)
+                    _, record, rho = flight.record(t, x, left)
+                    rec.add(t, x, left, record, rho)
+                    k1, record, rho = flight.record(t, x, qdd)
+                    rec.add(t, x, qdd, record, rho)
+                    recorded, engagements = True, engagements + 1
+                if reason is None:
+                    x_new = rk4_step(flight, t, x, t_next - t, k1)
             except MorphwingError as e:
                 reason = f"{type(e).__name__}: {e}"
             else:
-                reason = check_state(x_new, flight, alpha_limit, v0)
+                if reason is None:
+                    reason = check_state(x_new, flight, alpha_limit, v0)
             if reason is not None:
                 if not recorded:  # keep the last accepted state, between output times
                     try:
@@ -134,7 +171,7 @@ def run_rk4(flight, recorder, x0, t_end, *, dt, output_dt, alpha_limit, v0, prog
                         rec.add(t, x, qdd, record, rho)
                     except MorphwingError:
                         pass
-                t += dt
+                t = t_next
                 break
             x = x_new
             if k % 20 == 0:
@@ -143,6 +180,7 @@ def run_rk4(flight, recorder, x0, t_end, *, dt, output_dt, alpha_limit, v0, prog
     finally:
         bar.close()
     attrs["lattice_stats"] = dict(flight.kernel.stats())
+    attrs["rate_limit_engagements"] = engagements
     result = rec.result(attrs)
     result.wakes = wakes
     if reason is not None:

@@ -43,7 +43,10 @@ class Recorder:
         self.raw = np.empty((n, self._fields[-1][1].stop if self._fields else 0))
 
     def add(self, t: float, x: Vector, qddot: Vector, record: Vector, density: float) -> None:
-        """Record the state and a kernel record (``FlightModel.record``) at t."""
+        """Record the state and a kernel record (``FlightModel.record``) at t
+        (the histories grow if more times come than were allocated)."""
+        if self.n == self.time.shape[0]:
+            self._grow()
         k, d = self.n, self.data
         self.time[k] = t
         self.states[k] = x
@@ -52,6 +55,17 @@ class Recorder:
         d["density"][k] = density
         self.raw[k] = record
         self.n += 1
+
+    def _grow(self) -> None:
+        """Room for a quarter more times (at least 16)."""
+        extra = max(16, self.time.shape[0] // 4)
+
+        def more(a: Vector) -> Vector:
+            return np.concatenate([a, np.empty((extra, *a.shape[1:]))])
+
+        self.time = more(self.time)
+        self.states, self.raw = more(self.states), more(self.raw)
+        self.data = {k: more(v) for k, v in self.data.items()}
 
     def result(self, attrs: dict[str, Any]) -> SimulationResult:
         n, d, lay = self.n, self.data, self.flight.layout

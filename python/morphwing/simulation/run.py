@@ -11,14 +11,18 @@ Integration (``method``):
   ``dt``; after each step the quaternion is renormalized and the joint limits
   applied. The step must resolve the fastest dynamics: the actuators
   (natural frequency w up to ~10-20 rad/s, so w dt <= 0.1-0.2 keeps RK4's
-  error small) and the short-period mode; ``dt = 5 ms`` is the default and
+  error small) and the short-period mode; ``dt = 5 ms`` is the default (the
+  shipped maneuvers take 10 ms, converged to 1.3e-7 of the joint moments) and
   a step command at a multiple of dt is met by the step boundary (the last
   stage takes the command's left limit), so RK4 keeps its fourth order
   across it; put command times on the grid. With commands of time alone
   the step is partitioned (the joints' own RK4 step, the flight's midpoint
   stages at their cubic-Hermite midpoint: ``morphwing.integrate.rk4_step``), so the
   shape changes twice per step, not four times; the step keeps RK4's
-  fourth order (``tests/integration/test_kernel.py``).
+  fourth order (``tests/integration/test_kernel.py``). A step in which a
+  joint's rate limit engages is split at that instant (its acceleration
+  drops to zero there), which is recorded twice, just before and just after
+  the drop (the loads jump there: a rate-limited motion's peaks).
 - any :func:`scipy.integrate.solve_ivp` method (``"RK45"``, ``"DOP853"``,
   ``"Radau"``, ...): adaptive steps to ``rtol``/``atol``, dense output
   sampled at the output times, quaternion renormalized at the samples. The
@@ -62,11 +66,11 @@ Vector = NDArray[np.float64]
 #: The default spacing of the recorded times, s: 10 ms resolves the
 #: actuators (natural frequency 10 rad/s on the shipped aircraft: 63 samples
 #: per period) and the faster flight modes, and keeps a 60-s run's NetCDF at
-#: a few MB. The shipped maneuvers step at 5 ms, so every second step is
-#: recorded: for ``flatten`` the peak |Q_j| is that of a record of every step
-#: (it falls on a command instant, an output time), the peak |P_j| within
-#: 0.6 % and the energies within 0.4 % (``docs/outputs.md``).
-#: ``output_dt = dt`` records every step.
+#: a few MB. The shipped maneuvers step at 10 ms, so every step is recorded
+#: (and the instants where a rate limit engages, twice); against a record
+#: every 2.5 ms, for ``flatten`` the peak |Q_j| is the same (it falls on a
+#: command instant, an output time), the peak |P_j| within 0.6 % and the
+#: energies within 0.2 % (``docs/outputs.md``).
 OUTPUT_DT = 0.01
 
 _INITIAL_KEYS = ("attitude", "velocity_body", "omega_body", "q", "qdot", "position_ned", "altitude")
@@ -116,7 +120,7 @@ def _check_step(aircraft: Aircraft, dt: float, omega_scale: float) -> None:
             raise InputError(
                 f"dt = {dt:g} s is too large: RK4 is unstable for the actuator of joint {a.joint!r} "
                 f"(omega {omega:g} rad/s, zeta {a.zeta:g}) above dt = {h:.4g} s; take dt <= "
-                f"{COARSE_OMEGA_DT / omega:.3g} s to resolve it (the shipped maneuvers use 0.005 s)"
+                f"{COARSE_OMEGA_DT / omega:.3g} s to resolve it (the shipped maneuvers use 0.01 s)"
             )
     fastest = max(acts, key=lambda a: a.omega)
     omega = fastest.omega * omega_scale

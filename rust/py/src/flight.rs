@@ -528,6 +528,27 @@ impl Actuators {
         Ok(PyArray1::from_vec(py, out))
     }
 
+    /// Whether a joint below its rate limit (by more than the fraction
+    /// `riding` of it) at the joint state `y = [q, qdot]` could reach it
+    /// within a step of `dt` whose commands take the values `commands` (a
+    /// bound on the actuator law; false means none can).
+    fn may_engage(
+        &self,
+        y: &Bound<'_, PyAny>,
+        commands: Vec<Vec<f64>>,
+        dt: f64,
+        riding: f64,
+    ) -> PyResult<bool> {
+        let nj = self.inner.len();
+        let yv = view_f64(y, "y", &[Some(2 * nj)])?;
+        let y = slice(&yv, "y")?;
+        let cs: Vec<&[f64]> = commands.iter().map(|c| c.as_slice()).collect();
+        Ok(self
+            .inner
+            .may_engage(&y[..nj], &y[nj..], &cs, dt, riding)
+            .map_err(PyCoreError::from)?)
+    }
+
     /// The joint state `y = [q, qdot]` kept inside the limits (a new array,
     /// as [`Self::limit`]).
     fn limit_joints<'py>(

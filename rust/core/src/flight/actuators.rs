@@ -95,6 +95,51 @@ impl Actuators {
         Ok(())
     }
 
+    /// Whether a joint below its rate limit r at (q, qdot) (by more than
+    /// the fraction `riding` of r) could reach it within a step of `dt`
+    /// whose commands take the values `commands` (each clipped to the angle
+    /// limits). Until it engages |qdot| <= r, so the law's |qddot| <= 2 zeta
+    /// w r + w^2 (|q - q_c| + dt r) over the step; the joint is counted if
+    /// |qdot| + 1.5 dt times that bound (half again for a Runge-Kutta step's
+    /// stages) reaches r.
+    pub fn may_engage(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        commands: &[&[f64]],
+        dt: f64,
+        riding: f64,
+    ) -> CoreResult<bool> {
+        let nj = self.len();
+        check_len("q", q, nj, 1)?;
+        check_len("qdot", qd, nj, 1)?;
+        for c in commands {
+            check_len("q_command", c, nj, 1)?;
+        }
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(CoreError::InvalidArgument {
+                name: "dt",
+                value: dt,
+                rule: "the step must be finite and > 0 s",
+            });
+        }
+        for j in 0..nj {
+            let r = self.rate_max[j];
+            if !r.is_finite() || qd[j].abs() >= r * (1.0 - riding) {
+                continue;
+            }
+            let gap = commands
+                .iter()
+                .map(|c| (q[j] - c[j].clamp(self.q_min[j], self.q_max[j])).abs())
+                .fold(0.0, f64::max);
+            let bound = -self.damping[j] * r - self.stiffness[j] * (gap + dt * r);
+            if qd[j].abs() + 1.5 * dt * bound >= r {
+                return Ok(true);
+            }
+        }
+        Ok(false)
+    }
+
     /// (q, qdot) kept inside the limits after a step: the rate clipped, an
     /// outward rate at an angle limit zeroed, the angle clipped.
     pub fn limit(&self, q: &mut [f64], qd: &mut [f64]) {
