@@ -16,6 +16,7 @@ ROOT = Path(__file__).resolve().parents[1]
 FIGURES = {
     "own_aircraft": ("fold_joint_moments.png",),
     "sliding_wing": ("slide_aft_joints.png", "slide_aft_loads.png"),
+    "variable_sweep": ("sweep_vs_fold.png",),
     "bank_hold": ("bank_hold_joints.png", "bank_hold_power.png", "bank_hold_state.png"),
     "plunging_wing": ("plunge_lift.png", "plunge_wake.png"),
     "dask_sweep": (),

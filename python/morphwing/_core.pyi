@@ -110,6 +110,7 @@ class VortexLattice:
         components: NDArray[np.int64] | None = None,
         no_wake: NDArray[np.bool_] | None = None,
         mach: float = 0.0,
+        chord_legs: NDArray[np.bool_] | None = None,
     ) -> VortexLattice: ...
     @property
     def n_panels(self) -> int: ...
@@ -261,6 +262,7 @@ class FlightKernel:
         placement: NDArray[np.float64] | None = None,
         components: NDArray[np.int64] | None = None,
         no_wake: NDArray[np.bool_] | None = None,
+        chord_legs: NDArray[np.bool_] | None = None,
         dt: float = 0.0,
         steps: int = 0,
         wake_free: bool = False,

@@ -48,6 +48,24 @@ def test_sliding_wing(tmp_path):
     assert (tmp_path / "slide_aft_loads.png").stat().st_size > 0
 
 
+def test_variable_sweep(tmp_path):
+    """The same loss of lift by sweeping or folding the outer panels: the
+    sweep angle found matches the fold's dCL, both flights hold level within
+    a few metres, and the sweep's pivot needs a small fraction of the fold
+    hinge's moment and power (it carries no lift about its axis)."""
+    out = run("variable_sweep", tmp_path)
+    m = re.search(r"dCL = ([-+]\d\.\d+) at the trim alpha: fold 45\.0 deg, or sweep (\d+\.\d) deg", out)
+    assert m and float(m.group(1)) < -0.03 and 15.0 < float(m.group(2)) < 40.0
+    q, p = (
+        float(v)
+        for v in re.search(r"sweep / fold: peak \|Q\| x (\d\.\d+), peak \|P\| x (\d\.\d+)", out).groups()
+    )
+    assert q < 0.25 and p < 0.1
+    for low in re.findall(r"height ([-+]\d+\.\d+) to", out):
+        assert float(low) > -10.0
+    assert (tmp_path / "sweep_vs_fold.png").stat().st_size > 0
+
+
 def test_bank_hold(tmp_path):
     """The autopilot on the command function holds the commanded 30 deg of
     bank within a few degrees once it has rolled in."""

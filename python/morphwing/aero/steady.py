@@ -301,6 +301,7 @@ class AeroModel:
                 components=ac.panel_components(),
                 no_wake=ac.panel_no_wake(),
                 mach=mach,
+                chord_legs=ac.panel_chord_legs(),
             )
         except GeometryError as e:
             panel = getattr(e, "panel", None)

@@ -342,6 +342,16 @@ class Aircraft:
             return None
         return np.ascontiguousarray(np.concatenate([np.full(s.n_panels, not s.wake) for s in self.surfaces]))
 
+    def panel_chord_legs(self) -> NDArray[np.bool_] | None:
+        """(n_panels,) whether each panel's trailing legs follow its strip's
+        side edges to the trailing edge (the surface's ``trailing_legs =
+        "chord"``); None when every surface's legs are straight."""
+        if all(s.trailing_legs == "straight" for s in self.surfaces):
+            return None
+        return np.ascontiguousarray(
+            np.concatenate([np.full(s.n_panels, s.trailing_legs == "chord") for s in self.surfaces])
+        )
+
     def strip_of_panel(self) -> NDArray[np.int64]:
         """(n_panels,) the chordwise strip of each panel (strips numbered
         grid after grid), from the descriptions alone."""

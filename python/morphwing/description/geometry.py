@@ -56,6 +56,8 @@ from ..errors import ConfigError
 SPACINGS = ("uniform", "cosine", "sine", "neg-sine")
 #: How a section's twist is applied: turning the section, or turning the normals.
 TWIST_MODELS = ("geometric", "normal")
+#: How the trailing legs leave a surface's horseshoes (``Surface.trailing_legs``).
+TRAILING_LEGS = ("straight", "chord")
 #: How the spanwise counts and laws are laid out: per interval, or over the whole surface.
 SPANWISE_LAYOUTS = ("intervals", "surface")
 
@@ -406,6 +408,16 @@ class Surface:
             see each other's horseshoes bare; those of different components
             see them through a finite core of twice each bound leg's width
             in the y-z plane (AVL's components; docs/physics.md section 5).
+        trailing_legs: ``"straight"`` (default): the trailing legs leave
+            each bound leg's ends along the lattice's trailing direction (-x
+            of the body, as in AVL); ``"chord"``: they first follow the
+            strip's side edges to its trailing-edge corners, then leave along
+            that direction. The same lines where the chords lie along x;
+            needed where they do not (a panel turned about an axis normal to
+            it, as a variable-sweep wing's outer panel), or the straight legs
+            cross the neighbouring strips' rear panels (docs/physics.md
+            section 5). The steady and flight lattices; the unsteady
+            lattice's rings follow the panels in any case.
     """
 
     name: str
@@ -421,6 +433,7 @@ class Surface:
     component: int | None = None
     layout_scale: tuple[float, float] = (1.0, 1.0)
     wake: bool = True
+    trailing_legs: str = "straight"
 
     def __post_init__(self) -> None:
         secs = tuple(self.sections)
@@ -507,6 +520,11 @@ class Surface:
         if comp is not None and (not isinstance(comp, int) or isinstance(comp, bool) or comp < 0):
             raise ConfigError(
                 f"surface {self.name!r}: component = {comp!r} is invalid: it must be an integer >= 0"
+            )
+        if self.trailing_legs not in TRAILING_LEGS:
+            raise ConfigError(
+                f"surface {self.name!r}: trailing_legs = {self.trailing_legs!r} is invalid: "
+                f"it must be one of {', '.join(TRAILING_LEGS)}"
             )
         if self.twist_model not in TWIST_MODELS:
             raise ConfigError(

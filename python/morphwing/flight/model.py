@@ -270,10 +270,12 @@ def flight_kernel(
             "placement": ac.panel_placement(),
             "components": ac.panel_components(),
             "no_wake": ac.panel_no_wake(),
+            "chord_legs": ac.panel_chord_legs(),
         }
         if lattice.mode == "unsteady":
             for key in ("placement", "components", "no_wake"):
                 kw.pop(key)  # refused above when given
+            kw.pop("chord_legs")  # the rings follow the panels whatever the legs
             kw.update(unsteady)
     if ac.thrust is not None:
         kw["thrust_point"] = [float(v) for v in ac.thrust.point]

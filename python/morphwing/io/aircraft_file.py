@@ -17,7 +17,15 @@ from pathlib import Path
 from typing import Any
 
 from ..description.aircraft import JOINT_TYPES, Actuator, Aircraft, Body, Drag, Joint, Reference, Thrust
-from ..description.geometry import SPACINGS, SPANWISE_LAYOUTS, TWIST_MODELS, Section, Surface, naca4_camber
+from ..description.geometry import (
+    SPACINGS,
+    SPANWISE_LAYOUTS,
+    TRAILING_LEGS,
+    TWIST_MODELS,
+    Section,
+    Surface,
+    naca4_camber,
+)
 from ..errors import ConfigError
 
 
@@ -237,6 +245,7 @@ def _surface(node: Node, bodies: set[str] | None) -> Surface:
         "component",
         "layout_scale",
         "wake",
+        "trailing_legs",
     )
     name = node.string("name")
     secs = list(node.tables("sections", required=True))
@@ -284,6 +293,7 @@ def _surface(node: Node, bodies: set[str] | None) -> Surface:
             component=node.integer("component", minimum=0) if "component" in node.data else None,
             layout_scale=node.vector("layout_scale", [1.0, 1.0], n=2),  # type: ignore[arg-type]
             wake=node.boolean("wake", True),
+            trailing_legs=node.string("trailing_legs", "straight", choices=TRAILING_LEGS),
         )
     node.done()
     return surf

@@ -63,6 +63,7 @@ fn aircraft() -> (Model, Panels) {
         placement: Vec::new(),
         component: Vec::new(),
         no_wake: Vec::new(),
+        chord_legs: Vec::new(),
     };
     (model, panels)
 }

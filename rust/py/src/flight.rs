@@ -103,7 +103,7 @@ impl FlightKernel {
         trailing = [-1.0, 0.0, 0.0], gravity = true, hessian = true, drag_area = 0.0,
         reference_point = [0.0; 3], thrust_point = [0.0; 3], thrust_direction = [1.0, 0.0, 0.0],
         reuse = true, shape_tolerance = 1e-12, interpolate = true, interpolation_step = 1e-4,
-        incidence = None, placement = None, components = None, no_wake = None,
+        incidence = None, placement = None, components = None, no_wake = None, chord_legs = None,
         dt = 0.0, steps = 0, wake_free = false, wake_core_radius = 0.0, wake_max_rows = 200,
         wake_coarsen = 0.25,
     ))]
@@ -130,6 +130,7 @@ impl FlightKernel {
         placement: Option<&Bound<'_, PyAny>>,
         components: Option<&Bound<'_, PyAny>>,
         no_wake: Option<&Bound<'_, PyAny>>,
+        chord_legs: Option<&Bound<'_, PyAny>>,
         dt: f64,
         steps: usize,
         wake_free: bool,
@@ -160,6 +161,10 @@ impl FlightKernel {
                     None => Vec::new(),
                     Some(v) => flags(v, "no_wake", n)?,
                 };
+                let chord_legs = match chord_legs {
+                    None => Vec::new(),
+                    Some(v) => flags(v, "chord_legs", n)?,
+                };
                 Some(Panels {
                     corners0: slice(&c, "corners")?.to_vec(),
                     strips: indices(slice(&s, "strips")?, "strips")?,
@@ -169,6 +174,7 @@ impl FlightKernel {
                     placement,
                     component,
                     no_wake,
+                    chord_legs,
                 })
             }
             _ => {

@@ -96,13 +96,15 @@ impl VortexLattice {
     /// legs' y-z width. `no_wake`: (n,) bool, the panels whose strips shed
     /// no wake (their circulations summing to zero; None: none). `mach`:
     /// the Prandtl-Glauert lattice of a subsonic stream (0: incompressible).
-    /// `mirror`: solve a lattice that is its own mirror image in y as its
+    /// `chord_legs`: (n,) bool, the panels whose trailing legs follow their
+    /// strip's side edges to the trailing edge before leaving along
+    /// `trailing` (None: none). `mirror`: solve a lattice that is its own mirror image in y as its
     /// two half systems (the same solutions to round-off, a quarter of the
     /// factorization; `normalwash_matrix` is then not available).
     #[new]
     #[pyo3(signature = (
         corners, strips, trailing = [-1.0, 0.0, 0.0], incidence = None, mirror = true, placement = None,
-        components = None, no_wake = None, mach = 0.0
+        components = None, no_wake = None, mach = 0.0, chord_legs = None
     ))]
     #[allow(clippy::too_many_arguments)] // one keyword per option of the lattice
     fn new(
@@ -116,6 +118,7 @@ impl VortexLattice {
         components: Option<&Bound<'_, PyAny>>,
         no_wake: Option<&Bound<'_, PyAny>>,
         mach: f64,
+        chord_legs: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let (corners, strip_ids) = lattice_input(corners, strips)?;
         let incidence = match incidence {
@@ -142,6 +145,10 @@ impl VortexLattice {
             None => None,
             Some(v) => Some(flags(v, "no_wake", strip_ids.len())?),
         };
+        let chord_legs = match chord_legs {
+            None => None,
+            Some(v) => Some(flags(v, "chord_legs", strip_ids.len())?),
+        };
         let solver = py
             .detach(|| {
                 let lat = Lattice::new_placed(&corners, &strip_ids, trailing, placement.as_deref())?;
@@ -155,6 +162,10 @@ impl VortexLattice {
                 };
                 let lat = match &no_wake {
                     Some(f) => lat.with_no_wake(f)?,
+                    None => lat,
+                };
+                let lat = match &chord_legs {
+                    Some(f) => lat.with_chord_legs(f)?,
                     None => lat,
                 };
                 let lat = if mach != 0.0 { lat.with_mach(mach)? } else { lat };

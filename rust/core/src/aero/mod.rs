@@ -79,6 +79,10 @@ pub struct Panels {
     /// Whether each panel's strip sheds no wake (empty: every strip sheds
     /// one; see [`crate::vlm::Lattice::with_no_wake`]).
     pub no_wake: Vec<bool>,
+    /// Whether each panel's trailing legs follow its strip's side edges to
+    /// the trailing edge (empty: none; see
+    /// [`crate::vlm::Lattice::with_chord_legs`]).
+    pub chord_legs: Vec<bool>,
 }
 
 impl Panels {
@@ -95,6 +99,9 @@ impl Panels {
         }
         if !self.no_wake.is_empty() {
             lat = lat.with_no_wake(&self.no_wake)?;
+        }
+        if !self.chord_legs.is_empty() {
+            lat = lat.with_chord_legs(&self.chord_legs)?;
         }
         Ok(lat)
     }

@@ -90,6 +90,32 @@ pub fn semi_infinite(p: [f64; 3], a: [f64; 3], d: [f64; 3], core: f64) -> [f64; 
     semi_from(r, (dot(r, r)).sqrt(), d, core)
 }
 
+/// Velocity at `p` induced by the horseshoe `infinity -> ea -> a -> b -> eb
+/// -> infinity`, unit circulation: a bound leg `a -> b` whose legs run
+/// straight to `ea` and `eb` (its strip's trailing-edge corners, along the
+/// strip's side edges) and from there along the unit vector `d` (the chord
+/// legs of [`crate::vlm::Lattice::with_chord_legs`]). With `ea - a` and
+/// `eb - b` along `d` it is [`horseshoe`].
+#[inline(always)]
+pub fn horseshoe_chord(
+    p: [f64; 3],
+    ea: [f64; 3],
+    a: [f64; 3],
+    b: [f64; 3],
+    eb: [f64; 3],
+    d: [f64; 3],
+    core: f64,
+) -> [f64; 3] {
+    let inflow = semi_infinite(p, ea, d, core); // circulation about -d
+    let legs = [
+        segment(p, ea, a, core),
+        segment(p, a, b, core),
+        segment(p, b, eb, core),
+    ];
+    let outflow = semi_infinite(p, eb, d, core);
+    [0, 1, 2].map(|k| legs[0][k] + legs[1][k] + legs[2][k] + outflow[k] - inflow[k])
+}
+
 /// Velocity at `p` induced by the horseshoe `infinity -> a -> b -> infinity`
 /// with trailing legs along the unit vector `d`, unit circulation.
 ///
@@ -509,6 +535,39 @@ mod tests {
             for i in 0..3 {
                 let e = s2[i] + s3[i] - s1[i];
                 assert!((h[i] - e).abs() <= 1e-12 * (1.0 + e.abs()), "{p:?}: {h:?}");
+            }
+        }
+    }
+
+    /// Chord legs along the trailing direction are the horseshoe's own legs
+    /// (the segments `ea -> a` and `b -> eb` continue the semi-infinite
+    /// legs from `ea` and `eb`): the same velocity wherever the point is
+    /// off the legs.
+    #[test]
+    fn chord_legs_along_d_are_the_horseshoe() {
+        let a = [0.1, -0.6, 0.05];
+        let b = [-0.2, 0.7, -0.1];
+        let d = [-0.995, 0.0, 0.0998749217771909];
+        let (ea, eb) = (
+            [0, 1, 2].map(|k| a[k] + 0.4 * d[k]),
+            [0, 1, 2].map(|k| b[k] + 0.7 * d[k]),
+        );
+        let mut k = 0u64;
+        let mut next = || {
+            k = k
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (k >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
+        };
+        for _ in 0..2000 {
+            let p = [next(), next(), next() * 0.3];
+            let h = horseshoe(p, a, b, d, 1e-6);
+            let c = horseshoe_chord(p, ea, a, b, eb, d, 1e-6);
+            for i in 0..3 {
+                assert!(
+                    (h[i] - c[i]).abs() <= 1e-10 * (1.0 + h[i].abs()),
+                    "{p:?}: {h:?} {c:?}"
+                );
             }
         }
     }

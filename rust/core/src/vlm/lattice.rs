@@ -57,6 +57,14 @@ pub struct Lattice {
     /// The kernels' stretch of x, `1/beta` with `beta = sqrt(1 - M^2)`
     /// (1: incompressible; [`Lattice::with_mach`]).
     pub(crate) stretch: f64,
+    /// The trailing-edge corners of each panel's strip on its sides `a` and
+    /// `b` (where chord legs meet the trailing edge).
+    pub(crate) edge_a: [Vec<f64>; 3],
+    pub(crate) edge_b: [Vec<f64>; 3],
+    /// Whether each panel's trailing legs follow its strip's side edges to
+    /// the trailing edge before leaving along `trailing` (empty: none;
+    /// [`Lattice::with_chord_legs`]).
+    pub(crate) chord_leg: Vec<bool>,
 }
 
 /// The finite core radius of a horseshoe seen from another component, as a
@@ -142,6 +150,9 @@ impl Lattice {
             component_core: Vec::new(),
             sum_row: Vec::new(),
             stretch: 1.0,
+            edge_a: soa(n),
+            edge_b: soa(n),
+            chord_leg: Vec::new(),
         };
         let corner = |i: usize, k: usize| -> [f64; 3] {
             let o = 12 * i + 3 * k;
@@ -248,7 +259,74 @@ impl Lattice {
             });
         }
         lat.n_strips = n_strips;
+        // Each strip's trailing-edge corners: those of its last panel.
+        let mut last = vec![0usize; n_strips];
+        for i in 0..n {
+            if lat.chord_index[i] + 1 == seen[strip[i]] {
+                last[strip[i]] = i;
+            }
+        }
+        for i in 0..n {
+            let (ta, tb) = (corner(last[strip[i]], 2), corner(last[strip[i]], 3));
+            for k in 0..3 {
+                lat.edge_a[k][i] = ta[k];
+                lat.edge_b[k][i] = tb[k];
+            }
+        }
         Ok(lat)
+    }
+
+    /// The same lattice with the horseshoes of the panels flagged in
+    /// `chord_legs` leaving their bound leg's ends along the strip's side
+    /// edges, straight to the strip's trailing-edge corners, and only there
+    /// along `trailing` to infinity: the legs of a panel whose chord is not
+    /// along `trailing` (a panel turned about an axis normal to it, as a
+    /// variable-sweep wing's) then stay on its own strip instead of
+    /// crossing the rear panels of its neighbours. Where the chords lie
+    /// along `trailing` the legs are the same lines. Fails unless there is
+    /// one flag per panel, the strips' panels agree, and the lattice has one
+    /// component.
+    pub fn with_chord_legs(mut self, chord_legs: &[bool]) -> CoreResult<Self> {
+        if chord_legs.len() != self.n {
+            return Err(CoreError::Shape {
+                name: "chord_legs",
+                expected: format!("{} entries (one per panel)", self.n),
+                got: format!("{} entries", chord_legs.len()),
+            });
+        }
+        if !chord_legs.iter().any(|&f| f) {
+            self.chord_leg.clear();
+            return Ok(self);
+        }
+        if !self.component.is_empty() {
+            return Err(CoreError::InvalidArgument {
+                name: "chord_legs with components",
+                value: self.component.iter().max().copied().unwrap_or(0) as f64,
+                rule: "chord legs are for a lattice of one component (its surfaces seeing each other bare)",
+            });
+        }
+        let mut strip_flag: Vec<Option<bool>> = vec![None; self.n_strips];
+        for i in 0..self.n {
+            match strip_flag[self.strip[i]] {
+                Some(f) if f != chord_legs[i] => {
+                    return Err(CoreError::InvalidArgument {
+                        name: "chord_legs strip",
+                        value: self.strip[i] as f64,
+                        rule: "the panels of a strip must all have chord legs or all not",
+                    })
+                }
+                _ => strip_flag[self.strip[i]] = Some(chord_legs[i]),
+            }
+        }
+        self.chord_leg = chord_legs.to_vec();
+        Ok(self)
+    }
+
+    /// Whether panel `j`'s legs follow its strip's side edges
+    /// ([`Lattice::with_chord_legs`]).
+    #[inline(always)]
+    pub fn has_chord_legs(&self, j: usize) -> bool {
+        !self.chord_leg.is_empty() && self.chord_leg[j]
     }
 
     /// The same lattice with each panel's normal turned by its incidence
@@ -303,6 +381,13 @@ impl Lattice {
     /// as built. Fails unless there is one component per panel and
     /// `core_width > 0` is finite.
     pub fn with_components(mut self, component: &[u32], core_width: f64) -> CoreResult<Self> {
+        if !self.chord_leg.is_empty() && component.iter().any(|&c| c != component[0]) {
+            return Err(CoreError::InvalidArgument {
+                name: "components with chord_legs",
+                value: component.iter().max().copied().unwrap_or(0) as f64,
+                rule: "chord legs are for a lattice of one component (its surfaces seeing each other bare)",
+            });
+        }
         if component.len() != self.n {
             return Err(CoreError::Shape {
                 name: "component",

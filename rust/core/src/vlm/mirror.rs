@@ -86,8 +86,8 @@ impl Mirror {
 
     /// Whether `lat` is this pairing's mirror image of itself to `tol`
     /// relative to its extent: image collocation points, normals and force
-    /// points, bound legs reversed, equal cores and components, and
-    /// trailing legs in the plane of symmetry.
+    /// points, bound legs (and chord legs' ends) reversed, equal cores and
+    /// components, and trailing legs in the plane of symmetry.
     pub fn holds(&self, lat: &Lattice, tol: f64) -> bool {
         let n = lat.len();
         if self.pair.len() != n || lat.trailing[1].abs() > tol {
@@ -104,6 +104,10 @@ impl Mirror {
                 && (lat.core[j] - lat.core[i]).abs() <= atol
                 && (lat.component.is_empty() || lat.component[i] == lat.component[j])
                 && (lat.sum_row.is_empty() || lat.sum_row[i] == lat.sum_row[j])
+                && lat.has_chord_legs(i) == lat.has_chord_legs(j)
+                && (!lat.has_chord_legs(i)
+                    || (close(at(&lat.edge_a, j), image(at(&lat.edge_b, i)), atol)
+                        && close(at(&lat.edge_b, j), image(at(&lat.edge_a, i)), atol)))
         })
     }
 

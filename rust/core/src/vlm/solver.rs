@@ -1,6 +1,6 @@
 //! Influence matrices, the factor-once steady solver, and panel forces.
 
-use super::kernels::{horseshoe, horseshoe_cored};
+use super::kernels::{horseshoe, horseshoe_chord, horseshoe_cored};
 use super::lattice::Lattice;
 use super::linear::MixedLu;
 use super::mirror::{Mirror, MirrorSystem};
@@ -63,7 +63,15 @@ fn horseshoe_column(
         .min(px.len())
         .min(py.len())
         .min(pz.len());
-    if s == 1.0 {
+    if lat.has_chord_legs(j) {
+        let (ea, eb) = kernel_edges(lat, j);
+        for i in 0..m {
+            let v = horseshoe_chord([s * px[i], py[i], pz[i]], ea, a, b, eb, d, core);
+            vx[i] = s * v[0];
+            vy[i] = v[1];
+            vz[i] = v[2];
+        }
+    } else if s == 1.0 {
         // incompressible: the kernel as it is (the hot loop)
         for i in 0..m {
             let v = horseshoe([px[i], py[i], pz[i]], a, b, d, core);
@@ -103,6 +111,18 @@ fn kernel_leg(lat: &Lattice, j: usize) -> ([f64; 3], [f64; 3]) {
     )
 }
 
+/// Horseshoe `j`'s chord-leg ends (its strip's trailing-edge corners) as the
+/// kernels see them ([`Lattice::with_chord_legs`], x stretched as in
+/// [`kernel_leg`]).
+#[inline(always)]
+fn kernel_edges(lat: &Lattice, j: usize) -> ([f64; 3], [f64; 3]) {
+    let s = lat.stretch;
+    (
+        [s * lat.edge_a[0][j], lat.edge_a[1][j], lat.edge_a[2][j]],
+        [s * lat.edge_b[0][j], lat.edge_b[1][j], lat.edge_b[2][j]],
+    )
+}
+
 /// The lattice's collocation points and normals, structure of arrays.
 fn collocation(lat: &Lattice) -> ([&[f64]; 3], [&[f64]; 3]) {
     (
@@ -130,6 +150,16 @@ fn normalwash_column(
 ) {
     let (a, b) = kernel_leg(lat, j);
     let (d, core, s) = (lat.trailing, lat.core[j], lat.stretch);
+    if lat.has_chord_legs(j) {
+        let (ea, eb) = kernel_edges(lat, j);
+        let m = col.len().min(p[0].len()).min(p[1].len()).min(p[2].len());
+        let m = m.min(nrm[0].len()).min(nrm[1].len()).min(nrm[2].len());
+        for i in 0..m {
+            let v = horseshoe_chord([s * p[0][i], p[1][i], p[2][i]], ea, a, b, eb, d, core);
+            col[i] = s * v[0] * nrm[0][i] + v[1] * nrm[1][i] + v[2] * nrm[2][i];
+        }
+        return; // one component (Lattice::with_chord_legs)
+    }
     crate::simd::dispatch(
         #[inline(always)]
         || {
@@ -1103,7 +1133,8 @@ pub fn total_force_moment(lat: &Lattice, force: &[f64], point: [f64; 3]) -> Core
 ///
 /// Each strip carries the summed circulation of its panels; far downstream
 /// its two trailing legs are 2D point vortices in the plane normal to `d`,
-/// at the strip's bound-leg ends projected onto that plane. With `w_s` the
+/// at the strip's bound-leg ends (with chord legs, its trailing-edge
+/// corners) projected onto that plane. With `w_s` the
 /// velocity they induce at strip `s`'s midpoint, the drag is
 /// `sum_s rho Gamma_s ((w_s / 2) x l_s) . d` (the Kutta-Joukowski force with
 /// half the far-wake downwash; Katz and Plotkin 2001, Sec. 12.3; Drela,
@@ -1120,9 +1151,16 @@ pub fn trefftz_drag(lat: &Lattice, gamma: &[f64], density: f64) -> CoreResult<f6
     for i in 0..n {
         let s = lat.strip[i];
         g[s] += gamma[i];
+        // the legs leave along d from the bound legs' ends, or from the
+        // strip's trailing-edge corners (chord legs)
+        let (ea, eb) = if lat.has_chord_legs(i) {
+            (&lat.edge_a, &lat.edge_b)
+        } else {
+            (&lat.bound_a, &lat.bound_b)
+        };
         for k in 0..3 {
-            ends[s][k] += lat.bound_a[k][i];
-            ends[s][3 + k] += lat.bound_b[k][i];
+            ends[s][k] += ea[k][i];
+            ends[s][3 + k] += eb[k][i];
         }
         count[s] += 1.0;
     }
