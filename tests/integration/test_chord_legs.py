@@ -193,6 +193,14 @@ def test_the_flight_kernel_sees_the_chord_legs():
     np.testing.assert_allclose(f, steady.force_body, rtol=0, atol=1e-10 * np.abs(steady.force_body).max())
 
 
+def test_chord_legs_round_trip_through_the_aircraft_file(tmp_path):
+    ac = swing_wing("chord")
+    path = tmp_path / "swing.toml"
+    path.write_text(mw.aircraft_to_toml(ac), encoding="utf-8")
+    back = mw.load_aircraft(path)
+    assert back.to_dict() == ac.to_dict() and back.panel_chord_legs().all()
+
+
 def test_bad_trailing_legs_are_refused_by_name():
     with pytest.raises(mw.ConfigError, match="trailing_legs"):
         swing_wing("curved")

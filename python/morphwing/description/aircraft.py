@@ -601,6 +601,8 @@ def _surface_dict(s: Surface) -> dict:
         d["component"] = s.component
     if not s.wake:
         d["wake"] = False
+    if s.trailing_legs != "straight":
+        d["trailing_legs"] = s.trailing_legs
     return d
 
 

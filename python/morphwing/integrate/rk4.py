@@ -170,7 +170,8 @@ def rate_limit_event(flight: FlightModel, t: float, x: Vector, dt: float):
     commands = [flight.command(t + f * dt, None) for f in (0.0, 0.5, 1.0 - 1e-9)]
     if not flight.actuators.may_engage(y, commands, dt, RIDING):
         return found
-    free = np.isfinite(limit) & ~riding
+    # (a joint held at an angle limit is not moving toward its rate limit)
+    free = np.isfinite(limit) & ~riding & (q < flight.q_max) & (q > flight.q_min)
     search = free_rates(flight, free)
 
     def excess(h: float) -> Vector:

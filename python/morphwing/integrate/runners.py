@@ -132,6 +132,7 @@ def run_rk4(flight, recorder, x0, t_end, *, dt, output_dt, alpha_limit, v0, prog
             if k == n:
                 break
             t_next = round((k + 1) * dt, 12)
+            t_fail = t_next  # where a failing step ends
             try:
                 while split:  # the instants within the step where a rate limit engages or releases
                     found = rate_limit_event(flight, t, x, t_next - t)
@@ -141,6 +142,7 @@ def run_rk4(flight, recorder, x0, t_end, *, dt, output_dt, alpha_limit, v0, prog
                     x_e = rk4_step(flight, t, x, h, k1, rates)
                     reason = check_state(x_e, flight, alpha_limit, v0)
                     if reason is not None:
+                        t_fail = t + h
                         break
                     t, x, recorded = t + h, x_e, False
                     qdd = flight.joint_accelerations(t, x[lay.q], x[lay.qdot], x)
@@ -171,7 +173,7 @@ def run_rk4(flight, recorder, x0, t_end, *, dt, output_dt, alpha_limit, v0, prog
                         rec.add(t, x, qdd, record, rho)
                     except MorphwingError:
                         pass
-                t = t_next
+                t = t_fail
                 break
             x = x_new
             if k % 20 == 0:
