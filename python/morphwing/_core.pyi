@@ -286,6 +286,9 @@ class FlightKernel:
         thrust: float = 0.0,
         extra_force: Sequence[float] | NDArray[np.float64] | None = None,
         extra_moment: Sequence[float] | NDArray[np.float64] | None = None,
+        driven: NDArray[np.bool_] | None = None,
+        drive_force: NDArray[np.float64] | None = None,
+        drive_inertia: NDArray[np.float64] | None = None,
     ) -> NDArray[np.float64]: ...
     def evaluate(
         self,
@@ -296,6 +299,9 @@ class FlightKernel:
         extra_force: Sequence[float] | NDArray[np.float64] | None = None,
         extra_moment: Sequence[float] | NDArray[np.float64] | None = None,
         joint_loads: bool = False,
+        driven: NDArray[np.bool_] | None = None,
+        drive_force: NDArray[np.float64] | None = None,
+        drive_inertia: NDArray[np.float64] | None = None,
     ) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
     def loads_at(
         self,

@@ -111,14 +111,45 @@ class Body:
         )
 
 
+#: The drives of a joint (``Actuator.kind``): ``ideal`` prescribes its motion
+#: (the second-order law, whatever the loads); ``servo``, ``spring`` and
+#: ``free`` are load-driven (docs/physics.md section 8).
+DRIVE_KINDS = ("ideal", "servo", "spring", "free")
+
+
 @dataclass(frozen=True)
 class Actuator:
-    """The second-order actuator of a joint (docs/physics.md section 4).
+    """The drive of a joint: the second-order actuator of docs/physics.md
+    section 4 (``kind = "ideal"``), or a load-driven joint whose motion comes
+    out of the equations of motion (docs/physics.md section 8): a servo
+    (``"servo"``: a position loop on the command, tau = kp (q_c - q) - kd
+    qdot, within its torque limit and torque-speed line), a spring
+    (``"spring"``: tau = -stiffness (q - rest) - damping qdot, a structural
+    mode or a passive hinge) or a hinge with no moment (``"free"``).
 
     Attributes:
         joint: name of the joint (its body's name).
-        omega: natural frequency, rad/s (> 0).
-        zeta: damping ratio (> 0).
+        omega: natural frequency, rad/s (> 0): the ideal actuator's, or a
+            servo's loop bandwidth (its gains then kp = omega^2 I, kd = 2
+            zeta omega I, with I the joint's own inertia at q0, the base
+            held, plus its rotor's).
+        zeta: damping ratio (> 0): the ideal actuator's, or a servo's loop.
+        kp, kd: a servo's gains, N m/rad and N m s/rad (N/m, N s/m), in
+            place of ``omega`` and ``zeta``.
+        torque_max: a servo's torque limit at the joint, N m (N), > 0.
+        speed_max: a servo's no-load speed at the joint, rad/s (m/s): the
+            torque it can drive with falls linearly from ``torque_max`` at
+            rest to 0 there (its torque-speed line; braking keeps the full
+            limit). None: no speed limit.
+        gear_ratio: motor turns per joint turn (> 0, default 1).
+        kind: one of :data:`DRIVE_KINDS` (default ``"ideal"``).
+        stiffness: a spring's stiffness, N m/rad (N/m for a prismatic
+            joint), > 0.
+        damping: a spring's damping, N m s/rad (N s/m), >= 0 (default 0).
+        rest: a spring's rest position, rad (m); default the joint's q0.
+        rotor_inertia: the inertia of a load-driven joint's rotor, motor
+            side, kg m^2 (kg), >= 0 (default 0); it adds gear_ratio^2 times
+            that to the joint.
         limits_deg: (min, max) joint angle, deg (revolute joints only), or None.
         rate_limit_deg: maximum joint rate, deg/s (revolute joints only), or None.
         limits: (min, max) joint coordinate in SI units: rad for a revolute
@@ -128,12 +159,27 @@ class Actuator:
     """
 
     joint: str
-    omega: float
-    zeta: float
+    omega: float | None = None
+    zeta: float | None = None
     limits_deg: tuple[float, float] | None = None
     rate_limit_deg: float | None = None
     limits: tuple[float, float] | None = None
     rate_limit: float | None = None
+    kind: str = "ideal"
+    stiffness: float | None = None
+    damping: float = 0.0
+    rest: float | None = None
+    rotor_inertia: float = 0.0
+    kp: float | None = None
+    kd: float | None = None
+    torque_max: float | None = None
+    speed_max: float | None = None
+    gear_ratio: float = 1.0
+
+    @property
+    def driven(self) -> bool:
+        """Whether the joint is load-driven (its motion solved, not prescribed)."""
+        return self.kind != "ideal"
 
     def limits_si(self) -> tuple[float, float] | None:
         """(min, max) in rad or m, from whichever key was given."""
@@ -607,7 +653,24 @@ def _surface_dict(s: Surface) -> dict:
 
 
 def _actuator_dict(a: Actuator) -> dict:
-    d: dict = {"joint": a.joint, "omega": float(a.omega), "zeta": float(a.zeta)}
+    d: dict = {"joint": a.joint}
+    if a.kind == "ideal":
+        d.update(omega=float(a.omega), zeta=float(a.zeta))  # type: ignore[arg-type]
+    else:
+        d["kind"] = a.kind
+        for key in ("omega", "zeta", "kp", "kd", "torque_max", "speed_max"):
+            if getattr(a, key) is not None:
+                d[key] = float(getattr(a, key))
+        if a.gear_ratio != 1.0:
+            d["gear_ratio"] = float(a.gear_ratio)
+        if a.stiffness is not None:
+            d["stiffness"] = float(a.stiffness)
+        if a.damping:
+            d["damping"] = float(a.damping)
+        if a.rest is not None:
+            d["rest"] = float(a.rest)
+        if a.rotor_inertia:
+            d["rotor_inertia"] = float(a.rotor_inertia)
     for key in ("limits_deg", "limits"):
         if getattr(a, key) is not None:
             d[key] = [float(x) for x in getattr(a, key)]
@@ -615,6 +678,75 @@ def _actuator_dict(a: Actuator) -> dict:
         if getattr(a, key) is not None:
             d[key] = float(getattr(a, key))
     return d
+
+
+#: The keys of each drive kind beyond ``joint`` and ``kind`` (the others are refused).
+DRIVE_KEYS = {
+    "ideal": ("omega", "zeta", "limits_deg", "limits", "rate_limit_deg", "rate_limit"),
+    "servo": ("omega", "zeta", "kp", "kd", "torque_max", "speed_max", "gear_ratio", "rotor_inertia"),
+    "spring": ("stiffness", "damping", "rest", "gear_ratio", "rotor_inertia"),
+    "free": ("gear_ratio", "rotor_inertia"),
+}
+_DRIVE_DEFAULTS = {"damping": 0.0, "rotor_inertia": 0.0, "gear_ratio": 1.0}
+
+
+def _check_drive(i: int, a: Actuator) -> None:
+    """The keys of a joint's drive (:data:`DRIVE_KEYS`): the ideal actuator's
+    law and limits, a servo's loop, limits and gear, a spring's stiffness,
+    damping and rest position, a load-driven joint's rotor."""
+    finite = lambda v: isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)  # noqa: E731
+    if a.kind not in DRIVE_KINDS:
+        raise ConfigError(
+            f"actuator[{i}].kind = {a.kind!r} is invalid: it must be one of {', '.join(DRIVE_KINDS)}"
+        )
+    allowed = DRIVE_KEYS[a.kind]
+    for key in sorted({k for keys in DRIVE_KEYS.values() for k in keys} | {"rest"}):
+        value = getattr(a, key)
+        if key not in allowed and value is not None and value != _DRIVE_DEFAULTS.get(key):
+            owners = [k for k, keys in DRIVE_KEYS.items() if key in keys]
+            raise ConfigError(
+                f"actuator[{i}].{key} = {_listed(value)} is invalid here: it is a key of "
+                + " or ".join(f'kind = "{k}"' for k in owners)
+                + f', not of kind = "{a.kind}"'
+            )
+
+    def positive(key: str, allow_zero: bool = False) -> None:
+        v = getattr(a, key)
+        if not (finite(v) and (v >= 0 if allow_zero else v > 0)):
+            rule = ">= 0" if allow_zero else "> 0"
+            raise ConfigError(f"actuator[{i}].{key} = {v!r} is invalid: it must be a finite number {rule}")
+
+    if a.kind == "ideal":
+        positive("omega")
+        positive("zeta")
+        return
+    positive("gear_ratio")
+    positive("rotor_inertia", allow_zero=True)
+    if a.kind == "spring":
+        if not (finite(a.stiffness) and a.stiffness > 0):  # type: ignore[operator]
+            raise ConfigError(
+                f"actuator[{i}].stiffness = {a.stiffness!r} is invalid: a spring needs a finite "
+                "stiffness > 0 (N m/rad, or N/m for a prismatic joint)"
+            )
+        positive("damping", allow_zero=True)
+        if a.rest is not None and not finite(a.rest):
+            raise ConfigError(f"actuator[{i}].rest = {a.rest!r} is invalid: it must be a finite number")
+    elif a.kind == "servo":
+        gains, band = (a.kp, a.kd), (a.omega, a.zeta)
+        if any(v is not None for v in gains) and any(v is not None for v in band):
+            raise ConfigError(
+                f"actuator[{i}]: give a servo's gains (kp, kd) or its loop's bandwidth (omega, zeta), "
+                "not both"
+            )
+        if any(v is not None for v in gains):
+            positive("kp")
+            positive("kd", allow_zero=True)
+        else:
+            positive("omega")
+            positive("zeta")
+        positive("torque_max")
+        if a.speed_max is not None:
+            positive("speed_max")
 
 
 def _listed(v) -> str:
@@ -762,10 +894,7 @@ def _validate_attachments(ac: Aircraft) -> None:
                 f"actuator[{i}].joint = {a.joint!r} is invalid: actuator[{seen[a.joint]}] drives it too"
             )
         seen[a.joint] = i
-        for key in ("omega", "zeta"):
-            v = getattr(a, key)
-            if not (isinstance(v, int | float) and math.isfinite(v) and v > 0):
-                raise ConfigError(f"actuator[{i}].{key} = {v!r} is invalid: it must be a finite number > 0")
+        _check_drive(i, a)
         jt = joints[a.joint].joint
         assert jt is not None
         length = jt.type == "prismatic"

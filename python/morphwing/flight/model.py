@@ -354,8 +354,40 @@ class FlightModel:
             )
         if not (math.isfinite(omega_scale) and omega_scale > 0.0):
             raise InputError(f"omega_scale = {omega_scale!r} is invalid: it must be a finite number > 0")
-        self.omega_n = np.array([act[n].omega for n in names]) * omega_scale
-        self.zeta = np.array([act[n].zeta for n in names])
+        #: Load-driven joints (docs/physics.md section 8): their motion is solved
+        #: from their drives' forces; the actuator law's arrays carry 1 there.
+        self.driven = np.array([act[n].driven for n in names], dtype=bool)
+        self.has_driven = bool(self.driven.any())
+        self.omega_n = np.array([1.0 if act[n].driven else act[n].omega for n in names]) * omega_scale
+        self.zeta = np.array([1.0 if act[n].driven else act[n].zeta for n in names])
+        drives = [act[n] for n in names]
+        self._stiffness = np.array([a.stiffness or 0.0 for a in drives])
+        self._damping = np.array([a.damping for a in drives])
+        self._rest = np.array(
+            [a.rest if a.rest is not None else q0_ for a, q0_ in zip(drives, aircraft.q0, strict=True)]
+        )
+        #: Each load-driven joint's rotor inertia reflected through its gear.
+        self.drive_inertia = np.array(
+            [a.rotor_inertia * a.gear_ratio**2 if a.driven else 0.0 for a in drives]
+        )
+        self.servo = np.array([a.kind == "servo" for a in drives], dtype=bool)
+        self._kp, self._kd = np.zeros(len(names)), np.zeros(len(names))
+        self._torque_max = np.full(len(names), np.inf)
+        self._speed_max = np.full(len(names), np.inf)
+        if self.servo.any():
+            own = joint_inertias(aircraft)
+            for j, a in enumerate(drives):
+                if a.kind != "servo":
+                    continue
+                if a.kp is not None:
+                    self._kp[j], self._kd[j] = a.kp, a.kd
+                else:  # the loop's bandwidth on the joint's own inertia and its rotor's
+                    w = a.omega * omega_scale  # type: ignore[operator]
+                    inertia = own[j] + self.drive_inertia[j]
+                    self._kp[j], self._kd[j] = w * w * inertia, 2.0 * a.zeta * w * inertia  # type: ignore[operator]
+                self._torque_max[j] = a.torque_max  # type: ignore[assignment]
+                if a.speed_max is not None:
+                    self._speed_max[j] = a.speed_max
         self.q_min, self.q_max = aircraft.joint_limits()
         self.rate_max = aircraft.joint_rate_limits()
         self.layout = StateLayout(len(names))
@@ -396,6 +428,12 @@ class FlightModel:
         self._needs_air = bool(
             self.lattice is not None or self.aircraft.drag.cd0 or self.aircraft.drag.fuselage_area
         )
+        if self.has_driven and self.aero_mode == "unsteady":
+            names_d = [n for n, d in zip(names, self.driven, strict=True) if d]
+            raise InputError(
+                f"aero = 'unsteady' with load-driven joints ({', '.join(names_d)}): they fly on the "
+                "quasi-steady or quasi-unsteady lattice (or none)"
+            )
         #: The Rust state derivative (``_core.FlightKernel``), every mode.
         self.kernel = flight_kernel(
             aircraft, self.lattice, gravity=gravity, hessian=self.hessian, dt=dt, steps=steps
@@ -482,17 +520,50 @@ class FlightModel:
         fu, mu = self.loads(t, x, x[lay.q], x[lay.qdot])
         return rho, thrust, np.asarray(fu, dtype=float), np.asarray(mu, dtype=float)
 
+    def drive_forces(self, t: float, x: Vector) -> Vector:
+        """The load-driven joints' drive forces at (t, x), N m (N): a servo's
+        kp (q_c - q) - kd qdot within its torque limit, less where it drives
+        along its torque-speed line (full while it brakes); a spring's
+        -stiffness (q - rest) - damping qdot; 0 for a free hinge (and on the
+        prescribed joints)."""
+        lay = self.layout
+        q, qd = x[lay.q], x[lay.qdot]
+        tau = -self._stiffness * (q - self._rest) - self._damping * qd
+        if self.servo.any():
+            qc = self.command(t, x) if self.commands_take_state else self.command(t, None)  # type: ignore[arg-type]
+            loop = self._kp * (qc - q) - self._kd * qd
+            driving = loop * qd > 0.0
+            avail = np.where(
+                driving,
+                self._torque_max * np.maximum(0.0, 1.0 - np.abs(qd) / self._speed_max),
+                self._torque_max,
+            )
+            tau = np.where(self.servo, np.clip(loop, -avail, avail), tau)
+        return np.where(self.driven, tau, 0.0)
+
+    def drive_arguments(self, t: float, x: Vector) -> dict:
+        """The kernel's keyword arguments for the load-driven joints at (t,
+        x) (``driven``, ``drive_force``, ``drive_inertia``; none without such
+        joints)."""
+        if not self.has_driven:
+            return {}
+        force = self.drive_forces(t, x)
+        return {"driven": self.driven, "drive_force": force, "drive_inertia": self.drive_inertia}
+
     def derivative_at(self, t: float, x: Vector, qddot: Vector) -> Vector:
-        """The state derivative at (t, x) with the joint accelerations given."""
+        """The state derivative at (t, x) with the joint accelerations given
+        (the load-driven joints' solved: they are the derivative's)."""
         rho, thrust, fu, mu = self._external(t, x)
-        return self.kernel.derivative(x, qddot, rho, thrust, fu, mu)
+        return self.kernel.derivative(x, qddot, rho, thrust, fu, mu, **self.drive_arguments(t, x))
 
     def record(self, t: float, x: Vector, qddot: Vector) -> tuple[Vector, Vector, float]:
         """``(dx, record, density)`` from the kernel, the record holding the
         accelerations, F1..F4, M1..M4, the external loads and the
-        generalized actuator forces (``_core.FlightKernel.record_fields``)."""
+        generalized actuator forces (``_core.FlightKernel.record_fields``);
+        the load-driven joints' accelerations are ``dx``'s."""
         rho, thrust, fu, mu = self._external(t, x)
-        dx, rec = self.kernel.evaluate(x, qddot, rho, thrust, fu, mu, joint_loads=True)
+        drives = self.drive_arguments(t, x)
+        dx, rec = self.kernel.evaluate(x, qddot, rho, thrust, fu, mu, joint_loads=True, **drives)
         return dx, rec, rho
 
     def record_at(
@@ -533,6 +604,24 @@ class FlightModel:
         x[lay.q] = self.aircraft.q0 if q is None else q
         x[lay.qdot] = 0.0 if qdot is None else qdot
         return x
+
+
+def joint_inertias(aircraft: Aircraft, q: Vector | None = None) -> Vector:
+    """Each joint's own inertia at ``q`` (default q0), the base and the other
+    joints held: sum_e m_e |dr_e/dq_j|^2, kg m^2 (kg for a prismatic
+    joint), the diagonal of docs/physics.md section 8's M_q."""
+    model = aircraft.compile()
+    qv = np.ascontiguousarray(aircraft.q0 if q is None else q, dtype=float)
+    nj = qv.size
+    by_name = {b.name: b for b in aircraft.bodies}
+    masses = np.concatenate([by_name[n].mass_elements()[:, 0] for n in aircraft.body_order])
+    out = np.empty(nj)
+    for j in range(nj):
+        unit = np.zeros(nj)
+        unit[j] = 1.0
+        vel = model.element_kinematics(qv, unit, np.zeros(nj))[3]
+        out[j] = float(np.sum(masses * np.einsum("ei,ei->e", vel, vel)))
+    return out
 
 
 def inertial_momenta(flight: FlightModel, x: Vector, t: float = 0.0) -> tuple[Vector, Vector]:

@@ -8,9 +8,13 @@ The unknowns (alpha, delta, T) are solved by Newton's method on the three
 longitudinal residuals (udot, wdot, qdot of the body), with a Jacobian by
 central differences and a backtracking line search; the three lateral
 residuals (vdot, pdot, rdot) are reported with them (zero to round-off on a
-symmetric aircraft). The air density is the ISA density at the altitude. A
-trim outside the trim joints' actuator limits, with negative thrust or thrust
-above ``thrust.max``, or beyond the angle of attack the lattice is valid for,
+symmetric aircraft). Load-driven joints (springs, free hinges:
+docs/physics.md section 8) are unknowns too, with their accelerations as
+residuals: they come to rest where their drives balance their loads (a
+spring's static deflection, the angle at which a free hinge trails). The
+air density is the ISA density at the altitude. A trim outside the trim
+joints' actuator limits, with negative thrust or thrust above
+``thrust.max``, or beyond the angle of attack the lattice is valid for,
 raises :class:`~morphwing.errors.TrimError`.
 """
 
@@ -42,7 +46,8 @@ class TrimResult:
         alpha: angle of attack = pitch attitude, rad.
         delta: trim-joint deflection, rad (m for prismatic joints).
         thrust: N.
-        q: joint coordinates at trim, ``aircraft.joint_names`` order.
+        q: joint coordinates at trim, ``aircraft.joint_names`` order (the
+            load-driven joints' where they rest).
         velocity_body: V_f, m/s. attitude: scalar-first quaternion.
         residuals: (6,) udot, vdot, wdot (m/s^2), pdot, qdot, rdot (rad/s^2).
         iterations: Newton iterations.
@@ -195,30 +200,40 @@ def trim(
     lay = flight.layout
     direction = np.asarray(aircraft.thrust.direction)
     held = np.zeros(len(names))  # the joints held where they are (qddot = 0)
+    # Load-driven joints (springs, free hinges) are unknowns too: at rest where
+    # their drive balances their load (their qddot a residual).
+    driven = np.nonzero(flight.driven)[0]
+    if np.any(gains[driven] != 0.0):
+        name = names[int(driven[np.nonzero(gains[driven])[0][0]])]
+        raise InputError(
+            f"joints: {name!r} is load-driven (a spring or a free hinge); it cannot be a trim joint"
+        )
+    n_z = 3 + driven.size
 
     def residuals(z: Vector) -> Vector:
-        alpha, delta, thrust = z
+        alpha, delta, thrust = z[:3]
         q = q0 + gains * delta
+        q[driven] = z[3:]
         v, quat = _level_state(alpha, speed)
         x = flight.initial_state(velocity_body=v, attitude=quat, position_ned=(0, 0, -altitude), q=q)
         if restart:
             flight.kernel.restart()
-        dx = flight.kernel.derivative(x, held, atm.density, float(thrust))
-        return np.concatenate([dx[lay.velocity_body], dx[lay.omega_body]]) / G0
+        dx = flight.kernel.derivative(x, held, atm.density, float(thrust), **flight.drive_arguments(0.0, x))
+        return np.concatenate([dx[lay.velocity_body], dx[lay.omega_body], dx[lay.qdot][driven]]) / G0
 
-    long = [0, 2, 4]
+    long = [0, 2, 4, *range(6, 6 + driven.size)]
     weight = aircraft.mass_properties().mass * G0
-    z = np.array([0.0, 0.0, 0.05 * weight / max(abs(direction[0]), 0.1)])
-    steps = np.array([1e-6, 1e-6, 1e-4 * weight])
+    z = np.concatenate([[0.0, 0.0, 0.05 * weight / max(abs(direction[0]), 0.1)], q0[driven]])
+    steps = np.concatenate([[1e-6, 1e-6, 1e-4 * weight], np.full(driven.size, 1e-6)])
     r = residuals(z)
     it = 0
     for it in range(1, max_iterations + 1):
         if np.abs(r[long]).max() < tolerance:
             it -= 1
             break
-        jac = np.empty((3, 3))
-        for k in range(3):
-            e = np.zeros(3)
+        jac = np.empty((n_z, n_z))
+        for k in range(n_z):
+            e = np.zeros(n_z)
             e[k] = steps[k]
             jac[:, k] = (residuals(z + e)[long] - residuals(z - e)[long]) / (2 * steps[k])
         try:
@@ -242,8 +257,9 @@ def trim(
             f"delta {math.degrees(z[1]):.3g} deg, thrust {z[2]:.4g} N)",
             z,
         )
-    alpha, delta, thrust = (float(v) for v in z)
+    alpha, delta, thrust = (float(v) for v in z[:3])
     q = q0 + gains * delta
+    q[driven] = z[3:]
     v, quat = _level_state(alpha, speed)
     result = TrimResult(
         speed=float(speed),
@@ -255,7 +271,7 @@ def trim(
         q=q,
         velocity_body=v,
         attitude=quat,
-        residuals=r * G0,
+        residuals=r[:6] * G0,
         iterations=it,
         trim_joints=tuple((n, float(g)) for n, g in pairs),
         joint_types=tuple(aircraft.joint_types[n] for n in names),

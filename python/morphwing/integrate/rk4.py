@@ -55,7 +55,7 @@ def rk4_step(
     derivative at (t, x); ``rates`` replaces the actuators' rates in the
     joints' step (as in :func:`joint_step`).
     """
-    if flight.commands_take_state:
+    if flight.commands_take_state or flight.has_driven:
         return coupled_rk4_step(flight, t, x, dt, k1)
     nj = flight.layout.n_joints
     joints = slice(13, 13 + 2 * nj)  # [q, qdot] (StateLayout.q, .qdot)
@@ -141,7 +141,7 @@ def rate_limit_event(flight: FlightModel, t: float, x: Vector, dt: float):
       continuous there, its rate of change is not.
 
     A step split at these instants keeps RK4's order on both sides."""
-    if flight.commands_take_state or not flight.rate_limited:
+    if flight.commands_take_state or flight.has_driven or not flight.rate_limited:
         return None
     nj = flight.layout.n_joints
     y = x[13 : 13 + 2 * nj]  # [q, qdot] (StateLayout.q, .qdot)
@@ -188,7 +188,8 @@ def rate_limit_event(flight: FlightModel, t: float, x: Vector, dt: float):
 
 
 def coupled_rk4_step(flight: FlightModel, t: float, x: Vector, dt: float, k1: Vector | None = None) -> Vector:
-    """RK4 on the whole state (commands that read the state)."""
+    """RK4 on the whole state (commands that read the state, or load-driven
+    joints, whose motion depends on the flight's)."""
     if k1 is None:
         k1 = flight.derivative(t, x)
     k2 = flight.derivative(t + dt / 2, x + dt / 2 * k1)

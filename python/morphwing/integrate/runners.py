@@ -101,7 +101,11 @@ def run_rk4(flight, recorder, x0, t_end, *, dt, output_dt, alpha_limit, v0, prog
         )
     rec = recorder(flight, n // every + 2)
     lay = flight.layout
-    split = flight.rate_limited and not flight.commands_take_state and flight.aero_mode != "unsteady"
+    split = (
+        flight.rate_limited
+        and not (flight.commands_take_state or flight.has_driven)
+        and flight.aero_mode != "unsteady"
+    )
     x = x0.copy()
     reason = None
     t = 0.0
@@ -120,6 +124,8 @@ def run_rk4(flight, recorder, x0, t_end, *, dt, output_dt, alpha_limit, v0, prog
                     flight.advance(t, x, qdd)  # the step to t accepted
                 if k % every == 0 or k == n:
                     k1, record, rho = flight.record(t, x, qdd)
+                    if flight.has_driven:  # the load-driven joints' accelerations, solved
+                        qdd = k1[lay.qdot]
                     rec.add(t, x, qdd, record, rho)
                     recorded = True
                 else:
@@ -240,7 +246,9 @@ def run_ivp(
             reason, t_stop = why, t
             break
         qdd = flight.joint_accelerations(float(t), x[lay.q], x[lay.qdot], x)
-        _, record, rho = flight.record(float(t), x, qdd)
+        dx, record, rho = flight.record(float(t), x, qdd)
+        if flight.has_driven:
+            qdd = dx[lay.qdot]
         rec.add(float(t), x, qdd, record, rho)
     result = rec.result(attrs)
     if reason is not None:

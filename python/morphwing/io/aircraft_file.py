@@ -16,7 +16,18 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-from ..description.aircraft import JOINT_TYPES, Actuator, Aircraft, Body, Drag, Joint, Reference, Thrust
+from ..description.aircraft import (
+    DRIVE_KEYS,
+    DRIVE_KINDS,
+    JOINT_TYPES,
+    Actuator,
+    Aircraft,
+    Body,
+    Drag,
+    Joint,
+    Reference,
+    Thrust,
+)
 from ..description.geometry import (
     SPACINGS,
     SPANWISE_LAYOUTS,
@@ -374,9 +385,60 @@ def _body(node: Node) -> Body:
 
 
 def _actuator(node: Node) -> Actuator:
-    node.keys("joint", "omega", "zeta", "limits_deg", "limits", "rate_limit_deg", "rate_limit")
+    node.keys(
+        "joint",
+        "kind",
+        "omega",
+        "zeta",
+        "limits_deg",
+        "limits",
+        "rate_limit_deg",
+        "rate_limit",
+        "stiffness",
+        "damping",
+        "rest",
+        "rest_deg",
+        "rotor_inertia",
+        "kp",
+        "kd",
+        "torque_max",
+        "speed_max",
+        "gear_ratio",
+    )
     positive = {"rule": lambda v: v > 0.0, "rule_text": "it must be > 0"}
+    nonneg = {"rule": lambda v: v >= 0.0, "rule_text": "it must be >= 0"}
     joint = node.string("joint")
+    kind = node.string("kind", "ideal", choices=DRIVE_KINDS)
+    allowed = set(DRIVE_KEYS[kind]) | ({"rest_deg"} if kind == "spring" else set())
+    for key in sorted(set(node.data) - allowed - {"joint", "kind"}):
+        owners = [k for k, keys in DRIVE_KEYS.items() if key in keys or (key == "rest_deg" and k == "spring")]
+        where = " or ".join(f'kind = "{k}"' for k in owners) or "no actuator"
+        raise node.fail(key, node.data[key], f'it is a key of {where}, not of kind = "{kind}"')
+    if kind != "ideal":
+        if node.has("rest") and node.has("rest_deg"):
+            rule = "give rest_deg (deg) or rest (rad or m), not both"
+            raise node.fail("rest_deg", node.data["rest_deg"], rule)
+        rest = math.radians(node.number("rest_deg")) if node.has("rest_deg") else None
+        if node.has("rest"):
+            rest = node.number("rest")
+        number = lambda key, **rule: node.number(key, **rule) if node.has(key) else None  # noqa: E731
+        act = Actuator(
+            joint=joint,
+            kind=kind,
+            omega=number("omega", **positive),
+            zeta=number("zeta", **positive),
+            kp=number("kp", **positive),
+            kd=number("kd", **nonneg),
+            torque_max=number("torque_max", **positive),
+            speed_max=number("speed_max", **positive),
+            stiffness=number("stiffness", **positive),
+            damping=node.number("damping", 0.0, **nonneg),
+            rest=rest,
+            rotor_inertia=node.number("rotor_inertia", 0.0, **nonneg),
+            gear_ratio=node.number("gear_ratio", 1.0, **positive),
+        )
+        node.done()
+        return act
     omega = node.number("omega", **positive)
     zeta = node.number("zeta", **positive)
     limits: dict[str, tuple[float, float]] = {}

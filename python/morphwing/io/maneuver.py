@@ -124,10 +124,13 @@ class Maneuver:
         """Raise ConfigError if a command names a joint the aircraft lacks or
         gives a prismatic joint's target in degrees; warn
         (:class:`~morphwing.errors.MorphwingWarning`) of a numeric target
-        beyond the joint's limits, which the actuator will clip."""
+        beyond the joint's limits, which the actuator will clip, and of a
+        command to a load-driven joint, which is not used."""
         names = aircraft.joint_names
         types = aircraft.joint_types
         lo, hi = aircraft.joint_limits()
+        # (a servo follows its command; a spring or a free hinge has none)
+        driven = {a.joint for a in aircraft.actuators if a.kind in ("spring", "free")}
         for i, c in enumerate(self.commands):
             for j in c.joints:
                 if j not in names:
@@ -135,6 +138,15 @@ class Maneuver:
                         f"{self.source}: command[{i}].joints: {j!r} is not a joint of aircraft "
                         f"{aircraft.name!r} (joints: {', '.join(names)})"
                     )
+                if warn and j in driven:
+                    warnings.warn(
+                        f"{self.source}: command[{i}] commands joint {j!r}, which is load-driven "
+                        "(a spring or a free hinge): its motion comes from its loads, the command is "
+                        "not used",
+                        MorphwingWarning,
+                        stacklevel=3,
+                    )
+                    continue
                 if c.unit == "deg" and types[j] == "prismatic":
                     raise ConfigError(
                         f"{self.source}: command[{i}].q_deg = {_shown(c.target)} is invalid: joint {j!r} "

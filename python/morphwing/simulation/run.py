@@ -110,7 +110,9 @@ def _check_step(aircraft: Aircraft, dt: float, omega_scale: float) -> None:
     """Refuse a fixed RK4 step at which an actuator's own dynamics are
     unstable (the run cannot be trusted from its first step), and warn of
     one that resolves the fastest actuator coarsely (the run goes on)."""
-    acts = [a for a in aircraft.actuators if a.joint in aircraft.joint_names]
+    # (the ideal actuators' laws; a load-driven joint's own frequency comes
+    # out of the equations of motion)
+    acts = [a for a in aircraft.actuators if a.joint in aircraft.joint_names and not a.driven]
     if not acts:
         return
     for a in acts:

@@ -46,6 +46,13 @@ pub enum CoreError {
         if *apparent_mass { " minus the apparent mass of the lattice" } else { "" }
     )]
     SingularInertia { mass: f64, apparent_mass: bool },
+    /// The load-driven joints' rows of the mass matrix are singular.
+    #[error(
+        "the mass matrix of the load-driven joints is singular (joint {joint}, \
+         pivot {pivot:.3e}): a load-driven joint must move some mass (or a \
+         rotor inertia) of its own"
+    )]
+    SingularDrivenJoints { joint: usize, pivot: f64 },
     /// A computation would need more memory than the machine has free.
     #[error(
         "{what} needs about {:.1} GB, more than 80 % of the {:.1} GB of memory \

@@ -71,7 +71,9 @@ impl From<PyCoreError> for PyErr {
                 let _ = err.value(py).setattr("panel", panel);
                 err
             }),
-            CoreError::SingularSystem { .. } | CoreError::SingularInertia { .. } => SolverError::new_err(msg),
+            CoreError::SingularSystem { .. }
+            | CoreError::SingularInertia { .. }
+            | CoreError::SingularDrivenJoints { .. } => SolverError::new_err(msg),
         }
     }
 }

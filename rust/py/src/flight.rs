@@ -3,8 +3,8 @@
 use std::sync::{Arc, Mutex};
 
 use morphwing_core::flight::{
-    Actuators as CoreActuators, AeroModel, Flight, FlightEvaluation, FlightOptions, LatticeOptions, Loads,
-    Panels, Surroundings, UnsteadyOptions,
+    Actuators as CoreActuators, AeroModel, Drives, Flight, FlightEvaluation, FlightOptions, LatticeOptions,
+    Loads, Panels, Surroundings, UnsteadyOptions,
 };
 use morphwing_core::record::{self, Size};
 use morphwing_core::vlm::unsteady::WakeOptions;
@@ -18,6 +18,10 @@ use crate::model::MultibodyModel;
 
 /// Two float64 arrays.
 type Pair<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
+
+/// The load-driven joints of a call: which, their drives' forces and their
+/// reflected rotor inertias (docs/physics.md section 8).
+type DriveArgs = (Vec<bool>, Vec<f64>, Vec<f64>);
 
 /// The aerodynamic models, as the Python API spells them.
 const AERO_MODELS: [&str; 4] = ["none", "quasi-steady", "quasi-unsteady", "unsteady"];
@@ -54,20 +58,56 @@ impl FlightKernel {
         accelerations: Option<[f64; 6]>,
         joint_loads: bool,
         record_out: bool,
+        drives: Option<&DriveArgs>,
     ) -> PyResult<(Vec<f64>, Vec<f64>)> {
         let xv = view_f64(x, "x", &[Some(self.state_len)])?;
         let qv = view_f64(qddot, "qddot", &[Some(self.n_joints)])?;
         let (xs, qs) = (slice(&xv, "x")?, slice(&qv, "qddot")?);
         self.run(|k| {
             let mut ev = FlightEvaluation::default();
-            k.evaluate_at(xs, qs, env, accelerations, joint_loads, &mut ev)
-                .map_err(PyCoreError::from)?;
+            match drives {
+                Some((driven, force, inertia)) => k.evaluate_driven(
+                    xs,
+                    qs,
+                    env,
+                    &Drives {
+                        driven,
+                        force,
+                        inertia,
+                    },
+                    &mut ev,
+                ),
+                None => k.evaluate_at(xs, qs, env, accelerations, joint_loads, &mut ev),
+            }
+            .map_err(PyCoreError::from)?;
             let mut rec = Vec::new();
             if record_out {
                 record::write(&ev, &mut rec);
             }
             Ok((ev.dx, rec))
         })
+    }
+
+    /// The load-driven joints of a call: all three arrays, or none.
+    fn drive_args(
+        &self,
+        driven: Option<&Bound<'_, PyAny>>,
+        force: Option<&Bound<'_, PyAny>>,
+        inertia: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Option<DriveArgs>> {
+        let nj = self.n_joints;
+        match (driven, force, inertia) {
+            (None, None, None) => Ok(None),
+            (Some(d), Some(f), Some(i)) => {
+                let d = flags(d, "driven", nj)?;
+                let f = slice(&view_f64(f, "drive_force", &[Some(nj)])?, "drive_force")?.to_vec();
+                let i = slice(&view_f64(i, "drive_inertia", &[Some(nj)])?, "drive_inertia")?.to_vec();
+                Ok(Some((d, f, i)))
+            }
+            _ => Err(InputError::new_err(
+                "driven, drive_force and drive_inertia: give all three (load-driven joints) or none",
+            )),
+        }
     }
 
     fn run<T>(&self, f: impl FnOnce(&mut Flight) -> PyResult<T>) -> PyResult<T> {
@@ -261,8 +301,15 @@ impl FlightKernel {
 
     /// The state derivative (state_len,) at state `x` with joint
     /// accelerations `qddot` (n_joints,), air density (kg/m^3), thrust (N)
-    /// and further loads (body axes, moment about O).
-    #[pyo3(signature = (x, qddot, density, thrust = 0.0, extra_force = None, extra_moment = None))]
+    /// and further loads (body axes, moment about O). With `driven` (a bool
+    /// array, one per joint), those joints are load-driven
+    /// (docs/physics.md section 8): their qddot entries are solved from
+    /// their drives' generalized forces `drive_force` (N m or N) and rotor
+    /// inertias `drive_inertia` (kg m^2 or kg; both float64, one per joint).
+    #[pyo3(signature = (
+        x, qddot, density, thrust = 0.0, extra_force = None, extra_moment = None, driven = None,
+        drive_force = None, drive_inertia = None
+    ))]
     #[allow(clippy::too_many_arguments)] // the state, the joints and the surroundings
     fn derivative<'py>(
         &self,
@@ -273,9 +320,13 @@ impl FlightKernel {
         thrust: f64,
         extra_force: Option<[f64; 3]>,
         extra_moment: Option<[f64; 3]>,
+        driven: Option<&Bound<'py, PyAny>>,
+        drive_force: Option<&Bound<'py, PyAny>>,
+        drive_inertia: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let e = surroundings(density, thrust, extra_force, extra_moment);
-        let (dx, _) = self.eval(x, qddot, &e, None, false, false)?;
+        let drives = self.drive_args(driven, drive_force, drive_inertia)?;
+        let (dx, _) = self.eval(x, qddot, &e, None, false, false, drives.as_ref())?;
         Ok(PyArray1::from_vec(py, dx))
     }
 
@@ -283,7 +334,10 @@ impl FlightKernel {
     /// (float64, laid out by `record_fields(joint_loads)`: accelerations,
     /// F1..F4, M1..M4, the lattice, drag and thrust loads, g_b, and with
     /// `joint_loads` the generalized actuator forces by term).
-    #[pyo3(signature = (x, qddot, density, thrust = 0.0, extra_force = None, extra_moment = None, joint_loads = false))]
+    #[pyo3(signature = (
+        x, qddot, density, thrust = 0.0, extra_force = None, extra_moment = None, joint_loads = false,
+        driven = None, drive_force = None, drive_inertia = None
+    ))]
     #[allow(clippy::too_many_arguments)] // the derivative's arguments and one flag
     fn evaluate<'py>(
         &self,
@@ -295,9 +349,18 @@ impl FlightKernel {
         extra_force: Option<[f64; 3]>,
         extra_moment: Option<[f64; 3]>,
         joint_loads: bool,
+        driven: Option<&Bound<'py, PyAny>>,
+        drive_force: Option<&Bound<'py, PyAny>>,
+        drive_inertia: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Pair<'py>> {
         let e = surroundings(density, thrust, extra_force, extra_moment);
-        let (dx, rec) = self.eval(x, qddot, &e, None, joint_loads, true)?;
+        let drives = self.drive_args(driven, drive_force, drive_inertia)?;
+        if drives.is_some() && !joint_loads {
+            return Err(InputError::new_err(
+                "joint_loads = False with driven joints: a load-driven evaluation computes the joint loads",
+            ));
+        }
+        let (dx, rec) = self.eval(x, qddot, &e, None, joint_loads, true, drives.as_ref())?;
         Ok((PyArray1::from_vec(py, dx), PyArray1::from_vec(py, rec)))
     }
 
@@ -318,7 +381,7 @@ impl FlightKernel {
         extra_moment: Option<[f64; 3]>,
     ) -> PyResult<Pair<'py>> {
         let e = surroundings(density, thrust, extra_force, extra_moment);
-        let (dx, rec) = self.eval(x, qddot, &e, Some(accelerations), true, true)?;
+        let (dx, rec) = self.eval(x, qddot, &e, Some(accelerations), true, true, None)?;
         Ok((PyArray1::from_vec(py, dx), PyArray1::from_vec(py, rec)))
     }
 

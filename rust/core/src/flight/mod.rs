@@ -20,6 +20,13 @@
 //! 6. the record: the state derivative and everything computed with it
 //!    ([`FlightEvaluation`], laid out for Python by [`crate::record`]).
 //!
+//! With load-driven joints ([`Flight::evaluate_driven`], docs/physics.md
+//! section 8) their accelerations come out of the same evaluation: the
+//! generalized forces are affine in qddot, so the stages run at the
+//! prescribed accelerations and once more per load-driven joint give the
+//! joints' rows of the eliminated mass matrix exactly, and one solve the
+//! accelerations at which each such joint's load equals its drive's.
+//!
 //! State layout (as `morphwing.flight.StateLayout`): NED position (3),
 //! attitude quaternion scalar first (4), V_f (3), omega (3), q (nj),
 //! qdot (nj). The actuators ([`Actuators`]) give qddot; the commands stay
@@ -110,6 +117,20 @@ pub struct FlightEvaluation {
     pub gravity: V3,
     /// The generalized actuator forces, if asked for.
     pub joint_loads: Option<GeneralizedForces>,
+}
+
+/// The load-driven joints of an evaluation (docs/physics.md section 8):
+/// the drive's generalized force on each (N m, N for a prismatic joint) and
+/// the inertia a rotor adds to its own row (kg m^2, kg), reflected through
+/// its gear.
+#[derive(Debug, Clone, Copy)]
+pub struct Drives<'a> {
+    /// Whether each joint is load-driven (its qddot solved, not given).
+    pub driven: &'a [bool],
+    /// The drive's generalized force tau_j on each joint (read where driven).
+    pub force: &'a [f64],
+    /// The reflected rotor inertia of each joint (read where driven).
+    pub inertia: &'a [f64],
 }
 
 /// Stage 1's output: the motion read from the state.
@@ -349,6 +370,106 @@ impl Flight {
         out.thrust = ext.thrust;
         out.gravity = kin.gravity;
         Ok(())
+    }
+
+    /// [`Self::evaluate`] with the joints of `drives.driven` load-driven
+    /// (docs/physics.md section 8): their entries of `qddot` are ignored and
+    /// solved so that each such joint's generalized force Q_j plus its rotor
+    /// inertia times qddot_j equals its drive's force tau_j, the others
+    /// prescribed. Q is affine in qddot (the mass sums, the body's 6 x 6
+    /// solve with the lattice's apparent mass, the aerodynamics' loads), so
+    /// evaluations at the prescribed accelerations and at a unit step of
+    /// each load-driven joint give the columns of dQ/dqddot exactly, and one
+    /// solve the accelerations; the last evaluation is at the solution, its
+    /// joint loads (always computed) those of the drives. The derivative's
+    /// qddot entries are the solved accelerations.
+    pub fn evaluate_driven(
+        &mut self,
+        x: &[f64],
+        qddot: &[f64],
+        surroundings: &Surroundings,
+        drives: &Drives<'_>,
+        out: &mut FlightEvaluation,
+    ) -> CoreResult<()> {
+        let nj = self.model.n_joints();
+        check_len("qddot", qddot, nj, 1)?;
+        if drives.driven.len() != nj {
+            return Err(CoreError::Shape {
+                name: "driven",
+                expected: format!("{nj} flags (one per joint)"),
+                got: format!("{} flags", drives.driven.len()),
+            });
+        }
+        check_len("drive force", drives.force, nj, 1)?;
+        check_len("drive inertia", drives.inertia, nj, 1)?;
+        let free: Vec<usize> = (0..nj).filter(|&j| drives.driven[j]).collect();
+        if free.is_empty() {
+            return self.evaluate_at(x, qddot, surroundings, None, true, out);
+        }
+        for &j in &free {
+            let (f, i) = (drives.force[j], drives.inertia[j]);
+            if !f.is_finite() {
+                return Err(CoreError::NotFinite {
+                    name: "drive force",
+                    index: j,
+                    value: f,
+                });
+            }
+            if !(i.is_finite() && i >= 0.0) {
+                return Err(CoreError::InvalidArgument {
+                    name: "drive inertia",
+                    value: i,
+                    rule: "a rotor's reflected inertia must be finite and >= 0",
+                });
+            }
+        }
+        let mut acc: Vec<f64> = (0..nj)
+            .map(|j| if drives.driven[j] { 0.0 } else { qddot[j] })
+            .collect();
+        let loads = |k: &mut Self, acc: &[f64], out: &mut FlightEvaluation| -> CoreResult<Vec<f64>> {
+            k.evaluate_at(x, acc, surroundings, None, true, out)?;
+            Ok(out
+                .joint_loads
+                .as_ref()
+                .map(|g| g.total.clone())
+                .unwrap_or_default())
+        };
+        let q0 = loads(self, &acc, out)?;
+        let m = free.len();
+        let mut k_mat = nalgebra::DMatrix::<f64>::zeros(m, m);
+        for (c, &j) in free.iter().enumerate() {
+            acc[j] = 1.0;
+            let qj = loads(self, &acc, out)?;
+            acc[j] = 0.0;
+            for (r, &i) in free.iter().enumerate() {
+                k_mat[(r, c)] = qj[i] - q0[i];
+            }
+            k_mat[(c, c)] += drives.inertia[j];
+        }
+        let rhs = nalgebra::DVector::from_iterator(m, free.iter().map(|&i| drives.force[i] - q0[i]));
+        let lu = k_mat.clone().lu();
+        let sol = lu.solve(&rhs);
+        let scale = k_mat.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let pivots = lu.u().diagonal();
+        if let Some((r, p)) = pivots
+            .iter()
+            .enumerate()
+            .find(|(_, p)| !p.is_finite() || p.abs() <= 1e-12 * scale)
+        {
+            return Err(CoreError::SingularDrivenJoints {
+                joint: free[r],
+                pivot: *p,
+            });
+        }
+        let sol = sol.ok_or(CoreError::SingularDrivenJoints {
+            joint: free[0],
+            pivot: 0.0,
+        })?;
+        for (r, &j) in free.iter().enumerate() {
+            acc[j] = sol[r];
+        }
+        check_finite("joint accelerations", &acc)?;
+        self.evaluate_at(x, &acc, surroundings, None, true, out)
     }
 
     /// Stage 1: the attitude (the quaternion normalized), gravity in body

@@ -1,0 +1,289 @@
+"""Load-driven joints (docs/physics.md section 8): springs and free hinges,
+their accelerations solved with the body's from their drives' forces."""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import morphwing as mw
+from morphwing.flight.model import FlightModel, inertial_momenta
+from morphwing.io.aircraft_file import parse_aircraft
+from reference.dynamics import element_masses, kinetic_energy
+
+I_BASE, I_ARM = 0.7, 0.3  # kg m^2 about z
+
+
+def two_bodies(actuator: dict, arm_cm=(0.0, 0.0, 0.0)) -> mw.Aircraft:
+    """A base and an arm on a revolute joint about z through the origin (a
+    small plate on the base, unused in vacuum); the arm's CM at ``arm_cm``."""
+    return parse_aircraft(
+        {
+            "name": "two bodies",
+            "reference": {"area": 1.0, "span": 1.0, "chord": 1.0},
+            "body": [
+                {
+                    "name": "base",
+                    "mass": 2.0,
+                    "cm": [0.0, 0.0, 0.0],
+                    "inertia": [[0.5, 0.0, 0.0], [0.0, 0.6, 0.0], [0.0, 0.0, I_BASE]],
+                },
+                {
+                    "name": "arm",
+                    "parent": "base",
+                    "joint": {"type": "revolute", "axis": [0.0, 0.0, 1.0], "origin": [0.0, 0.0, 0.0]},
+                    "mass": 1.0,
+                    "cm": list(arm_cm),
+                    "inertia": [[0.1, 0.0, 0.0], [0.0, 0.2, 0.0], [0.0, 0.0, I_ARM]],
+                },
+            ],
+            "surface": [  # the flight here is in vacuum (aero = "none")
+                {
+                    "name": "plate",
+                    "sections": [
+                        {"le": [0.0, -0.1, 0.0], "chord": 0.1},
+                        {"le": [0.0, 0.1, 0.0], "chord": 0.1},
+                    ],
+                    "chordwise": 1,
+                    "spanwise": 1,
+                }
+            ],
+            "actuator": [{"joint": "arm", **actuator}],
+        }
+    )
+
+
+def test_a_torsion_spring_between_two_bodies_on_a_free_base_rings_at_its_closed_form_frequency():
+    """Two rigid bodies turning about one axis through both CMs, joined by a
+    torsion spring k and a damper c, on a free base with no load: the
+    angular momentum about the axis stays zero, so the relative angle obeys
+    I_eff qddot = -k q - c qdot with I_eff = I1 I2 / (I1 + I2) (a
+    two-mass oscillator's reduced inertia): it rings at sqrt(k / I_eff) and
+    decays as exp(-c t / (2 I_eff)); the base turns the other way by I2 /
+    (I1 + I2) of the relative angle."""
+    k, c, q0 = 40.0, 0.2, 0.1
+    ac = two_bodies({"kind": "spring", "stiffness": k, "damping": c})
+    i_eff = I_BASE * I_ARM / (I_BASE + I_ARM)
+    r = mw.simulate(
+        ac, t_end=2.0, dt=0.001, aero="none", gravity=False, thrust=False, trim=False,
+        initial={"q": [q0]}, progress=False,
+    )  # fmt: skip
+    t, q = r.time, r.q[:, 0]
+    lam = c / (2 * i_eff)
+    wd = math.sqrt(k / i_eff - lam * lam)
+    exact = q0 * np.exp(-lam * t) * (np.cos(wd * t) + lam / wd * np.sin(wd * t))
+    assert np.abs(q - exact).max() < 1e-7 * q0
+    yaw = r.euler_angles[:, 2]
+    np.testing.assert_allclose(yaw, -(q - q0) * I_ARM / (I_BASE + I_ARM), atol=1e-9)
+
+
+def test_a_sprung_arm_off_its_hinge_keeps_the_momenta_and_the_energy_balance():
+    """An arm whose CM lies off its hinge, on a spring and a damper, on a free
+    base with no external load (docs/physics.md sections 6 and 8): the
+    inertial linear momentum and the angular momentum about the system's CM
+    stay zero (to RK4's error) while the base tumbles with the arm, and the kinetic energy
+    plus the spring's energy plus what the damper dissipated (the integral of
+    c qdot^2) stays at its start."""
+    k, c, q0 = 25.0, 0.05, 0.3
+    ac = two_bodies({"kind": "spring", "stiffness": k, "damping": c}, arm_cm=(0.3, 0.2, 0.1))
+    r = mw.simulate(
+        ac, t_end=2.0, dt=0.001, output_dt=0.001, aero="none", gravity=False, thrust=False, trim=False,
+        initial={"q": [q0]}, progress=False,
+    )  # fmt: skip
+    flight = FlightModel(ac, aero="none", gravity=False)
+    masses = element_masses(ac)
+    energy, p_max, h_max = [], 0.0, 0.0
+    for i in range(len(r.time)):
+        x = flight.initial_state(
+            velocity_body=r.velocity_body[i], omega_body=r.omega_body[i], attitude=r.attitude[i],
+            q=r.q[i], qdot=r.qdot[i],
+        )  # fmt: skip
+        p, h = inertial_momenta(flight, x)
+        p_max, h_max = max(p_max, np.abs(p).max()), max(h_max, np.abs(h).max())
+        t_kin = kinetic_energy(ac, masses, r.q[i], r.qdot[i], r.velocity_body[i], r.omega_body[i])
+        energy.append(t_kin + 0.5 * k * r.q[i, 0] ** 2)
+    dissipated = np.concatenate(
+        [[0.0], np.cumsum(0.5 * np.diff(r.time) * (c * r.qdot[1:, 0] ** 2 + c * r.qdot[:-1, 0] ** 2))]
+    )
+    total = np.array(energy) + dissipated
+    assert np.abs(r.omega_body).max() > 0.1  # the base does move
+    assert dissipated[-1] > 0.01 * total[0]
+    assert np.abs(total - total[0]).max() < 1e-6 * total[0]
+    # the arm's own momentum about the hinge sets the scale (RK4's error, 1e-10 of it, measured)
+    scale = 1.0 * np.linalg.norm([0.3, 0.2, 0.1]) * np.abs(r.qdot[:, 0]).max()
+    assert p_max < 1e-8 * scale and h_max < 1e-8 * scale
+
+
+def test_a_torque_limited_servo_follows_its_hand_integration():
+    """A servo (a position loop kp (q_c - q) - kd qdot, its torque within
+    +-torque_max and, while it drives, under its torque-speed line
+    torque_max (1 - |qdot| / speed_max)) turning an arm about the axis
+    through both bodies' CMs: the relative angle obeys I_eff qddot = tau
+    with I_eff = I1 I2 / (I1 + I2) and the rotor's reflected inertia N^2
+    J_r added (section 8), integrated here by hand (scipy's DOP853 at 1e-11)
+    for a 1-rad step command: the flight's q converges to it (within 1e-5
+    rad at a 0.5-ms step, its error at least 3x smaller than at 1 ms: RK4
+    steps across the saturation's kinks), the torque saturates for a while
+    and the speed stays below its no-load value."""
+    from scipy.integrate import solve_ivp
+
+    kp, kd, t_max, s_max, gear, j_r = 50.0, 2.0, 4.0, 6.0, 10.0, 2e-4
+    ac = two_bodies(
+        {"kind": "servo", "kp": kp, "kd": kd, "torque_max": t_max, "speed_max": s_max, "gear_ratio": gear,
+         "rotor_inertia": j_r}
+    )  # fmt: skip
+    i_eff = I_BASE * I_ARM / (I_BASE + I_ARM) + gear**2 * j_r
+
+    def torque(q, qd):
+        loop = kp * (1.0 - q) - kd * qd
+        avail = t_max * max(0.0, 1.0 - abs(qd) / s_max) if loop * qd > 0 else t_max
+        return min(max(loop, -avail), avail)
+
+    hand = solve_ivp(
+        lambda t, y: [y[1], torque(y[0], y[1]) / i_eff], (0.0, 2.0), [0.0, 0.0], method="DOP853",
+        rtol=1e-11, atol=1e-13, dense_output=True,
+    )  # fmt: skip
+    err = {}
+    for dt in (0.001, 0.0005):
+        r = mw.simulate(
+            ac, t_end=2.0, dt=dt, output_dt=0.001, aero="none", gravity=False, thrust=False, trim=False,
+            commands=lambda t: np.array([1.0]), progress=False,
+        )  # fmt: skip
+        err[dt] = np.abs(r.q[:, 0] - hand.sol(r.time)[0]).max()
+    # (RK4 steps across the saturation's kinks: second order there)
+    assert err[0.0005] < 1e-5 and err[0.0005] < err[0.001] / 3.0
+    tau = r.joint_moment[:, 0] + gear**2 * j_r * r.qddot[:, 0]  # the drive's torque
+    assert (np.abs(tau) > 0.999 * t_max).sum() > 50
+    assert 0.5 * s_max < np.abs(r.qdot[:, 0]).max() < s_max
+
+
+def test_a_servo_given_a_bandwidth_takes_its_gains_from_the_joints_inertia():
+    """kp = omega^2 I and kd = 2 zeta omega I, I the joint's own inertia
+    (sum_e m_e |dr_e/dq_j|^2, the base held: the arm's I_zz about its CM on
+    the axis) plus its rotor's reflected one."""
+    ac = two_bodies({"kind": "servo", "omega": 8.0, "zeta": 0.7, "torque_max": 5.0, "rotor_inertia": 1e-3,
+                     "gear_ratio": 5.0})  # fmt: skip
+    flight = FlightModel(ac, aero="none", gravity=False)
+    inertia = I_ARM + 25.0 * 1e-3
+    assert flight._kp[0] == pytest.approx(64.0 * inertia, rel=1e-12)
+    assert flight._kd[0] == pytest.approx(2 * 0.7 * 8.0 * inertia, rel=1e-12)
+
+
+def test_a_free_hinge_in_free_fall_does_not_swing():
+    """A free hinge whose arm's CM lies off the hinge, on a free base falling
+    under gravity in vacuum from rest: every element falls alike (the
+    equivalence principle), so the hinge stays where it was and carries no
+    moment."""
+    ac = two_bodies({"kind": "free"}, arm_cm=(0.3, 0.2, 0.1))
+    r = mw.simulate(
+        ac, t_end=1.0, dt=0.01, aero="none", gravity=True, thrust=False, trim=False,
+        initial={"q": [0.4]}, progress=False,
+    )  # fmt: skip
+    assert np.abs(r.q[:, 0] - 0.4).max() < 1e-12
+    assert np.abs(r.joint_moment).max() < 1e-12
+    assert r.velocity_body[-1, 2] == pytest.approx(9.80665, rel=1e-9)
+
+
+@pytest.fixture(scope="module")
+def flexible_gull():
+    """The shipped gull-wing with its wing joints on springs (1500 N m/rad,
+    a rotor of 0.01 kg m^2) and its winglets on free hinges."""
+    data = tomllib.loads((Path(mw.__file__).parent / "data" / "gull_wing.toml").read_text())
+    drives = {
+        "wing": {"kind": "spring", "stiffness": 1500.0, "damping": 5.0, "rotor_inertia": 0.01},
+        "winglet": {"kind": "free"},
+    }
+
+    def drive(a: dict) -> dict:
+        part = a["joint"].split("_", 1)[1]  # wing, winglet, ruddervon
+        return {"joint": a["joint"], **drives[part]} if part in drives else a
+
+    data["actuator"] = [drive(a) for a in data["actuator"]]
+    return parse_aircraft(data)
+
+
+def test_forward_dynamics_inverts_the_inverse_dynamics(flexible_gull):
+    """docs/physics.md section 8: the accelerations solved for the
+    load-driven joints, prescribed back to the inverse dynamics (section 6's
+    exact Q_j, the joints all prescribed), give each driven joint the load
+    its drive applies less its rotor's inertia force, tau_j - I_r qddot_j, to
+    round-off; the body accelerations are the same."""
+    ac = flexible_gull
+    flight = FlightModel(ac, aero="quasi-steady", density=1.1)
+    lay = flight.layout
+    rng = np.random.default_rng(3)
+    x = flight.initial_state(
+        velocity_body=(69.0, 1.5, -1.2), omega_body=(0.1, -0.2, 0.05),
+        attitude=(0.99, 0.02, -0.05, 0.1), q=ac.q0 + rng.normal(0.0, 0.05, ac.q0.size),
+        qdot=rng.normal(0.0, 0.5, ac.q0.size),
+    )  # fmt: skip
+    qdd = flight.joint_accelerations(0.0, x[lay.q], x[lay.qdot], x)
+    dx, rec, _ = flight.record(0.0, x, qdd)
+    solved = dx[lay.qdot]
+    assert np.array_equal(solved[~flight.driven], qdd[~flight.driven])
+    fields = dict(flight.record_fields())
+    prescribed = FlightModel(mw.gull_wing(), aero="quasi-steady", density=1.1)
+    dx2, rec2 = prescribed.kernel.evaluate(x, solved, 1.1, 0.0, joint_loads=True)
+    q_exact = rec2[fields["joint_moment"]]
+    tau = flight.drive_forces(0.0, x) - flight.drive_inertia * solved
+    d = flight.driven
+    assert np.abs(q_exact[d] - tau[d]).max() < 1e-9 * max(np.abs(q_exact).max(), 1.0)
+    np.testing.assert_allclose(dx2[7:13], dx[7:13], rtol=0, atol=1e-10 * np.abs(dx[7:13]).max())
+    np.testing.assert_allclose(rec[fields["joint_moment"]][d], tau[d], rtol=0, atol=1e-9 * np.abs(tau).max())
+
+
+def test_the_flexible_gull_wing_trims_at_rest_and_holds(flexible_gull):
+    """Trim solves the load-driven joints with the flight (their
+    accelerations as residuals, docs/physics.md section 8): the lift bends
+    the wing springs up by a degree or two, the free winglets trail (about
+    -93 deg against their -61 deg reference), and flown from there the
+    aircraft holds (the flattening's commands to those joints are not used,
+    and a warning says so); the recorded wing-root moment is the spring's."""
+    ac = flexible_gull
+    tr = mw.trim(ac, 70.0, 1000.0)
+    k, w = ac.joint_names.index("right_wing"), ac.joint_names.index("right_winglet")
+    bend = math.degrees(tr.q[k] - ac.q0[k])
+    assert 0.5 < bend < 3.0 and math.degrees(tr.q[w]) < -80.0
+    with pytest.warns(mw.MorphwingWarning, match="load-driven"):
+        r = mw.simulate(ac, "flatten", t_end=2.0, progress=False)
+    assert r.status == "completed"
+    assert np.abs(r.q - tr.q).max() < 1e-8 and np.abs(r.qddot).max() < 1e-6
+    spring = -1500.0 * (r.q[:, k] - ac.q0[k]) - 5.0 * r.qdot[:, k] - 0.01 * r.qddot[:, k]
+    np.testing.assert_allclose(r.joint_moment[:, k], spring, rtol=0, atol=1e-8 * np.abs(spring).max())
+
+
+def test_drives_round_trip_through_the_aircraft_file(flexible_gull, tmp_path):
+    path = tmp_path / "flexible.toml"
+    path.write_text(mw.aircraft_to_toml(flexible_gull), encoding="utf-8")
+    back = mw.load_aircraft(path)
+    assert back.to_dict() == flexible_gull.to_dict()
+    assert [a.kind for a in back.actuators] == [a.kind for a in flexible_gull.actuators]
+
+
+@pytest.mark.parametrize(
+    "actuator, match",
+    [
+        ({"kind": "motor", "omega": 10.0, "zeta": 0.8}, "kind"),
+        ({"kind": "servo", "omega": 10.0, "zeta": 0.8}, "torque_max"),
+        ({"kind": "servo", "kp": 1.0, "kd": 0.1, "omega": 3.0, "torque_max": 1.0}, "not both"),
+        ({"kind": "servo", "kp": 1.0, "kd": 0.1, "torque_max": 1.0, "stiffness": 3.0}, "stiffness"),
+        ({"kind": "spring", "stiffness": 10.0, "omega": 5.0}, "omega"),
+        ({"kind": "spring"}, "stiffness"),
+        ({"kind": "spring", "stiffness": -1.0}, "stiffness"),
+        ({"kind": "free", "stiffness": 3.0}, "stiffness"),
+        ({"kind": "free", "rate_limit": 1.0}, "rate_limit"),
+        ({"omega": 10.0, "zeta": 0.8, "stiffness": 2.0}, "stiffness"),
+    ],
+)
+def test_bad_drives_are_refused_by_name(actuator, match):
+    with pytest.raises(mw.ConfigError, match=match):
+        two_bodies(actuator)
+
+
+def test_load_driven_joints_do_not_fly_the_unsteady_lattice(flexible_gull):
+    with pytest.raises(mw.InputError, match="load-driven"):
+        FlightModel(flexible_gull, aero="unsteady", dt=0.001, steps=2)
