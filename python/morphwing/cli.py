@@ -325,6 +325,20 @@ def _summary(result) -> dict:
                     np.abs(result.joint_moment_paper[:, k] - result.joint_moment[:, k]).max()
                 ),
             }
+            drives = result.attrs.get("drives", {})
+            if drives.get(n, "ideal") != "ideal":
+                # a load-driven joint: how far it stayed from its command, what its motor drew
+                error = np.abs(result.q[:, k] - result.q_command[:, k]).max()
+                s["joints"][n]["drive"] = drives[n]
+                if drives[n] == "servo":
+                    key = "peak_tracking_error_deg" if types[k] == "revolute" else "peak_tracking_error_m"
+                    s["joints"][n][key] = float(np.degrees(error) if types[k] == "revolute" else error)
+            if (
+                "joint_electrical_power" in result.data
+                and np.isfinite(result.joint_electrical_power[:, k]).all()
+            ):
+                s["joints"][n]["peak_electrical_power_W"] = float(result.joint_electrical_power[:, k].max())
+                s["joints"][n]["electrical_energy_J"] = float(result.joint_electrical_energy[-1, k])
         s["phases"] = result.phase_records()
     if result.status != "completed":
         s["failure"] = {"time": result.failure_time, "reason": result.failure_reason}
@@ -400,6 +414,18 @@ def _summary_text(s: dict) -> str:
             )
             label = n + (" *" if j["type"] == "prismatic" else "")
             lines.append(f"{label:<16s}" + "".join(f"{round(v, 3) + 0.0:12.3f}" for v in vals))
+        for n, j in s["joints"].items():
+            extra = []
+            for key, text, unit in (
+                ("peak_tracking_error_deg", "peak |q - q_command|", "deg"),
+                ("peak_tracking_error_m", "peak |q - q_command|", "m"),
+                ("peak_electrical_power_W", "peak electrical power", "W"),
+                ("electrical_energy_J", "electrical energy", "J"),
+            ):
+                if key in j:
+                    extra.append(f"{text} {j[key]:.3f} {unit}")
+            if extra:
+                lines.append(f"{n} ({j.get('drive', 'ideal')}): " + ", ".join(extra))
         for ph in s.get("phases", []):
             if ph["phase"] == "all":
                 continue

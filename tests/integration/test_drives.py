@@ -161,6 +161,42 @@ def test_a_torque_limited_servo_follows_its_hand_integration():
     assert 0.5 * s_max < np.abs(r.qdot[:, 0]).max() < s_max
 
 
+def test_a_servo_motors_electrical_power_is_its_mechanical_power_plus_its_losses():
+    """The motor model (docs/physics.md section 8): with no winding
+    resistance, an ideal gear and regeneration, the electrical power
+    tau_m omega_m is the joint's mechanical power Q qdot plus the rate of the
+    rotor's kinetic energy (tau_m = Q / N + J_r N qddot, omega_m = N qdot), so
+    the electrical energy is the mechanical energy plus 1/2 I_r qdot^2; a
+    resistance and a lossy gear only add (I^2 R and the gear's loss), and
+    without regeneration the power is never negative. The summary reports
+    the servo's tracking error and its electrical energy."""
+    from morphwing.cli import _summary
+
+    base = {"kind": "servo", "kp": 50.0, "kd": 2.0, "torque_max": 4.0, "speed_max": 6.0, "gear_ratio": 10.0,
+            "rotor_inertia": 2e-4, "torque_constant": 0.05}  # fmt: skip
+    runs = {}
+    for name, extra in (("ideal", {"regeneration": True}), ("lossy", {"resistance": 0.8, "efficiency": 0.7})):
+        ac = two_bodies({**base, **extra})
+        runs[name] = mw.simulate(
+            ac, t_end=2.0, dt=0.001, output_dt=0.001, aero="none", gravity=False, thrust=False, trim=False,
+            commands=lambda t: np.array([1.0]), progress=False,
+        )  # fmt: skip
+    r = runs["ideal"]
+    rotor = 0.5 * 100.0 * 2e-4 * r.qdot[:, 0] ** 2
+    scale = np.abs(r.joint_energy[:, 0]).max()
+    assert np.abs(r.joint_electrical_energy[:, 0] - r.joint_energy[:, 0] - rotor).max() < 1e-4 * scale
+    assert r.joint_electrical_power[:, 0].min() < 0.0  # it regenerates while braking
+    lossy = runs["lossy"]
+    assert lossy.joint_electrical_power[:, 0].min() >= 0.0
+    assert lossy.joint_electrical_energy[-1, 0] > r.joint_electrical_energy[-1, 0] + 0.1 * scale
+    load, qd = lossy.joint_moment[:, 0], lossy.qdot[:, 0]
+    tau_m = np.where(load * qd >= 0, load / (10.0 * 0.7), load * 0.7 / 10.0) + 2e-4 * 10.0 * lossy.qddot[:, 0]
+    np.testing.assert_allclose(lossy.joint_current[:, 0] * 0.05, tau_m, rtol=1e-12, atol=1e-12)
+    s = _summary(lossy)["joints"]["arm"]
+    assert s["drive"] == "servo" and 0.0 < s["peak_tracking_error_deg"] <= 57.3
+    assert s["electrical_energy_J"] == pytest.approx(lossy.joint_electrical_energy[-1, 0])
+
+
 def test_a_servo_given_a_bandwidth_takes_its_gains_from_the_joints_inertia():
     """kp = omega^2 I and kd = 2 zeta omega I, I the joint's own inertia
     (sum_e m_e |dr_e/dq_j|^2, the base held: the arm's I_zz about its CM on
@@ -271,6 +307,19 @@ def test_drives_round_trip_through_the_aircraft_file(flexible_gull, tmp_path):
         ({"kind": "servo", "omega": 10.0, "zeta": 0.8}, "torque_max"),
         ({"kind": "servo", "kp": 1.0, "kd": 0.1, "omega": 3.0, "torque_max": 1.0}, "not both"),
         ({"kind": "servo", "kp": 1.0, "kd": 0.1, "torque_max": 1.0, "stiffness": 3.0}, "stiffness"),
+        ({"kind": "servo", "kp": 1.0, "kd": 0.1, "torque_max": 1.0, "resistance": 1.0}, "torque_constant"),
+        (
+            {
+                "kind": "servo",
+                "kp": 1.0,
+                "kd": 0.1,
+                "torque_max": 1.0,
+                "torque_constant": 0.1,
+                "efficiency": 1.5,
+            },
+            "efficiency",
+        ),
+        ({"kind": "spring", "stiffness": 1.0, "torque_constant": 0.1}, "torque_constant"),
         ({"kind": "spring", "stiffness": 10.0, "omega": 5.0}, "omega"),
         ({"kind": "spring"}, "stiffness"),
         ({"kind": "spring", "stiffness": -1.0}, "stiffness"),

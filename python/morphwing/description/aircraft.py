@@ -142,6 +142,15 @@ class Actuator:
             rest to 0 there (its torque-speed line; braking keeps the full
             limit). None: no speed limit.
         gear_ratio: motor turns per joint turn (> 0, default 1).
+        torque_constant: a servo motor's torque constant, N m/A (motor
+            side, > 0): with it the result carries the motor's current and
+            electrical power (docs/physics.md section 8). None: no motor model.
+        resistance: the motor's winding resistance, ohm (>= 0, default 0).
+        efficiency: the gear's efficiency, (0, 1] (default 1): the motor
+            delivers tau / (N efficiency) when it drives the joint, receives
+            tau efficiency / N when the joint drives it.
+        regeneration: whether the drive can return power to its supply
+            (default False: the electrical power is never below 0).
         kind: one of :data:`DRIVE_KINDS` (default ``"ideal"``).
         stiffness: a spring's stiffness, N m/rad (N/m for a prismatic
             joint), > 0.
@@ -175,6 +184,10 @@ class Actuator:
     torque_max: float | None = None
     speed_max: float | None = None
     gear_ratio: float = 1.0
+    torque_constant: float | None = None
+    resistance: float = 0.0
+    efficiency: float = 1.0
+    regeneration: bool = False
 
     @property
     def driven(self) -> bool:
@@ -658,9 +671,14 @@ def _actuator_dict(a: Actuator) -> dict:
         d.update(omega=float(a.omega), zeta=float(a.zeta))  # type: ignore[arg-type]
     else:
         d["kind"] = a.kind
-        for key in ("omega", "zeta", "kp", "kd", "torque_max", "speed_max"):
+        for key in ("omega", "zeta", "kp", "kd", "torque_max", "speed_max", "torque_constant"):
             if getattr(a, key) is not None:
                 d[key] = float(getattr(a, key))
+        for key, default in (("resistance", 0.0), ("efficiency", 1.0)):
+            if getattr(a, key) != default:
+                d[key] = float(getattr(a, key))
+        if a.regeneration:
+            d["regeneration"] = True
         if a.gear_ratio != 1.0:
             d["gear_ratio"] = float(a.gear_ratio)
         if a.stiffness is not None:
@@ -683,11 +701,31 @@ def _actuator_dict(a: Actuator) -> dict:
 #: The keys of each drive kind beyond ``joint`` and ``kind`` (the others are refused).
 DRIVE_KEYS = {
     "ideal": ("omega", "zeta", "limits_deg", "limits", "rate_limit_deg", "rate_limit"),
-    "servo": ("omega", "zeta", "kp", "kd", "torque_max", "speed_max", "gear_ratio", "rotor_inertia"),
+    "servo": (
+        "omega",
+        "zeta",
+        "kp",
+        "kd",
+        "torque_max",
+        "speed_max",
+        "gear_ratio",
+        "rotor_inertia",
+        "torque_constant",
+        "resistance",
+        "efficiency",
+        "regeneration",
+    ),
     "spring": ("stiffness", "damping", "rest", "gear_ratio", "rotor_inertia"),
     "free": ("gear_ratio", "rotor_inertia"),
 }
-_DRIVE_DEFAULTS = {"damping": 0.0, "rotor_inertia": 0.0, "gear_ratio": 1.0}
+_DRIVE_DEFAULTS = {
+    "damping": 0.0,
+    "rotor_inertia": 0.0,
+    "gear_ratio": 1.0,
+    "resistance": 0.0,
+    "efficiency": 1.0,
+    "regeneration": False,
+}
 
 
 def _check_drive(i: int, a: Actuator) -> None:
@@ -747,6 +785,18 @@ def _check_drive(i: int, a: Actuator) -> None:
         positive("torque_max")
         if a.speed_max is not None:
             positive("speed_max")
+        if a.torque_constant is not None:
+            positive("torque_constant")
+        positive("resistance", allow_zero=True)
+        if not (finite(a.efficiency) and 0.0 < a.efficiency <= 1.0):
+            raise ConfigError(f"actuator[{i}].efficiency = {a.efficiency!r} is invalid: it must be in (0, 1]")
+        if not isinstance(a.regeneration, bool):
+            raise ConfigError(f"actuator[{i}].regeneration = {a.regeneration!r} is invalid: true or false")
+        if a.torque_constant is None and (a.resistance or a.efficiency != 1.0 or a.regeneration):
+            raise ConfigError(
+                f"actuator[{i}]: resistance, efficiency and regeneration belong to a motor model; "
+                "give its torque_constant too"
+            )
 
 
 def _listed(v) -> str:

@@ -371,6 +371,7 @@ class FlightModel:
             [a.rotor_inertia * a.gear_ratio**2 if a.driven else 0.0 for a in drives]
         )
         self.servo = np.array([a.kind == "servo" for a in drives], dtype=bool)
+        self._motors = [(j, a) for j, a in enumerate(drives) if a.kind == "servo" and a.torque_constant]
         self._kp, self._kd = np.zeros(len(names)), np.zeros(len(names))
         self._torque_max = np.full(len(names), np.inf)
         self._speed_max = np.full(len(names), np.inf)
@@ -540,6 +541,28 @@ class FlightModel:
             )
             tau = np.where(self.servo, np.clip(loop, -avail, avail), tau)
         return np.where(self.driven, tau, 0.0)
+
+    def electrical(self, qdot: Vector, qddot: Vector, moment: Vector) -> tuple[Vector, Vector]:
+        """``(current, power)`` (n, n_joints) of the servo motors along a
+        record (``qdot``, ``qddot``, ``joint_moment`` Q, each (n, n_joints)),
+        NaN on joints without a motor model (docs/physics.md section 8). The
+        motor's torque is the load through its gear, tau_m = Q / (N eta)
+        while it drives the joint (Q qdot >= 0) and Q eta / N while the
+        joint drives it, plus its rotor's J_r N qddot; its current tau_m /
+        K_t and its electrical power I^2 R + tau_m N qdot, clipped at 0
+        without regeneration."""
+        shape = np.shape(moment)
+        current, power = np.full(shape, np.nan), np.full(shape, np.nan)
+        for j, a in self._motors:
+            n, eta = a.gear_ratio, a.efficiency
+            q_load = moment[:, j]
+            drives = q_load * qdot[:, j] >= 0.0
+            tau_m = np.where(drives, q_load / (n * eta), q_load * eta / n) + a.rotor_inertia * n * qddot[:, j]
+            i = tau_m / a.torque_constant  # type: ignore[operator]
+            p = i * i * a.resistance + tau_m * n * qdot[:, j]
+            current[:, j] = i
+            power[:, j] = p if a.regeneration else np.maximum(p, 0.0)
+        return current, power
 
     def drive_arguments(self, t: float, x: Vector) -> dict:
         """The kernel's keyword arguments for the load-driven joints at (t,

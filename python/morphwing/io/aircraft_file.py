@@ -404,6 +404,10 @@ def _actuator(node: Node) -> Actuator:
         "torque_max",
         "speed_max",
         "gear_ratio",
+        "torque_constant",
+        "resistance",
+        "efficiency",
+        "regeneration",
     )
     positive = {"rule": lambda v: v > 0.0, "rule_text": "it must be > 0"}
     nonneg = {"rule": lambda v: v >= 0.0, "rule_text": "it must be >= 0"}
@@ -436,6 +440,12 @@ def _actuator(node: Node) -> Actuator:
             rest=rest,
             rotor_inertia=node.number("rotor_inertia", 0.0, **nonneg),
             gear_ratio=node.number("gear_ratio", 1.0, **positive),
+            torque_constant=number("torque_constant", **positive),
+            resistance=node.number("resistance", 0.0, **nonneg),
+            efficiency=node.number(
+                "efficiency", 1.0, rule=lambda v: 0.0 < v <= 1.0, rule_text="it must be in (0, 1]"
+            ),
+            regeneration=node.boolean("regeneration", False),
         )
         node.done()
         return act

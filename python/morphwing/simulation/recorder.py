@@ -111,10 +111,14 @@ class Recorder:
         d["joint_moment_paper"][:n] = paper_sum(lambda term: d[f"joint_moment_{term}"][:n])
         d["joint_power"][:n] = d["joint_moment"][:n] * d["qdot"][:n]
         t, p = self.time[:n], d["joint_power"][:n]
+        current, electrical = self.flight.electrical(d["qdot"][:n], d["qddot"][:n], d["joint_moment"][:n])
+        d["joint_current"][:n] = current
+        d["joint_electrical_power"][:n] = electrical
         for name, part in (
             ("joint_energy", p),
             ("joint_energy_drawn", np.maximum(p, 0.0)),
             ("joint_energy_returned", np.maximum(-p, 0.0)),
+            ("joint_electrical_energy", electrical),
         ):
             e = d[name][:n]
             if n:

@@ -404,6 +404,8 @@ def simulate(
         "wake": _wake_attr(aero),
         "omega_scale": man.omega_scale if man is not None else 1.0,
         "phases": [[p.name, p.t0, p.t1] for p in man.phases] if man is not None else [],
+        # the load-driven joints' drives (servo, spring, free), by joint
+        "drives": {a.joint: a.kind for a in aircraft.actuators if a.driven},
     }
     if trimmed is not None:
         attrs["trim"] = trimmed.to_dict()

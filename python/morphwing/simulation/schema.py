@@ -99,6 +99,21 @@ _DERIVED = (
     _derived("joint_energy", "J", "joints", "running integral of the power (trapezoid): drawn - returned"),
     _derived("joint_energy_drawn", "J", "joints", "running integral of max(P, 0), >= 0"),
     _derived("joint_energy_returned", "J", "joints", "running integral of max(-P, 0), >= 0"),
+    _derived(
+        "joint_current",
+        "A",
+        "joints",
+        "a servo motor's current tau_m / K_t (NaN where a joint has no motor model)",
+    ),
+    _derived(
+        "joint_electrical_power",
+        "W",
+        "joints",
+        "a servo motor's I^2 R + tau_m omega_m, >= 0 without regeneration (NaN without a motor model)",
+    ),
+    _derived(
+        "joint_electrical_energy", "J", "joints", "running integral of the electrical power (trapezoid)"
+    ),
     _derived("CL", "1", None, "lift coefficient (lattice and drag, wind axes)"),
     _derived("CD", "1", None, "drag coefficient"),
     _derived("CY", "1", None, "side-force coefficient (body y)"),
