@@ -292,6 +292,29 @@ def test_the_flexible_gull_wing_trims_at_rest_and_holds(flexible_gull):
     np.testing.assert_allclose(r.joint_moment[:, k], spring, rtol=0, atol=1e-8 * np.abs(spring).max())
 
 
+def test_a_servo_held_off_its_command_by_the_load_trims_and_holds():
+    """A servo's loop holds its joint off its command by load / kp (section
+    8): trim finds that rest position and keeps the command it holds
+    against (``TrimResult.q_command``), which the flight then starts from,
+    so the trimmed flight holds still."""
+    data = tomllib.loads((Path(mw.__file__).parent / "data" / "gull_wing.toml").read_text())
+    for a in data["actuator"]:
+        if a["joint"].endswith("_wing"):
+            joint = a["joint"]
+            a.clear()
+            a.update(joint=joint, kind="servo", kp=2000.0, kd=100.0, torque_max=300.0)
+    ac = parse_aircraft(data)
+    tr = mw.trim(ac, 70.0, 1000.0)
+    k = ac.joint_names.index("right_wing")
+    offset = tr.q[k] - tr.q_command[k]
+    assert tr.q_command[k] == ac.q0[k] and 1e-4 < abs(offset) < 0.1
+    r = mw.simulate(ac, "flatten", t_end=0.5, progress=False)
+    assert np.abs(r.q - tr.q).max() < 1e-8
+    np.testing.assert_allclose(r.q_command[0], tr.q_command, atol=1e-15)
+    # the joint's load is the loop's torque at that offset
+    assert r.joint_moment[0, k] == pytest.approx(-2000.0 * offset, rel=1e-8)
+
+
 def test_drives_round_trip_through_the_aircraft_file(flexible_gull, tmp_path):
     path = tmp_path / "flexible.toml"
     path.write_text(mw.aircraft_to_toml(flexible_gull), encoding="utf-8")

@@ -70,6 +70,9 @@ class TrimResult:
     trim_joints: tuple[tuple[str, float], ...]
     joint_types: tuple[str, ...] = ()
     delta_unit: str = "rad"
+    #: The joint commands that hold this trim: ``q``, but a servo's command
+    #: where its loop holds the joint off it by the load (None: ``q``).
+    q_command: Vector | None = None
 
     @property
     def alpha_deg(self) -> float:
@@ -94,6 +97,7 @@ class TrimResult:
             "delta": self.delta,
             "thrust": self.thrust,
             "q": [float(v) for v in self.q],
+            **({"q_command": [float(v) for v in self.q_command]} if self.q_command is not None else {}),
             "joint_types": list(self.joint_types),
             "residuals": [float(r) for r in self.residuals],
             "iterations": self.iterations,
@@ -269,6 +273,7 @@ def trim(
         delta=delta,
         thrust=thrust,
         q=q,
+        q_command=np.where(flight.servo, q0 + gains * delta, q),
         velocity_body=v,
         attitude=quat,
         residuals=r[:6] * G0,

@@ -346,6 +346,9 @@ def simulate(
             raise InputError("initial['attitude'] is invalid: the quaternion must not be zero")
         state[key] = arr
     q_start = state["q"]
+    if trimmed is not None and trimmed.q_command is not None and "q" not in (initial or {}):
+        # a servo held off its command by the load keeps the command of the trim
+        q_start = np.asarray(trimmed.q_command, dtype=float)
 
     # Commands and thrust.
     if commands is None:
