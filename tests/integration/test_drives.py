@@ -315,6 +315,44 @@ def test_a_servo_held_off_its_command_by_the_load_trims_and_holds():
     assert r.joint_moment[0, k] == pytest.approx(-2000.0 * offset, rel=1e-8)
 
 
+def test_the_linear_model_has_the_spring_mode_of_its_closed_form():
+    """The linear model (the flight linearized through the same kernel) of
+    two bodies joined by a spring and damper on a free base in vacuum has
+    the two-mass oscillator's roots, -c / (2 I_eff) +- i sqrt(k / I_eff -
+    (c / (2 I_eff))^2), named by the joint's drive."""
+    k, c = 40.0, 0.2
+    ac = two_bodies({"kind": "spring", "stiffness": k, "damping": c})
+    lm = mw.linearize(ac, {"velocity_body": (1e-9, 0.0, 0.0)}, aero="none", gravity=False)
+    (mode,) = [m for m in lm.modes() if m.name == "spring arm"]
+    i_eff = I_BASE * I_ARM / (I_BASE + I_ARM)
+    lam = c / (2 * i_eff)
+    assert mode.eigenvalue == pytest.approx(complex(-lam, math.sqrt(k / i_eff - lam * lam)), rel=1e-6)
+
+
+def test_the_sprung_gull_wings_modes_are_named_apart_from_the_flights():
+    """Linearized at its trim, the gull-wing with its wing joints on springs
+    (the other joints on their actuators) keeps its flight modes (short
+    period, phugoid, roll subsidence, Dutch roll, spiral, each stable here),
+    its actuators' modes, and adds the wing springs' two modes, named for
+    them, above the flight's frequencies."""
+    data = tomllib.loads((Path(mw.__file__).parent / "data" / "gull_wing.toml").read_text())
+    for a in data["actuator"]:
+        if a["joint"].endswith("_wing"):
+            joint = a["joint"]
+            a.clear()
+            a.update(joint=joint, kind="spring", stiffness=1500.0, damping=5.0)
+    ac = parse_aircraft(data)
+    lm = mw.linearize(ac, mw.trim(ac, 70.0, 1000.0))
+    names = {m.name: m for m in lm.modes()}
+    for flight_mode in ("short period", "phugoid", "roll subsidence", "Dutch roll", "spiral"):
+        assert flight_mode in names and names[flight_mode].eigenvalue.real < 0.0
+    assert {"actuator left_ruddervon", "actuator right_winglet"} <= set(names)
+    springs = [m for n, m in names.items() if n.startswith("spring left_wing, right_wing")]
+    assert len(springs) == 2
+    fastest_flight = max(abs(names[n].eigenvalue) for n in ("short period", "Dutch roll"))
+    assert all(abs(m.eigenvalue) > 2.0 * fastest_flight for m in springs)
+
+
 def test_drives_round_trip_through_the_aircraft_file(flexible_gull, tmp_path):
     path = tmp_path / "flexible.toml"
     path.write_text(mw.aircraft_to_toml(flexible_gull), encoding="utf-8")

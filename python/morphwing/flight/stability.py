@@ -384,7 +384,10 @@ class Mode:
     Attributes:
         name: what the mode is (``"short period"``, ``"phugoid"``, ``"roll
             subsidence"``, ``"spiral"``, ``"Dutch roll"``, ``"actuator
-            <joint>"``, ``"heading"``, ...), from its shape and frequency.
+            <joint>"``, ``"heading"``, ...), from its shape and frequency;
+            a mode of load-driven joints is named by their drive and the
+            one or two joints it lies in (``"spring left_wing,
+            right_wing 1"``).
         eigenvalue: lambda, 1/s (imaginary part >= 0).
         natural_frequency: |lambda|, rad/s.
         frequency_hz: damped frequency |Im lambda| / 2 pi, Hz (0 for a real root).
@@ -437,6 +440,9 @@ _NEUTRAL_NAMES = {
     "z_ned": "altitude",
 }
 _NEUTRAL = tuple(_NEUTRAL_NAMES.values())
+#: How the modes of joints are named: by their drive (an ideal actuator's "actuator").
+_JOINT_MODES = ("actuator", "servo", "spring", "free")
+
 _ORDER = ("short period", "phugoid", "roll subsidence", "Dutch roll", "spiral")
 
 
@@ -489,6 +495,9 @@ class LinearModel:
         aero: the aerodynamic model linearized.
         speed, span, chord: the airspeed and the reference lengths (the
             modes' normalization).
+        joint_drives: each joint's drive (``Actuator.kind``: ``ideal``,
+            ``servo``, ``spring``, ``free``), ``joint_names``' order: the
+            modes of load-driven joints are named by it.
     """
 
     A: Vector = field(repr=False)
@@ -509,6 +518,7 @@ class LinearModel:
     span: float
     chord: float
     joint_names: tuple[str, ...] = ()
+    joint_drives: tuple[str, ...] = ()
 
     def to_scipy(self):
         """The model as a ``scipy.signal.StateSpace``."""
@@ -548,9 +558,11 @@ class LinearModel:
         A = self.A
         names = self.state_names
         n = len(names)
-        jrows = [k for k, s in enumerate(names) if s.startswith(("q_", "qdot_"))]
+        # (a load-driven joint answers the flight: its states are the flight's here)
+        ideal = [j for j in self.joint_names if self._drive_label(j) == "actuator"]
+        blocks = [(j, names.index(f"q_{j}"), names.index(f"qdot_{j}")) for j in ideal]
+        jrows = [k for _, a, b in blocks for k in (a, b)]
         frows = [k for k in range(n) if k not in jrows]
-        blocks = [(j, names.index(f"q_{j}"), names.index(f"qdot_{j}")) for j in self.joint_names]
         if jrows:
             inside = np.zeros_like(A, dtype=bool)
             for _, a, b in blocks:
@@ -593,8 +605,15 @@ class LinearModel:
                 v[frows] = np.linalg.lstsq(lhs, forcing, rcond=None)[0]
                 lams.append(complex(lj[k]))
                 vecs.append(v)
-                tags.append(f"actuator {j}")
+                tags.append(f"{self._drive_label(j)} {j}")
         return np.array(lams), np.array(vecs).T, tags
+
+    def _drive_label(self, joint: str) -> str:
+        """How a joint's modes are named: ``actuator`` for an ideal actuator,
+        else its drive (``servo``, ``spring``, ``free``)."""
+        drives = dict(zip(self.joint_names, self.joint_drives, strict=True)) if self.joint_drives else {}
+        kind = drives.get(joint, "ideal")
+        return "actuator" if kind == "ideal" else kind
 
     def modes(self) -> tuple[Mode, ...]:
         """Every eigenvalue of A (one of each conjugate pair), named; computed
@@ -619,7 +638,6 @@ class LinearModel:
         scale_rate = 2.0 * self.speed / max(self.span, self.chord)
         joints = self.joint_names
         picked: list[dict[str, Any]] = []
-        structured = any(t is not None and t.startswith("actuator") for t in tags)
         tol = 1e-9 * max(1.0, float(np.abs(lam).max(initial=0.0)))
         for k in np.argsort(-np.abs(lam)):
             lk = complex(lam[k])
@@ -641,21 +659,29 @@ class LinearModel:
             lat = sum(float(energy[i]) for i, s in enumerate(names) if s in _LATERAL) / total
             dom = names[int(np.argmax(np.abs(shape)))]
             tag = tags[k]
-            if tag is not None and tag.startswith("actuator"):
+            if tag is not None and tag.startswith(_JOINT_MODES):
                 kind = tag
             elif tag is not None:  # neutral: a state that enters no equation
                 kind, dom = "zero", tag.split(" ", 1)[1]
-            elif joints and not structured:
-                # No structure to go by (joints that answer the flight): the
-                # eigenvector's share in one joint decides.
+            elif a <= 1e-9 * scale_rate:
+                kind = "zero"
+            elif joints:
+                # A mode not tagged by A's structure (the joints that answer
+                # the flight have none): the eigenvector's share in the
+                # joints decides.
                 share = {
                     j: float(energy[names.index(f"q_{j}")] + energy[names.index(f"qdot_{j}")]) / total
                     for j in joints
                 }
-                top = max(share, key=lambda j: share[j])
-                kind = f"actuator {top}" if share[top] > 0.5 else ("long" if long >= lat else "lat")
-            elif a <= 1e-9 * scale_rate:
-                kind = "zero"
+                in_joints = sum(share.values())
+                if in_joints > 0.5:
+                    # a mode of the joints: named by the drive of the joints
+                    # it lies in (a load-driven pair moves together, say)
+                    ranked = sorted(share, key=lambda j: -share[j])
+                    members = sorted(j for j in ranked if share[j] > 0.25 * in_joints)[:2]
+                    kind = f"{self._drive_label(members[0])} {', '.join(members)}"
+                else:
+                    kind = "long" if long >= lat else "lat"
             else:
                 kind = "long" if long >= lat else "lat"
             picked.append({"lam": lk, "shape": shape, "dom": dom, "kind": kind, "tagged": tag is not None})
@@ -705,7 +731,7 @@ class LinearModel:
                 if not m.get("tagged"):
                     m["dom"] = left.pop(0) if left else m["dom"]
                 m["name"] = _NEUTRAL_NAMES.get(m["dom"], f"neutral ({m['dom']})")
-            elif m["kind"].startswith("actuator"):
+            elif m["kind"].startswith(_JOINT_MODES):
                 m["name"] = m["kind"]
         # Roots that share a name (two real short-period roots, say) are numbered.
         for name in {m["name"] for m in picked}:
@@ -721,7 +747,7 @@ class LinearModel:
                 if name in _ORDER
                 else (
                     len(_ORDER) + 2
-                    if name.startswith("actuator")
+                    if name.startswith(_JOINT_MODES)
                     else len(_ORDER) + (1 if m["kind"] == "zero" else 0)
                 )
             )
@@ -892,7 +918,7 @@ class _Plant:
                 "euler": quaternion_to_euler(point.attitude),
                 "q": np.asarray(point.q, dtype=float),
                 "qdot": np.zeros(nj),
-                "q_command": np.asarray(point.q, dtype=float),
+                "q_command": np.asarray(point.q if point.q_command is None else point.q_command, dtype=float),
                 "position_ned": np.asarray(point.position_ned, dtype=float),
                 "thrust": float(point.thrust),
             }
@@ -976,11 +1002,16 @@ class _Plant:
             q, qd = x[13 : 13 + nj], x[13 + nj :]
             wn, zeta = fl.omega_n, fl.zeta
             qdd = -2.0 * zeta * wn * qd - wn**2 * (q - qc)
+            if fl.has_driven:  # a servo's loop reads the command input
+                held = np.array(qc)
+                fl.commands = lambda t: held
         else:
             qdd = np.zeros(nj)
         if "thrust" in self.input_names:
             self._thrust = float(u[-1])
         dx, rec, _ = fl.record(0.0, x, qdd)
+        if fl.has_driven:  # the load-driven joints' accelerations, solved with the body's
+            qdd = np.where(fl.driven, dx[13 + nj :], qdd)
         moments = rec[self._moments]
         k = 3 if self.position else 0
         phi, theta, _ = z[k : k + 3]
@@ -1150,6 +1181,11 @@ def linearize(
         span=ref.span,
         chord=ref.chord,
         joint_names=aircraft.joint_names if plant.joints else (),
+        joint_drives=tuple(
+            {a.joint: a.kind for a in aircraft.actuators}.get(n, "ideal") for n in aircraft.joint_names
+        )
+        if plant.joints
+        else (),
     )
 
 
