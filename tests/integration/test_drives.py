@@ -353,6 +353,81 @@ def test_the_sprung_gull_wings_modes_are_named_apart_from_the_flights():
     assert all(abs(m.eigenvalue) > 2.0 * fastest_flight for m in springs)
 
 
+def _pitching_section(span: float, chord: float = 0.2, e: float = 0.03, k: float = 20.0) -> mw.Aircraft:
+    """A rectangular wing of ``span`` on a pitch hinge (a spanwise torsion
+    spring ``k``) a distance ``e`` behind its quarter chord, on a base too
+    heavy to move (1e8 kg): the typical section of aeroelasticity, finite."""
+    x_ea, big = -0.25 * chord - e, 1e8
+    heavy = [[big, 0.0, 0.0], [0.0, big, 0.0], [0.0, 0.0, big]]
+    return parse_aircraft(
+        {
+            "name": "section",
+            "reference": {"area": span * chord, "span": span, "chord": chord, "point": [x_ea, 0.0, 0.0]},
+            "body": [
+                {"name": "clamp", "mass": big, "cm": [0.0, 0.0, 0.0], "inertia": heavy},
+                {
+                    "name": "wing",
+                    "parent": "clamp",
+                    "joint": {"type": "revolute", "axis": [0.0, 1.0, 0.0], "origin": [x_ea, 0.0, 0.0]},
+                    "mass": 0.5,
+                    "cm": [x_ea, 0.0, 0.0],
+                    "inertia": [[0.05, 0.0, 0.0], [0.0, 0.002, 0.0], [0.0, 0.0, 0.05]],
+                },
+            ],
+            "surface": [
+                {
+                    "name": "wing",
+                    "body": "wing",
+                    "sections": [
+                        {"le": [0.0, -span / 2, 0.0], "chord": chord},
+                        {"le": [0.0, span / 2, 0.0], "chord": chord},
+                    ],
+                    "chordwise": 4,
+                    "spanwise": 16,
+                }
+            ],
+            "actuator": [{"joint": "wing", "kind": "spring", "stiffness": k, "damping": 0.01}],
+        }
+    )
+
+
+def test_a_torsion_spring_wing_diverges_at_the_typical_sections_dynamic_pressure():
+    """Divergence of the typical section (Hodges and Pierce, Introduction to
+    Structural Dynamics and Aeroelasticity, 2nd ed., 2011, Sec. 5.1): a wing
+    on a torsion spring K about an axis e behind its aerodynamic centre
+    diverges at q_D = K / (S e CL_alpha). On the flight kernel's linear
+    model the spring mode's |lambda|^2 = (K - q S c Cm_alpha) / I falls
+    linearly with the dynamic pressure and reaches zero at the q_D that the
+    steady lattice's Cm_alpha about the hinge gives, to 1e-6; beyond it the
+    mode is a real positive root. As the aspect ratio grows the lattice's
+    q_D approaches the 2-D section's K / (S e 2 pi) (0.71 of it at AR 5,
+    0.90 at AR 20)."""
+    rho, k, chord, e = 1.2, 20.0, 0.2, 0.03
+    ratio = {}
+    for span in (1.0, 4.0):  # AR 5 and 20
+        ac = _pitching_section(span, chord, e, k)
+        area = span * chord
+        d = mw.stability_derivatives(ac, mw.OperatingPoint(10.0, alpha_deg=0.0, density=rho))
+        q_d = k / (area * chord * d["Cm_alpha"])
+        qs, lam2 = [], []
+        for frac in (0.15, 0.35, 0.55):
+            speed = math.sqrt(2.0 * frac * q_d / rho)
+            lm = mw.linearize(ac, {"velocity_body": (speed, 0.0, 0.0)}, gravity=False, density=rho)
+            mode = max(
+                (m for m in lm.modes() if m.name.startswith("spring")), key=lambda m: abs(m.eigenvalue)
+            )
+            qs.append(0.5 * rho * speed**2)
+            lam2.append(abs(mode.eigenvalue) ** 2)
+        slope, at_zero = np.polyfit(qs, lam2, 1)
+        assert -at_zero / slope == pytest.approx(q_d, rel=1e-6)
+        beyond = mw.linearize(
+            ac, {"velocity_body": (math.sqrt(2.2 * q_d / rho), 0.0, 0.0)}, gravity=False, density=rho
+        )
+        assert max(m.eigenvalue.real for m in beyond.modes()) > 1.0
+        ratio[span] = (k / (area * e * 2.0 * math.pi)) / q_d
+    assert 0.6 < ratio[1.0] < ratio[4.0] < 1.0 and abs(1 - ratio[4.0]) < 0.5 * abs(1 - ratio[1.0])
+
+
 def test_drives_round_trip_through_the_aircraft_file(flexible_gull, tmp_path):
     path = tmp_path / "flexible.toml"
     path.write_text(mw.aircraft_to_toml(flexible_gull), encoding="utf-8")
