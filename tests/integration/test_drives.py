@@ -428,6 +428,122 @@ def test_a_torsion_spring_wing_diverges_at_the_typical_sections_dynamic_pressure
     assert 0.6 < ratio[1.0] < ratio[4.0] < 1.0 and abs(1 - ratio[4.0]) < 0.5 * abs(1 - ratio[1.0])
 
 
+def _random_tree(rng) -> mw.Aircraft:
+    """A base and three bodies on random joints (a revolute chain with a
+    prismatic link, a revolute branch), random masses, CMs and inertias; the
+    first joint on a spring, the second prescribed, the third free."""
+
+    def body(name, parent, kind, origin):
+        axis = rng.normal(size=3)
+        return {
+            "name": name,
+            "parent": parent,
+            "joint": {"type": kind, "axis": list(axis / np.linalg.norm(axis)), "origin": list(origin)},
+            "mass": float(rng.uniform(0.5, 2.0)),
+            "cm": list(rng.normal(0.0, 0.3, 3)),
+            "inertia": np.diag(rng.uniform(0.2, 0.3, 3)).tolist(),
+        }
+
+    return parse_aircraft(
+        {
+            "name": "random tree",
+            "reference": {"area": 1.0, "span": 1.0, "chord": 1.0},
+            "body": [
+                {
+                    "name": "base",
+                    "mass": 3.0,
+                    "cm": [0.05, -0.02, 0.01],
+                    "inertia": np.diag([0.5, 0.6, 0.7]).tolist(),
+                },
+                body("a", "base", "revolute", (0.1, 0.3, 0.0)),
+                body("b", "a", "prismatic", (0.2, 0.5, 0.1)),
+                body("c", "base", "revolute", (-0.3, -0.2, 0.05)),
+            ],
+            "surface": [
+                {
+                    "name": "plate",
+                    "sections": [
+                        {"le": [0.0, -0.1, 0.0], "chord": 0.1},
+                        {"le": [0.0, 0.1, 0.0], "chord": 0.1},
+                    ],
+                    "chordwise": 1,
+                    "spanwise": 1,
+                }
+            ],
+            "actuator": [
+                {"joint": "a", "kind": "spring", "stiffness": 7.0, "damping": 0.3, "rotor_inertia": 0.01},
+                {"joint": "b", "omega": 9.0, "zeta": 0.7},
+                {"joint": "c", "kind": "free"},
+            ],
+        }
+    )
+
+
+def test_forward_dynamics_against_the_mass_matrix_assembled_element_by_element():
+    """docs/physics.md section 8 assembled independently, element by element
+    from the model's element kinematics (positions r_e, Jacobians r_{e,j},
+    velocity and Hessian terms): the rows sum_e m_e a_e = m g_b, sum_e m_e
+    r_e x a_e = sum m_e r_e x g_b and sum_e m_e a_e . r_{e,j} = tau_j + sum_e
+    m_e g_b . r_{e,j}, with a_e = a_O + omegadot x r_e + omega x (omega x
+    r_e) + 2 omega x v'_e + sum_kl r_{e,kl} qdot_k qdot_l + sum_k r_{e,k}
+    qddot_k, solved for (a_O, omegadot) and the load-driven joints'
+    accelerations, the prescribed joint's given: the kernel's to 1e-9 on
+    random trees with a spring, a prescribed and a free joint, in free flight
+    under gravity."""
+    from morphwing.flight.model import quaternion_to_matrix
+
+    rng = np.random.default_rng(11)
+    for _ in range(3):
+        ac = _random_tree(rng)
+        flight = FlightModel(ac, aero="none", gravity=True)
+        lay = flight.layout
+        nj = len(ac.joint_names)
+        att = rng.normal(size=4)
+        x = flight.initial_state(
+            velocity_body=rng.normal(0.0, 3.0, 3), omega_body=rng.normal(0.0, 0.8, 3), attitude=att,
+            q=rng.normal(0.0, 0.3, nj), qdot=rng.normal(0.0, 1.0, nj),
+        )  # fmt: skip
+        qdd_given = rng.normal(0.0, 2.0, nj)
+        dx, _, _ = flight.record(0.0, x, qdd_given)
+        q, qd, w, v = x[lay.q], x[lay.qdot], x[lay.omega_body], x[lay.velocity_body]
+        pos, jac, _, vel, hess = ac.compile().element_kinematics(q, qd, np.zeros(nj))
+        m = element_masses(ac)
+        g_b = quaternion_to_matrix(x[lay.attitude]).T @ np.array([0.0, 0.0, 9.80665])
+        b = np.cross(w, np.cross(w, pos)) + 2.0 * np.cross(w, vel) + hess  # the known part of a_e
+        # a_e = L_e u + b_e, u = (a_O, omegadot, qddot)
+        n_u = 6 + nj
+        lin = np.zeros((len(m), 3, n_u))
+        lin[:, :, 0:3] = np.eye(3)
+        for e, r in enumerate(pos):
+            lin[e, :, 3:6] = -np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
+        lin[:, :, 6:] = np.transpose(jac, (0, 2, 1))
+        rows, rhs = [], []
+        rows.append(np.einsum("e,eij->ij", m, lin))
+        rhs.append(np.einsum("e,ei->i", m, g_b - b))
+        rows.append(np.einsum("e,eij->ij", m, np.cross(pos[:, :, None], lin, axis=1)))
+        rhs.append(np.einsum("e,ei->i", m, np.cross(pos, g_b - b)))
+        tau = flight.drive_forces(0.0, x)
+        mat = np.vstack(rows)
+        vec = np.concatenate(rhs)
+        joint_rows = np.einsum("e,ejk,ekn->jn", m, jac, lin)
+        joint_rhs = np.einsum("e,ejk,ek->j", m, jac, g_b - b)
+        driven = flight.driven
+        # the load-driven joints' rows, each with its rotor's inertia on its own
+        # acceleration; the prescribed joint's column moved to the right-hand side
+        rotor = np.zeros((nj, n_u))
+        rotor[:, 6:] = np.diag(flight.drive_inertia)
+        full = np.vstack([mat, (joint_rows + rotor)[driven]])
+        full_rhs = np.concatenate([vec, (joint_rhs + tau)[driven]])
+        unknown = np.concatenate([np.ones(6, bool), driven])
+        sol = np.linalg.solve(full[:, unknown], full_rhs - full[:, ~unknown] @ qdd_given[~driven])
+        a_o, w_dot, qdd_driven = sol[:3], sol[3:6], sol[6:]
+        scale = max(np.abs(sol).max(), 1.0)
+        np.testing.assert_allclose(dx[lay.omega_body], w_dot, rtol=0, atol=1e-9 * scale)
+        np.testing.assert_allclose(dx[lay.velocity_body] + np.cross(w, v), a_o, rtol=0, atol=1e-9 * scale)
+        np.testing.assert_allclose(dx[lay.qdot][driven], qdd_driven, rtol=0, atol=1e-9 * scale)
+        np.testing.assert_array_equal(dx[lay.qdot][~driven], qdd_given[~driven])
+
+
 def test_drives_round_trip_through_the_aircraft_file(flexible_gull, tmp_path):
     path = tmp_path / "flexible.toml"
     path.write_text(mw.aircraft_to_toml(flexible_gull), encoding="utf-8")
