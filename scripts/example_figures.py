@@ -17,6 +17,7 @@ FIGURES = {
     "own_aircraft": ("fold_joint_moments.png",),
     "sliding_wing": ("slide_aft_joints.png", "slide_aft_loads.png"),
     "variable_sweep": ("sweep_vs_fold.png",),
+    "flexible_gull": ("flexible_wing_root.png",),
     "bank_hold": ("bank_hold_joints.png", "bank_hold_power.png", "bank_hold_state.png"),
     "plunging_wing": ("plunge_lift.png", "plunge_wake.png"),
     "dask_sweep": (),

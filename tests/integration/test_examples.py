@@ -66,6 +66,31 @@ def test_variable_sweep(tmp_path):
     assert (tmp_path / "sweep_vs_fold.png").stat().st_size > 0
 
 
+def test_flexible_gull(tmp_path):
+    """The gull-wing with a bending spring in series with each flattening
+    actuator: its stiffness from the stated 4-Hz frequency, the symmetric
+    bending mode of the linear model near it, the lift bending the wings up
+    in trim, and the flexible actuator carrying the structural moment (the
+    drive body between them is light)."""
+    out = run("flexible_gull", tmp_path)
+    assert "4 Hz, stiffness" in out
+    sym = [
+        float(f) for f in re.findall(r"spring left_wing_bending, right_wing_bending \d: (\d+\.\d+) Hz", out)
+    ]
+    assert len(sym) == 2 and 3.5 < min(sym) < 5.0
+    assert 0.5 < float(re.search(r"bends each wing up (\d+\.\d+) deg", out).group(1)) < 3.0
+    s_lo, s_hi, _, _, a_lo, a_hi = (
+        float(v)
+        for v in re.search(
+            r"structural moment [-+\d.]+ N m in trim, ([-+\d.]+) to ([-+\d.]+) N m; the rigid aircraft's "
+            r"actuator ([-+\d.]+) to ([-+\d.]+) N m; the flexible one's actuator ([-+\d.]+) to ([-+\d.]+)",
+            out,
+        ).groups()
+    )
+    assert abs(s_lo - a_lo) < 1.0 and abs(s_hi - a_hi) < 1.0
+    assert (tmp_path / "flexible_wing_root.png").stat().st_size > 0
+
+
 def test_bank_hold(tmp_path):
     """The autopilot on the command function holds the commanded 30 deg of
     bank within a few degrees once it has rolled in."""
