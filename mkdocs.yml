@@ -18,6 +18,7 @@ nav:
       - Sweeps on a cluster: workflows/sweeps.md
       - Closing the loop: workflows/closing-the-loop.md
       - The unsteady lattice: workflows/unsteady.md
+      - Servos, springs and sizing: workflows/drives.md
       - Worked examples: examples.md
   - Reference:
       - Physics: physics.md
@@ -35,6 +36,7 @@ nav:
       - Simulation: api/simulation.md
       - Stability: api/stability.md
       - Sweeps: api/sweep.md
+      - Actuator sizing: api/sizing.md
       - Errors: api/errors.md
 plugins:
   - search

@@ -81,6 +81,7 @@ from .io import (
     shipped_maneuvers,
 )
 from .simulation import SimulationResult, load_result, simulate
+from .sizing import ServoSizing, size_servos
 from .sweep import SweepResult, sweep
 
 __all__ = [
@@ -109,6 +110,7 @@ __all__ = [
     "Ramp",
     "Reference",
     "Section",
+    "ServoSizing",
     "SimulationError",
     "SimulationResult",
     "SmoothStep",
@@ -147,6 +149,7 @@ __all__ = [
     "parse_maneuver",
     "shipped_maneuvers",
     "simulate",
+    "size_servos",
     "stability_derivatives",
     "sweep",
     "trim",

@@ -255,6 +255,18 @@ def _run_parser(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--no-plots", action="store_true", help="write no figures")
     p.add_argument(
+        "--actuator-model",
+        choices=("ideal", "servo"),
+        default="ideal",
+        help="ideal: the aircraft file's actuators (default); servo: its ideal actuators but the trim "
+        "joints' become torque-limited servos with their bandwidth (give --torque-max)",
+    )
+    p.add_argument(
+        "--torque-max",
+        help="with --actuator-model servo: the servos' torque limit, N m (N for a prismatic joint): one "
+        "number, or joint=value pairs, comma-separated (left_wing=150,right_wing=150,...)",
+    )
+    p.add_argument(
         "--aero",
         choices=("quasi-steady", "quasi-unsteady", "unsteady", "none"),
         help="aerodynamic model (default: the maneuver's, else quasi-steady); unsteady: a wake shed into "
@@ -453,6 +465,22 @@ def _write_figures(result, out: Path, aircraft=None) -> list[Path]:
         return pool.write(result, out, aircraft)
 
 
+def _torque_limits(text: str | None) -> float | dict[str, float]:
+    """--torque-max: one number, or joint=value pairs."""
+    if text is None:
+        raise InputError("--actuator-model servo needs --torque-max (N m: one number, or joint=value pairs)")
+    try:
+        if "=" not in text:
+            value: float | dict[str, float] = float(text)
+        else:
+            value = {k.strip(): float(v) for k, v in (item.split("=", 1) for item in text.split(",") if item)}
+    except ValueError:
+        raise InputError(
+            f"--torque-max {text!r} is invalid: give a number of N m, or joint=value pairs"
+        ) from None
+    return value
+
+
 def _run(args: argparse.Namespace) -> int:
     import contextlib
 
@@ -467,6 +495,10 @@ def _run(args: argparse.Namespace) -> int:
     if bad or not formats:
         raise InputError(f"--format {args.format!r} is invalid: give nc, csv or nc,csv")
     aircraft = _aircraft(args.aircraft) or gull_wing()
+    if args.actuator_model == "servo":
+        aircraft = aircraft.with_servos(_torque_limits(args.torque_max))
+    elif args.torque_max is not None:
+        raise InputError("--torque-max is a servo's: give it with --actuator-model servo")
     maneuver = load_maneuver(args.maneuver)
     out = args.out or Path("results") / maneuver.name
     wake_at: list[float] = []

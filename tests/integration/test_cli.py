@@ -157,3 +157,22 @@ def test_run_on_the_unsteady_lattice_writes_its_wake(tmp_path, capsys):
     capsys.readouterr()
     assert main([*args, "--t-end", "0.05", "--wake-at", "soon", "--out", str(out)]) == 2
     assert "--wake-at 'soon' is invalid" in capsys.readouterr().err
+
+
+def test_run_with_servos_reports_their_lag_and_refuses_a_lone_limit(tmp_path, capsys):
+    """morphwing run --actuator-model servo --torque-max: the morphing joints
+    on torque-limited servos with their actuators' bandwidth, the summary
+    giving each servo's peak tracking error; --torque-max alone, or a bad
+    one, is one line of error."""
+    out = tmp_path / "servo"
+    args = ["run", "flatten", "--t-end", "15.1", "--no-plots", "--no-progress", "--out", str(out)]
+    assert main([*args, "--actuator-model", "servo", "--torque-max", "150,left_winglet=40"]) == 2
+    capsys.readouterr()
+    limits = "left_wing=150,right_wing=150,left_winglet=40,right_winglet=40"
+    assert main([*args, "--actuator-model", "servo", "--torque-max", limits]) == 0
+    joints = json.loads((out / "summary.json").read_text())["joints"]
+    assert joints["right_wing"]["drive"] == "servo" and joints["right_wing"]["peak_tracking_error_deg"] > 0.1
+    assert "right_wing (servo): peak |q - q_command|" in (out / "summary.txt").read_text()
+    capsys.readouterr()
+    assert main([*args, "--torque-max", "100"]) == 2
+    assert "--torque-max is a servo's" in capsys.readouterr().err

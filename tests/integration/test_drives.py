@@ -3,6 +3,7 @@ their accelerations solved with the body's from their drives' forces."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import tomllib
 from pathlib import Path
@@ -542,6 +543,46 @@ def test_forward_dynamics_against_the_mass_matrix_assembled_element_by_element()
         np.testing.assert_allclose(dx[lay.velocity_body] + np.cross(w, v), a_o, rtol=0, atol=1e-9 * scale)
         np.testing.assert_allclose(dx[lay.qdot][driven], qdd_driven, rtol=0, atol=1e-9 * scale)
         np.testing.assert_array_equal(dx[lay.qdot][~driven], qdd_given[~driven])
+
+
+def test_servo_sizing_finds_the_smallest_torque_that_tracks():
+    """size_servos scales the servo's torque limit down to the smallest with
+    which the peak tracking error of a smooth 1-rad step stays within 0.2 rad (a
+    torque-limited servo lags more the weaker it is): at the limit found the
+    error is within it, 3 % below it the error is not; an error below what
+    the loop leaves with unlimited torque is refused, naming the cause."""
+    ac = two_bodies({"kind": "servo", "kp": 400.0, "kd": 18.0, "torque_max": 8.0})
+
+    def smooth(t):  # a 1-rad smooth step over 0.5 s
+        return np.array([0.5 * (1.0 - math.cos(math.pi * min(t, 0.5) / 0.5))])
+
+    kw = dict(t_end=1.5, dt=0.002, aero="none", gravity=False, thrust=False, trim=False, commands=smooth)
+    sized = mw.size_servos(ac, None, 0.2, rel_tol=0.01, progress=False, **kw)
+    assert sized.error["arm"] <= 0.2 and sized.flights < 20 and sized.unlimited_error["arm"] < 0.2
+
+    def peak(limit):
+        acts = tuple(dataclasses.replace(x, torque_max=limit) for x in ac.actuators)
+        r = mw.simulate(dataclasses.replace(ac, actuators=acts), None, progress=False, **kw)
+        return np.abs(r.q[:, 0] - r.q_command[:, 0]).max()
+
+    assert peak(sized.torque_max["arm"]) <= 0.2 < peak(0.97 * sized.torque_max["arm"])
+    with pytest.raises(mw.InputError, match="no torque limit"):
+        mw.size_servos(ac, None, 1e-4, progress=False, **kw)
+
+
+def test_with_servos_keeps_the_ideal_actuators_bandwidth():
+    """Aircraft.with_servos: the ideal actuators (but the trim joints') become
+    servos with the same omega and zeta as their loops' bandwidth, the given
+    torque limits and servo keys; unknown keys are refused by name."""
+    ac = mw.gull_wing().with_servos({"left_wing": 200.0, "right_wing": 200.0, "left_winglet": 60.0,
+                                     "right_winglet": 60.0}, speed_max=5.0)  # fmt: skip
+    drives = {a.joint: a for a in ac.actuators}
+    ideal = {a.joint: a for a in mw.gull_wing().actuators}
+    assert drives["left_wing"].kind == "servo" and drives["left_wing"].omega == ideal["left_wing"].omega
+    assert drives["right_winglet"].torque_max == 60.0 and drives["right_winglet"].speed_max == 5.0
+    assert drives["left_ruddervon"].kind == "ideal"  # a trim joint
+    with pytest.raises(mw.InputError, match="kp"):
+        mw.gull_wing().with_servos(100.0, kp=3.0)
 
 
 def test_drives_round_trip_through_the_aircraft_file(flexible_gull, tmp_path):

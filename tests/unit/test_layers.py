@@ -20,7 +20,7 @@ LAYERS = (
     ("flight",),
     ("integrate",),
     ("simulation",),
-    ("sweep",),
+    ("sweep", "sizing"),
     ("plotting", "figure_workers"),
     ("cli",),
 )

@@ -16,7 +16,9 @@ entries minus the products of inertia:
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -462,6 +464,49 @@ class Aircraft:
         from ..io.avl import aircraft_to_avl  # the file formats sit above the descriptions
 
         return aircraft_to_avl(self, q=q)
+
+    def with_servos(
+        self, torque_max: float | Mapping[str, float], joints: Sequence[str] | None = None, **servo: Any
+    ) -> Aircraft:
+        """This aircraft with the ideal actuators of ``joints`` (default:
+        every one but the trim joints') replaced by servos (docs/physics.md
+        section 8) whose loops have the ideal actuator's bandwidth and
+        damping (``omega``, ``zeta``), torque limit ``torque_max`` (N m, N
+        for a prismatic joint; one number, or one per joint), and the other
+        servo keys of :class:`Actuator` given in ``servo`` (``speed_max``,
+        ``gear_ratio``, ``rotor_inertia``, ``torque_constant``,
+        ``resistance``, ``efficiency``, ``regeneration``)."""
+        act = {a.joint: a for a in self.actuators}
+        trim = {n for n, _ in self.trim_joints}
+        names = (
+            list(joints)
+            if joints is not None
+            else [a.joint for a in self.actuators if a.kind == "ideal" and a.joint not in trim]
+        )
+        takes = [k for k in DRIVE_KEYS["servo"] if k not in ("omega", "zeta", "kp", "kd", "torque_max")]
+        bad = sorted(set(servo) - set(takes))
+        if bad:
+            raise InputError(
+                f"with_servos: {', '.join(bad)} is not a key it takes (the loop keeps the ideal actuator's "
+                f"omega and zeta; the others: {', '.join(takes)})"
+            )
+        new = []
+        for a in self.actuators:
+            if a.joint not in names:
+                new.append(a)
+                continue
+            if a.kind != "ideal":
+                raise InputError(f"joints: {a.joint!r} is not on an ideal actuator (its drive: {a.kind})")
+            limit = torque_max.get(a.joint) if isinstance(torque_max, Mapping) else torque_max
+            if limit is None:
+                raise InputError(f"torque_max: no limit given for joint {a.joint!r}")
+            new.append(
+                Actuator(joint=a.joint, kind="servo", omega=a.omega, zeta=a.zeta, torque_max=limit, **servo)
+            )
+        missing = [n for n in names if n not in act]
+        if missing:
+            raise InputError(f"joints: {missing} have no actuator (joints: {', '.join(self.joint_names)})")
+        return replace(self, actuators=tuple(new))
 
     def to_dict(self) -> dict:
         """The aircraft as the table the file format describes (round-trips

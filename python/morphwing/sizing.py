@@ -1,0 +1,150 @@
+"""Actuator sizing: the smallest servo torque limits with which a maneuver's
+joints track their commands within a given error (:func:`size_servos`).
+
+The servos (``[[actuator]] kind = "servo"``, docs/physics.md section 8) keep
+their gains; their torque limits are scaled by one factor, found by
+bisection on flights of the whole maneuver: the peak tracking error
+|q - q_command| of the joints sized falls as the limits grow (a saturated
+servo lags), down to what the loop leaves with no limit (its static error
+under load, kp and kd's own lag), which no torque can remove.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+
+from .description.aircraft import Aircraft
+from .errors import InputError, SimulationError
+from .simulation import simulate
+
+#: The factor taken as no limit at all.
+UNLIMITED = 1e6
+
+
+@dataclass(frozen=True)
+class ServoSizing:
+    """The smallest servo torque limits found by :func:`size_servos`.
+
+    Attributes:
+        joints: the joints sized.
+        torque_max: their torque limits, N m (N for a prismatic joint).
+        scale: the factor on the aircraft's own limits.
+        error: each joint's peak |q - q_command| with those limits, rad (m).
+        max_error: the error asked for, rad (m).
+        unlimited_error: each joint's peak error with no torque limit.
+        flights: the flights simulated.
+    """
+
+    joints: tuple[str, ...]
+    torque_max: dict[str, float]
+    scale: float
+    error: dict[str, float]
+    max_error: float
+    unlimited_error: dict[str, float]
+    flights: int
+
+
+def _with_scale(aircraft: Aircraft, joints: Sequence[str], scale: float) -> Aircraft:
+    acts = tuple(
+        replace(a, torque_max=a.torque_max * scale) if a.joint in joints else a  # type: ignore[operator]
+        for a in aircraft.actuators
+    )
+    return replace(aircraft, actuators=acts)
+
+
+def size_servos(
+    aircraft: Aircraft,
+    maneuver: Any,
+    max_error: float,
+    *,
+    joints: Sequence[str] | None = None,
+    rel_tol: float = 0.02,
+    progress: bool | None = None,
+    **simulate_kw: Any,
+) -> ServoSizing:
+    """The smallest common scale of the servo torque limits of ``joints``
+    (default: every servo) with which their peak tracking error through
+    ``maneuver`` stays within ``max_error`` (rad, m for a prismatic joint),
+    to ``rel_tol``. Each try is a whole flight (``simulate`` with
+    ``simulate_kw``); a flight that fails counts as too weak. Raises
+    InputError if even unlimited torque leaves a larger error (the loop's
+    gains set it then, not the torque)."""
+    drives = {a.joint: a for a in aircraft.actuators}
+    names = tuple(joints) if joints is not None else tuple(j for j, a in drives.items() if a.kind == "servo")
+    if not names:
+        raise InputError('joints: the aircraft has no servo to size ([[actuator]] kind = "servo")')
+    for j in names:
+        if j not in drives or drives[j].kind != "servo":
+            raise InputError(f"joints: {j!r} is not a servo joint of this aircraft")
+    if not (isinstance(max_error, int | float) and math.isfinite(max_error) and max_error > 0):
+        raise InputError(f"max_error = {max_error!r} is invalid: it must be a number > 0 (rad, or m)")
+    if not (isinstance(rel_tol, int | float) and 0 < rel_tol < 1):
+        raise InputError(f"rel_tol = {rel_tol!r} is invalid: it must be in (0, 1)")
+    index = [aircraft.joint_names.index(j) for j in names]
+    flights = 0
+
+    def errors(scale: float) -> dict[str, float] | None:
+        nonlocal flights
+        flights += 1
+        try:
+            r = simulate(_with_scale(aircraft, names, scale), maneuver, progress=False, **simulate_kw)
+        except SimulationError:
+            return None
+        err = np.abs(r.q[:, index] - r.q_command[:, index]).max(axis=0)
+        return {j: float(e) for j, e in zip(names, err, strict=True)}
+
+    def fits(e: dict[str, float] | None) -> bool:
+        return e is not None and max(e.values()) <= max_error
+
+    from tqdm.auto import tqdm
+
+    bar = tqdm(disable=None if progress is None else not progress, desc="sizing servos", unit="flight")
+    try:
+        free = errors(UNLIMITED)
+        bar.update()
+        if not fits(free):
+            worst = "a failed flight" if free is None else f"{max(free.values()):.4g}"
+            raise InputError(
+                f"max_error = {max_error:g}: with no torque limit the joints' peak tracking error is "
+                f"{worst}; the loop's gains (its static error under load, its lag) set it, not the torque"
+            )
+        hi, e_hi = 1.0, errors(1.0)
+        bar.update()
+        while not fits(e_hi):
+            hi *= 4.0
+            e_hi = errors(hi)
+            bar.update()
+        lo = hi
+        e_lo = e_hi
+        while fits(e_lo) and lo > 1e-6:
+            lo /= 4.0
+            e_lo = errors(lo)
+            bar.update()
+        while hi / lo > 1.0 + rel_tol:
+            mid = math.sqrt(hi * lo)
+            e_mid = errors(mid)
+            bar.update()
+            if fits(e_mid):
+                hi, e_hi = mid, e_mid
+            else:
+                lo = mid
+    finally:
+        bar.close()
+    assert e_hi is not None
+    return ServoSizing(
+        joints=names,
+        torque_max={j: float(drives[j].torque_max * hi) for j in names},  # type: ignore[operator]
+        scale=float(hi),
+        error=e_hi,
+        max_error=float(max_error),
+        unlimited_error=free,  # type: ignore[arg-type]
+        flights=flights,
+    )
+
+
+__all__ = ["ServoSizing", "size_servos"]
