@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from .description.aircraft import Aircraft
-from .errors import InputError, SimulationError
+from .errors import InputError, MorphwingError
 from .simulation import simulate
 
 #: The factor taken as no limit at all.
@@ -71,7 +71,8 @@ def size_servos(
     (default: every servo) with which their peak tracking error through
     ``maneuver`` stays within ``max_error`` (rad, m for a prismatic joint),
     to ``rel_tol``. Each try is a whole flight (``simulate`` with
-    ``simulate_kw``); a flight that fails counts as too weak. Raises
+    ``simulate_kw``); a flight that fails, or whose trim does (a servo too
+    weak to hold the trim's load), counts as too weak. Raises
     InputError if even unlimited torque leaves a larger error (the loop's
     gains set it then, not the torque)."""
     drives = {a.joint: a for a in aircraft.actuators}
@@ -85,6 +86,8 @@ def size_servos(
         raise InputError(f"max_error = {max_error!r} is invalid: it must be a number > 0 (rad, or m)")
     if not (isinstance(rel_tol, int | float) and 0 < rel_tol < 1):
         raise InputError(f"rel_tol = {rel_tol!r} is invalid: it must be in (0, 1)")
+    if simulate_kw.pop("raise_on_failure", True) is not True:
+        raise InputError("raise_on_failure: size_servos counts a failed flight as too weak; leave it True")
     index = [aircraft.joint_names.index(j) for j in names]
     flights = 0
 
@@ -93,7 +96,7 @@ def size_servos(
         flights += 1
         try:
             r = simulate(_with_scale(aircraft, names, scale), maneuver, progress=False, **simulate_kw)
-        except SimulationError:
+        except MorphwingError:  # the flight, or its trim, failed: too weak
             return None
         err = np.abs(r.q[:, index] - r.q_command[:, index]).max(axis=0)
         return {j: float(e) for j, e in zip(names, err, strict=True)}

@@ -568,6 +568,8 @@ def test_servo_sizing_finds_the_smallest_torque_that_tracks():
     assert peak(sized.torque_max["arm"]) <= 0.2 < peak(0.97 * sized.torque_max["arm"])
     with pytest.raises(mw.InputError, match="no torque limit"):
         mw.size_servos(ac, None, 1e-4, progress=False, **kw)
+    with pytest.raises(mw.InputError, match="raise_on_failure"):
+        mw.size_servos(ac, None, 0.2, progress=False, raise_on_failure=False, **kw)
 
 
 def test_with_servos_keeps_the_ideal_actuators_bandwidth():
@@ -583,6 +585,45 @@ def test_with_servos_keeps_the_ideal_actuators_bandwidth():
     assert drives["left_ruddervon"].kind == "ideal"  # a trim joint
     with pytest.raises(mw.InputError, match="kp"):
         mw.gull_wing().with_servos(100.0, kp=3.0)
+
+
+def test_a_frozen_linear_model_holds_the_load_driven_joints_too():
+    """commands = 'frozen' holds every joint where the trim left it: with the
+    wings on springs, the frozen linear model is the ideal aircraft's frozen
+    at the same shape (its A to round-off), and a servo's trim, whose
+    command differs from its rest position, linearizes frozen."""
+    data = tomllib.loads((Path(mw.__file__).parent / "data" / "gull_wing.toml").read_text())
+    for a in data["actuator"]:
+        if a["joint"].endswith("_wing"):
+            joint = a["joint"]
+            a.clear()
+            a.update(joint=joint, kind="spring", stiffness=1500.0, damping=5.0)
+    sprung = parse_aircraft(data)
+    tr = mw.trim(sprung, 70.0, 1000.0)
+    frozen = mw.linearize(sprung, tr, commands="frozen")
+    ideal = mw.linearize(mw.gull_wing(), tr, commands="frozen")
+    np.testing.assert_allclose(frozen.A, ideal.A, rtol=0, atol=1e-7 * np.abs(ideal.A).max())
+    servo = mw.gull_wing().with_servos(300.0, joints=["left_wing", "right_wing"])
+    assert mw.linearize(servo, mw.trim(servo, 70.0, 1000.0), commands="frozen").A.shape == frozen.A.shape
+
+
+def test_trim_holds_a_servo_against_the_shape_asked_for():
+    """trim(q=...): a servo's loop holds against the q asked for, which the
+    result reports as its command."""
+    ac = mw.gull_wing().with_servos(300.0, joints=["left_wing", "right_wing"])
+    q = ac.q0.copy()
+    k = ac.joint_names.index("right_wing")
+    q[k] -= 0.05
+    q[ac.joint_names.index("left_wing")] -= 0.05
+    tr = mw.trim(ac, 70.0, 1000.0, q=q)
+    assert tr.q_command[k] == pytest.approx(q[k], abs=1e-15)
+    kp = FlightModel(ac)._kp[k]
+    flight = FlightModel(
+        ac, aero="quasi-steady", commands=lambda t: tr.q_command, density=tr.density, thrust=tr.thrust
+    )
+    x = flight.initial_state(velocity_body=tr.velocity_body, attitude=tr.attitude, q=tr.q)
+    dx = flight.derivative(0.0, x)
+    assert abs(dx[flight.layout.qdot][k]) < 1e-6 and kp > 0
 
 
 def test_drives_round_trip_through_the_aircraft_file(flexible_gull, tmp_path):
@@ -613,6 +654,7 @@ def test_drives_round_trip_through_the_aircraft_file(flexible_gull, tmp_path):
             "efficiency",
         ),
         ({"kind": "spring", "stiffness": 1.0, "torque_constant": 0.1}, "torque_constant"),
+        ({"kind": "spring", "stiffness": 1.0, "rest": 0.1, "rest_deg": 3.0}, "rest"),
         ({"kind": "spring", "stiffness": 10.0, "omega": 5.0}, "omega"),
         ({"kind": "spring"}, "stiffness"),
         ({"kind": "spring", "stiffness": -1.0}, "stiffness"),

@@ -158,6 +158,7 @@ class Actuator:
             joint), > 0.
         damping: a spring's damping, N m s/rad (N s/m), >= 0 (default 0).
         rest: a spring's rest position, rad (m); default the joint's q0.
+        rest_deg: the same in deg (revolute joints only); give it or ``rest``.
         rotor_inertia: the inertia of a load-driven joint's rotor, motor
             side, kg m^2 (kg), >= 0 (default 0); it adds gear_ratio^2 times
             that to the joint.
@@ -181,6 +182,7 @@ class Actuator:
     damping: float = 0.0
     rest: float | None = None
     rotor_inertia: float = 0.0
+    rest_deg: float | None = None
     kp: float | None = None
     kd: float | None = None
     torque_max: float | None = None
@@ -190,6 +192,10 @@ class Actuator:
     resistance: float = 0.0
     efficiency: float = 1.0
     regeneration: bool = False
+
+    def rest_si(self) -> float | None:
+        """A spring's rest position in rad or m, from whichever key was given."""
+        return math.radians(self.rest_deg) if self.rest_deg is not None else self.rest
 
     @property
     def driven(self) -> bool:
@@ -475,7 +481,9 @@ class Aircraft:
         for a prismatic joint; one number, or one per joint), and the other
         servo keys of :class:`Actuator` given in ``servo`` (``speed_max``,
         ``gear_ratio``, ``rotor_inertia``, ``torque_constant``,
-        ``resistance``, ``efficiency``, ``regeneration``)."""
+        ``resistance``, ``efficiency``, ``regeneration``). A servo has no
+        angle or rate limits of its own (its torque limit and torque-speed
+        line bound it): the ideal actuators' limits are not carried over."""
         act = {a.joint: a for a in self.actuators}
         trim = {n for n, _ in self.trim_joints}
         names = (
@@ -730,8 +738,9 @@ def _actuator_dict(a: Actuator) -> dict:
             d["stiffness"] = float(a.stiffness)
         if a.damping:
             d["damping"] = float(a.damping)
-        if a.rest is not None:
-            d["rest"] = float(a.rest)
+        for key in ("rest", "rest_deg"):
+            if getattr(a, key) is not None:
+                d[key] = float(getattr(a, key))
         if a.rotor_inertia:
             d["rotor_inertia"] = float(a.rotor_inertia)
     for key in ("limits_deg", "limits"):
@@ -760,7 +769,7 @@ DRIVE_KEYS = {
         "efficiency",
         "regeneration",
     ),
-    "spring": ("stiffness", "damping", "rest", "gear_ratio", "rotor_inertia"),
+    "spring": ("stiffness", "damping", "rest", "rest_deg", "gear_ratio", "rotor_inertia"),
     "free": ("gear_ratio", "rotor_inertia"),
 }
 _DRIVE_DEFAULTS = {
@@ -812,8 +821,13 @@ def _check_drive(i: int, a: Actuator) -> None:
                 "stiffness > 0 (N m/rad, or N/m for a prismatic joint)"
             )
         positive("damping", allow_zero=True)
-        if a.rest is not None and not finite(a.rest):
-            raise ConfigError(f"actuator[{i}].rest = {a.rest!r} is invalid: it must be a finite number")
+        for key in ("rest", "rest_deg"):
+            if getattr(a, key) is not None and not finite(getattr(a, key)):
+                raise ConfigError(
+                    f"actuator[{i}].{key} = {getattr(a, key)!r} is invalid: it must be a finite number"
+                )
+        if a.rest is not None and a.rest_deg is not None:
+            raise ConfigError(f"actuator[{i}]: give rest_deg (deg) or rest (rad or m), not both")
     elif a.kind == "servo":
         gains, band = (a.kp, a.kd), (a.omega, a.zeta)
         if any(v is not None for v in gains) and any(v is not None for v in band):
@@ -993,13 +1007,14 @@ def _validate_attachments(ac: Aircraft) -> None:
         jt = joints[a.joint].joint
         assert jt is not None
         length = jt.type == "prismatic"
-        for si, deg in (("limits", "limits_deg"), ("rate_limit", "rate_limit_deg")):
+        for si, deg in (("limits", "limits_deg"), ("rate_limit", "rate_limit_deg"), ("rest", "rest_deg")):
             if getattr(a, si) is not None and getattr(a, deg) is not None:
                 raise ConfigError(f"actuator[{i}]: give {deg} (deg) or {si} (SI units), not both")
             if length and getattr(a, deg) is not None:
                 raise ConfigError(
                     f"actuator[{i}].{deg} = {_listed(getattr(a, deg))} is invalid: joint {a.joint!r} is "
-                    f"prismatic, its coordinate a length: give {si} in " + ("m" if si == "limits" else "m/s")
+                    f"prismatic, its coordinate a length: give {si} in "
+                    + {"limits": "m", "rate_limit": "m/s", "rest": "m"}[si]
                 )
         key = "limits_deg" if a.limits_deg is not None else "limits"
         given = getattr(a, key)

@@ -364,7 +364,10 @@ class FlightModel:
         self._stiffness = np.array([a.stiffness or 0.0 for a in drives])
         self._damping = np.array([a.damping for a in drives])
         self._rest = np.array(
-            [a.rest if a.rest is not None else q0_ for a, q0_ in zip(drives, aircraft.q0, strict=True)]
+            [
+                a.rest_si() if a.rest_si() is not None else q0_
+                for a, q0_ in zip(drives, aircraft.q0, strict=True)
+            ]
         )
         #: Each load-driven joint's rotor inertia reflected through its gear.
         self.drive_inertia = np.array(

@@ -678,8 +678,8 @@ class LinearModel:
                     # a mode of the joints: named by the drive of the joints
                     # it lies in (a load-driven pair moves together, say)
                     ranked = sorted(share, key=lambda j: -share[j])
-                    members = sorted(j for j in ranked if share[j] > 0.25 * in_joints)[:2]
-                    kind = f"{self._drive_label(members[0])} {', '.join(members)}"
+                    members = [j for j in ranked if share[j] > 0.25 * in_joints][:2]
+                    kind = f"{self._drive_label(members[0])} {', '.join(sorted(members))}"
                 else:
                     kind = "long" if long >= lat else "lat"
             else:
@@ -843,6 +843,8 @@ class _Plant:
                     "(or linearize with commands='frozen')"
                 )
         base = self._point(aircraft, point)
+        if not self.joints and isinstance(point, TrimResult):
+            base["q_command"] = base["q"]  # a frozen shape: every joint held where the trim left it
         if not self.joints and nj and (np.any(base["qdot"]) or np.any(base["q_command"] != base["q"])):
             raise InputError(
                 "state_or_trim: with commands='frozen' the shape is held (qdot = 0, no command); "
@@ -1058,15 +1060,17 @@ class _Plant:
 
 
 def _with_placeholder_actuators(aircraft: Aircraft) -> Aircraft:
-    """The aircraft with an actuator on every joint that has none (for a
-    frozen shape, which never asks them for anything: qddot = 0)."""
+    """The aircraft with an ideal actuator on every joint that has none or a
+    load-driven one (for a frozen shape, which never asks them for anything:
+    qddot = 0, every joint held)."""
     from dataclasses import replace
 
-    have = {a.joint for a in aircraft.actuators}
+    have = {a.joint for a in aircraft.actuators if not a.driven}
     if all(n in have for n in aircraft.joint_names):
         return aircraft
+    kept = tuple(a for a in aircraft.actuators if not a.driven)
     extra = tuple(Actuator(joint=n, omega=1.0, zeta=1.0) for n in aircraft.joint_names if n not in have)
-    return replace(aircraft, actuators=aircraft.actuators + extra)
+    return replace(aircraft, actuators=kept + extra)
 
 
 def _jacobian(plant: _Plant, z0: Vector, u0: Vector) -> tuple[Vector, Vector, Vector, Vector, float]:

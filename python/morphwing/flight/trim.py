@@ -193,6 +193,7 @@ def trim(
         )
     flight = FlightModel(
         aircraft,
+        commands=lambda t: q0,  # a servo holds against the shape asked for
         aero=lattice,
         gravity=True,
         thrust=1.0,
@@ -210,7 +211,7 @@ def trim(
     if np.any(gains[driven] != 0.0):
         name = names[int(driven[np.nonzero(gains[driven])[0][0]])]
         raise InputError(
-            f"joints: {name!r} is load-driven (a spring or a free hinge); it cannot be a trim joint"
+            f"joints: {name!r} is load-driven (a servo, a spring or a free hinge); it cannot be a trim joint"
         )
     n_z = 3 + driven.size
 

@@ -175,7 +175,9 @@ def run_rk4(flight, recorder, x0, t_end, *, dt, output_dt, alpha_limit, v0, prog
             if reason is not None:
                 if not recorded:  # keep the last accepted state, between output times
                     try:
-                        _, record, rho = flight.record(t, x, qdd)
+                        dx_last, record, rho = flight.record(t, x, qdd)
+                        if flight.has_driven:
+                            qdd = dx_last[lay.qdot]
                         rec.add(t, x, qdd, record, rho)
                     except MorphwingError:
                         pass

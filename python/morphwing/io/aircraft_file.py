@@ -422,9 +422,6 @@ def _actuator(node: Node) -> Actuator:
         if node.has("rest") and node.has("rest_deg"):
             rule = "give rest_deg (deg) or rest (rad or m), not both"
             raise node.fail("rest_deg", node.data["rest_deg"], rule)
-        rest = math.radians(node.number("rest_deg")) if node.has("rest_deg") else None
-        if node.has("rest"):
-            rest = node.number("rest")
         number = lambda key, **rule: node.number(key, **rule) if node.has(key) else None  # noqa: E731
         act = Actuator(
             joint=joint,
@@ -437,7 +434,8 @@ def _actuator(node: Node) -> Actuator:
             speed_max=number("speed_max", **positive),
             stiffness=number("stiffness", **positive),
             damping=node.number("damping", 0.0, **nonneg),
-            rest=rest,
+            rest=number("rest"),
+            rest_deg=number("rest_deg"),
             rotor_inertia=node.number("rotor_inertia", 0.0, **nonneg),
             gear_ratio=node.number("gear_ratio", 1.0, **positive),
             torque_constant=number("torque_constant", **positive),
