@@ -19,6 +19,15 @@ from reference.dynamics import element_masses, kinetic_energy
 I_BASE, I_ARM = 0.7, 0.3  # kg m^2 about z
 
 
+#: A small plate on the base: an aircraft needs a surface, and these fly in vacuum (aero = "none").
+PLATE = {
+    "name": "plate",
+    "sections": [{"le": [0.0, -0.1, 0.0], "chord": 0.1}, {"le": [0.0, 0.1, 0.0], "chord": 0.1}],
+    "chordwise": 1,
+    "spanwise": 1,
+}
+
+
 def two_bodies(actuator: dict, arm_cm=(0.0, 0.0, 0.0)) -> mw.Aircraft:
     """A base and an arm on a revolute joint about z through the origin (a
     small plate on the base, unused in vacuum); the arm's CM at ``arm_cm``."""
@@ -42,17 +51,7 @@ def two_bodies(actuator: dict, arm_cm=(0.0, 0.0, 0.0)) -> mw.Aircraft:
                     "inertia": [[0.1, 0.0, 0.0], [0.0, 0.2, 0.0], [0.0, 0.0, I_ARM]],
                 },
             ],
-            "surface": [  # the flight here is in vacuum (aero = "none")
-                {
-                    "name": "plate",
-                    "sections": [
-                        {"le": [0.0, -0.1, 0.0], "chord": 0.1},
-                        {"le": [0.0, 0.1, 0.0], "chord": 0.1},
-                    ],
-                    "chordwise": 1,
-                    "spanwise": 1,
-                }
-            ],
+            "surface": [PLATE],
             "actuator": [{"joint": "arm", **actuator}],
         }
     )
@@ -460,17 +459,7 @@ def _random_tree(rng) -> mw.Aircraft:
                 body("b", "a", "prismatic", (0.2, 0.5, 0.1)),
                 body("c", "base", "revolute", (-0.3, -0.2, 0.05)),
             ],
-            "surface": [
-                {
-                    "name": "plate",
-                    "sections": [
-                        {"le": [0.0, -0.1, 0.0], "chord": 0.1},
-                        {"le": [0.0, 0.1, 0.0], "chord": 0.1},
-                    ],
-                    "chordwise": 1,
-                    "spanwise": 1,
-                }
-            ],
+            "surface": [PLATE],
             "actuator": [
                 {"joint": "a", "kind": "spring", "stiffness": 7.0, "damping": 0.3, "rotor_inertia": 0.01},
                 {"joint": "b", "omega": 9.0, "zeta": 0.7},

@@ -369,7 +369,8 @@ class FlightModel:
                 for a, q0_ in zip(drives, aircraft.q0, strict=True)
             ]
         )
-        #: Each load-driven joint's rotor inertia reflected through its gear.
+        #: Each load-driven joint's rotor inertia reflected through its gear,
+        #: N^2 J_r: kg m^2 (kg for a prismatic joint); 0 on the prescribed ones.
         self.drive_inertia = np.array(
             [a.rotor_inertia * a.gear_ratio**2 if a.driven else 0.0 for a in drives]
         )

@@ -70,8 +70,9 @@ class TrimResult:
     trim_joints: tuple[tuple[str, float], ...]
     joint_types: tuple[str, ...] = ()
     delta_unit: str = "rad"
-    #: The joint commands that hold this trim: ``q``, but a servo's command
-    #: where its loop holds the joint off it by the load (None: ``q``).
+    #: The joint commands that hold this trim, rad (m for prismatic joints),
+    #: ``aircraft.joint_names`` order: ``q``, but a servo's command where its
+    #: loop holds the joint off it by the load (None: ``q``).
     q_command: Vector | None = None
 
     @property

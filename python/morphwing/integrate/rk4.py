@@ -128,7 +128,7 @@ def _first(crossed, dt: float) -> float | None:
 def rate_limit_event(flight: FlightModel, t: float, x: Vector, dt: float):
     """The first instant within the step from (t, x) over ``dt`` (commands of
     time alone) where a joint's rate limit engages or releases:
-    ``(h, kind, joints, rates)``, its time from t, ``"engage"`` or
+    ``(h, kind, joints, rates)``, its time from t (s), ``"engage"`` or
     ``"release"``, the mask of the joints concerned and the rates of the
     step up to it; or None.
 

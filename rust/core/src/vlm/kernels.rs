@@ -350,6 +350,19 @@ mod tests {
     use super::*;
     use std::f64::consts::PI;
 
+    /// `n` points spread over [-2, 2]^2 x [-0.6, 0.6] (a fixed linear
+    /// congruential sequence): near and far, on and off a horseshoe's legs.
+    fn scattered_points(n: usize) -> Vec<[f64; 3]> {
+        let mut k = 0u64;
+        let mut next = || {
+            k = k
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (k >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
+        };
+        (0..n).map(|_| [next(), next(), next() * 0.3]).collect()
+    }
+
     /// The smoothed filament: far from the core (h >> delta) the bare
     /// Biot-Savart velocity to within (delta/h)^2; on the line, zero; the
     /// semi-infinite one the limit of long finite ones (Katz and Plotkin
@@ -519,15 +532,7 @@ mod tests {
         let b = [-0.2, 0.7, -0.1];
         let d = [-0.995, 0.0, 0.0998749217771909];
         let core = 1e-6;
-        let mut k = 0u64;
-        let mut next = || {
-            k = k
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (k >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
-        };
-        for _ in 0..2000 {
-            let p = [next(), next(), next() * 0.3];
+        for p in scattered_points(2000) {
             let h = horseshoe(p, a, b, d, core);
             let s1 = semi_infinite(p, a, d, core);
             let s2 = segment(p, a, b, core);
@@ -552,15 +557,7 @@ mod tests {
             [0, 1, 2].map(|k| a[k] + 0.4 * d[k]),
             [0, 1, 2].map(|k| b[k] + 0.7 * d[k]),
         );
-        let mut k = 0u64;
-        let mut next = || {
-            k = k
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (k >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
-        };
-        for _ in 0..2000 {
-            let p = [next(), next(), next() * 0.3];
+        for p in scattered_points(2000) {
             let h = horseshoe(p, a, b, d, 1e-6);
             let c = horseshoe_chord(p, ea, a, b, eb, d, 1e-6);
             for i in 0..3 {

@@ -287,13 +287,11 @@ impl Lattice {
     /// one flag per panel, the strips' panels agree, and the lattice has one
     /// component.
     pub fn with_chord_legs(mut self, chord_legs: &[bool]) -> CoreResult<Self> {
-        if chord_legs.len() != self.n {
-            return Err(CoreError::Shape {
-                name: "chord_legs",
-                expected: format!("{} entries (one per panel)", self.n),
-                got: format!("{} entries", chord_legs.len()),
-            });
-        }
+        self.strip_flags(
+            chord_legs,
+            ("chord_legs", "chord_legs strip"),
+            "the panels of a strip must all have chord legs or all not",
+        )?;
         if !chord_legs.iter().any(|&f| f) {
             self.chord_leg.clear();
             return Ok(self);
@@ -305,21 +303,41 @@ impl Lattice {
                 rule: "chord legs are for a lattice of one component (its surfaces seeing each other bare)",
             });
         }
-        let mut strip_flag: Vec<Option<bool>> = vec![None; self.n_strips];
-        for i in 0..self.n {
-            match strip_flag[self.strip[i]] {
-                Some(f) if f != chord_legs[i] => {
-                    return Err(CoreError::InvalidArgument {
-                        name: "chord_legs strip",
-                        value: self.strip[i] as f64,
-                        rule: "the panels of a strip must all have chord legs or all not",
-                    })
-                }
-                _ => strip_flag[self.strip[i]] = Some(chord_legs[i]),
-            }
-        }
         self.chord_leg = chord_legs.to_vec();
         Ok(self)
+    }
+
+    /// One flag per strip from `flags`, one per panel (`names`: the
+    /// argument's and its strips' names in the errors); fails unless there
+    /// is one per panel and the panels of every strip agree (`rule`).
+    fn strip_flags(
+        &self,
+        flags: &[bool],
+        names: (&'static str, &'static str),
+        rule: &'static str,
+    ) -> CoreResult<Vec<bool>> {
+        if flags.len() != self.n {
+            return Err(CoreError::Shape {
+                name: names.0,
+                expected: format!("{} entries (one per panel)", self.n),
+                got: format!("{} entries", flags.len()),
+            });
+        }
+        let mut strip_flag: Vec<Option<bool>> = vec![None; self.n_strips];
+        for i in 0..self.n {
+            let s = self.strip[i];
+            match strip_flag[s] {
+                Some(f) if f != flags[i] => {
+                    return Err(CoreError::InvalidArgument {
+                        name: names.1,
+                        value: s as f64,
+                        rule,
+                    })
+                }
+                _ => strip_flag[s] = Some(flags[i]),
+            }
+        }
+        Ok(strip_flag.into_iter().map(|f| f.unwrap_or(false)).collect())
     }
 
     /// Whether panel `j`'s legs follow its strip's side edges
@@ -425,27 +443,14 @@ impl Lattice {
     /// fuselage's that carries moments but no lift of its own). Fails unless
     /// there is one flag per panel and every strip's panels agree.
     pub fn with_no_wake(mut self, no_wake: &[bool]) -> CoreResult<Self> {
-        if no_wake.len() != self.n {
-            return Err(CoreError::Shape {
-                name: "no_wake",
-                expected: format!("{} entries (one per panel)", self.n),
-                got: format!("{} entries", no_wake.len()),
-            });
-        }
-        let mut strip_flag: Vec<Option<bool>> = vec![None; self.n_strips];
+        let strip_flag = self.strip_flags(
+            no_wake,
+            ("no_wake", "no_wake strip"),
+            "the panels of a strip must all shed a wake or all not",
+        )?;
         let mut last: Vec<Option<usize>> = vec![None; self.n_strips];
         for i in 0..self.n {
             let s = self.strip[i];
-            match strip_flag[s] {
-                Some(f) if f != no_wake[i] => {
-                    return Err(CoreError::InvalidArgument {
-                        name: "no_wake strip",
-                        value: s as f64,
-                        rule: "the panels of a strip must all shed a wake or all not",
-                    })
-                }
-                _ => strip_flag[s] = Some(no_wake[i]),
-            }
             // the strip's trailing-edge panel: the last from its leading edge
             if last[s].is_none_or(|k| self.chord_index[i] > self.chord_index[k]) {
                 last[s] = Some(i);
@@ -457,7 +462,7 @@ impl Lattice {
         }
         self.sum_row = vec![false; self.n];
         for (s, i) in last.iter().enumerate() {
-            if let (Some(true), Some(i)) = (strip_flag[s], *i) {
+            if let (true, Some(i)) = (strip_flag[s], *i) {
                 self.sum_row[i] = true;
             }
         }
