@@ -147,3 +147,34 @@ def test_drag_thrust_and_trim_round_trip_through_toml():
     back = mw.parse_aircraft(tomllib.loads(mw.io.aircraft_to_toml(ac)))
     assert back == ac and back.drag.cd0 == 0.02 and back.thrust.max == 400.0
     assert dict(back.trim_joints) == {"left_ruddervon": 1.0, "right_ruddervon": -1.0}
+
+
+@pytest.mark.parametrize(
+    "command, message",
+    [
+        (
+            mw.Command(("left_wing",), "smooth", 0.3, 0.05, 0.3),
+            r"command\[0\]\.t1 = 0\.3 is invalid: a smooth",
+        ),
+        (mw.Command(("left_wing",), "ramp", 1.0, 5.0), r"command\[0\]\.t1 = None is invalid: a ramp"),
+        (mw.Command(("left_wing",), "hop", 1.0, 5.0), r"command\[0\]\.type = 'hop' is invalid"),
+        (mw.Command(("left_wing",), "step", -1.0, 5.0), r"command\[0\]\.t = -1\.0 is invalid"),
+        (mw.Command(("left_wing",), "step", 1.0, "end"), r"command\[0\]\.q_deg = 'end' is invalid"),
+        (mw.Command(("left_wing",), "step", 1.0, 5.0, unit="rad"), r"command\[0\]\.unit = 'rad' is invalid"),
+        (mw.Command((), "step", 1.0, 5.0), r"command\[0\]\.joints = \(\) is invalid"),
+        (
+            mw.Command(("left_wing",), "table", 0.0, (1.0, 2.0), times=(0.0, 0.0)),
+            r"command\[0\]\.times = \(0\.0, 0\.0\) is invalid: times must increase",
+        ),
+        (
+            mw.Command(("left_wing",), "table", 0.0, (1.0,), times=(0.0, 1.0)),
+            r"command\[0\]\.times = \(0\.0, 1\.0\) is invalid: times and q_deg must be sequences",
+        ),
+    ],
+)
+def test_commands_built_in_python_are_checked_as_the_file_is(command, message):
+    """A maneuver built in Python meets the file loader's rules before it is
+    flown (a smooth step ending where it starts once divided by zero)."""
+    man = mw.Maneuver("m", 1.0, (command,))
+    with pytest.raises(mw.ConfigError, match=message):
+        mw.simulate(mw.gull_wing(), man, progress=False)

@@ -131,7 +131,10 @@ class Maneuver:
         lo, hi = aircraft.joint_limits()
         # (a servo follows its command; a spring or a free hinge has none)
         driven = {a.joint for a in aircraft.actuators if a.kind in ("spring", "free")}
+        if not (isinstance(self.t_end, int | float) and math.isfinite(self.t_end) and self.t_end > 0.0):
+            raise ConfigError(f"{self.source}: t_end = {self.t_end!r} is invalid: it must be a number > 0 s")
         for i, c in enumerate(self.commands):
+            _check_command(f"{self.source}: command[{i}]", c)
             for j in c.joints:
                 if j not in names:
                     raise ConfigError(
@@ -292,6 +295,45 @@ def _command(node: Node) -> Command:
         t1 = node.number("t1", rule=lambda v: v > t, rule_text=f"it must be later than t = {t:g} s")
     node.done()
     return Command(joints, kind, t, target, t1, (), unit)
+
+
+def _check_command(where: str, c: Command) -> None:
+    """Raise ConfigError, naming ``where``, the field and its value, if a
+    command built in Python breaks a rule the file loader enforces: a known
+    type and unit, a finite start time >= 0, a ramp's or smooth step's end
+    later than its start, a table's times increasing strictly with one
+    finite value each."""
+
+    def finite(v: object) -> bool:
+        return isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
+
+    def fail(name: str, value: object, rule: str) -> ConfigError:
+        return ConfigError(f"{where}.{name} = {value!r} is invalid: {rule}")
+
+    if not (isinstance(c.joints, tuple | list) and c.joints and all(isinstance(j, str) for j in c.joints)):
+        raise fail("joints", c.joints, "it must be a non-empty sequence of joint names")
+    if c.type not in COMMAND_TYPES:
+        raise fail("type", c.type, f"choose one of {', '.join(COMMAND_TYPES)}")
+    if c.unit not in ("deg", "si"):
+        raise fail("unit", c.unit, 'it must be "deg" (q_deg) or "si" (q: rad, or m)')
+    if c.type == "table":
+        times, values = tuple(c.times), c.target
+        if not (isinstance(values, tuple) and len(values) == len(times) >= 1):
+            rule = f"times and {c.key} must be sequences of the same length, at least one"
+            raise fail("times", times, rule)
+        if not all(finite(x) for x in (*times, *values)):
+            raise fail("times", times, f"every time and every {c.key} value must be a finite number")
+        if any(b <= a for a, b in pairwise(times)):
+            raise fail("times", times, "times must increase strictly")
+        if c.t != times[0]:
+            raise fail("t", c.t, f"a table's t must be its first time, {times[0]:g} s")
+        return
+    if not (finite(c.t) and c.t >= 0.0):
+        raise fail("t", c.t, "it must be a finite number >= 0 s")
+    if not (finite(c.target) or c.target in ("start", "q0")):
+        raise fail(c.key, c.target, 'it must be a finite number, "start" or "q0"')
+    if c.type in ("ramp", "smooth") and not (finite(c.t1) and c.t1 > c.t):  # type: ignore[operator]
+        raise fail("t1", c.t1, f"a {c.type} needs an end time t1 later than its start t = {c.t:g} s")
 
 
 def _shown(target) -> str:
