@@ -17,6 +17,7 @@ from morphwing.io.aircraft_file import parse_aircraft
 from reference.dynamics import element_masses, kinetic_energy
 
 I_BASE, I_ARM = 0.7, 0.3  # kg m^2 about z
+G0 = 9.80665  # m/s^2, standard gravity
 
 
 #: A small plate on the base: an aircraft needs a surface, and these fly in vacuum (aero = "none").
@@ -159,6 +160,87 @@ def test_a_torque_limited_servo_follows_its_hand_integration():
     tau = r.joint_moment[:, 0] + gear**2 * j_r * r.qddot[:, 0]  # the drive's torque
     assert (np.abs(tau) > 0.999 * t_max).sum() > 50
     assert 0.5 * s_max < np.abs(r.qdot[:, 0]).max() < s_max
+
+
+def test_the_energy_balance_closes_along_a_flight_with_springs_servos_and_the_lattice():
+    """docs/physics.md sections 6 and 8, along a simulated flight in air: the
+    gull-wing (a coarse lattice) with its wings on springs and dampers with
+    rotors, its winglets on geared servos with rotors following a smooth
+    command, its ruddervons ideal, trimmed at 70 m/s and flown 0.6 s under
+    gravity, the lattice, drag and thrust. With E = T (the elements' kinetic
+    energy) + sum 1/2 I_r qdot^2 (the rotors') + sum 1/2 k (q - rest)^2 (the
+    springs'), E(t) - E(0) = the integral of sum_ideal Q_j qdot_j + sum_servo
+    tau_j qdot_j - sum c qdot^2 + the power of the lattice's, drag's and
+    thrust's forces at their points, plus gravity's work m g (z_cm(t) -
+    z_cm(0)). The servo torque is recomputed from its gains and the recorded
+    command, the lattice's power from its recorded force, moment about O and
+    joint term: F . V_f + M . omega - sum_j Q_aero,j qdot_j. The integral is a
+    trapezoid over every step: the residual is its O(dt^2) error, falling by
+    ~4 when the step halves, and below 1e-5 of the energy exchanged."""
+    from morphwing.flight.model import quaternion_to_matrix
+
+    data = tomllib.loads((Path(mw.__file__).parent / "data" / "gull_wing.toml").read_text())
+    for surface in data["surface"]:  # a third of the strips, 3 panels per chord
+        surface["chordwise"] = 3
+        surface["spanwise"] = max(2, surface["spanwise"] // 3)
+    kp, kd, limit = 60.0, 2.0, 40.0
+    drives = {
+        "wing": {"kind": "spring", "stiffness": 1500.0, "damping": 5.0, "rotor_inertia": 0.01},
+        "winglet": {"kind": "servo", "kp": kp, "kd": kd, "torque_max": limit}
+        | {"rotor_inertia": 2e-5, "gear_ratio": 50.0},
+    }
+
+    def drive(a: dict) -> dict:
+        part = a["joint"].split("_", 1)[1]  # wing, winglet, ruddervon
+        return {"joint": a["joint"], **drives[part]} if part in drives else a
+
+    data["actuator"] = [drive(a) for a in data["actuator"]]
+    ac = parse_aircraft(data)
+    kinds = [{a.joint: a.kind for a in ac.actuators}[j] for j in ac.joint_names]
+    assert kinds.count("spring") == 2 and kinds.count("servo") == 2 and kinds.count("ideal") == 2
+    spring = np.array([k == "spring" for k in kinds])
+    servo = np.array([k == "servo" for k in kinds])
+    stiffness = np.where(spring, 1500.0, 0.0)
+    damping = np.where(spring, 5.0, 0.0)
+    rotor = np.where(spring, 0.01, np.where(servo, 2e-5 * 50.0**2, 0.0))  # reflected: N^2 J_r
+    man = mw.Maneuver(
+        "winglets", 0.6, (mw.Command(("left_winglet", "right_winglet"), "smooth", 0.05, -10.0, 0.35),)
+    )
+    trim = mw.trim(ac, speed=70.0, altitude=1000.0)
+    masses = element_masses(ac)
+    mass = ac.mass_properties().mass
+    residuals = []
+    for dt in (1e-3, 5e-4):
+        r = mw.simulate(ac, man, dt=dt, output_dt=dt, trim=trim, progress=False)
+        q, qd = r.q, r.qdot
+        energy = np.array(
+            [
+                kinetic_energy(ac, masses, q[i], qd[i], r.velocity_body[i], r.omega_body[i])
+                for i in range(len(r))
+            ]
+        )
+        energy += 0.5 * (rotor * qd**2).sum(axis=1) + 0.5 * (stiffness * (q - ac.q0) ** 2).sum(axis=1)
+        tau = np.clip(kp * (r.q_command - q) - kd * qd, -limit, limit)
+        power = (np.where(~(spring | servo), r.joint_moment, 0.0) * qd).sum(axis=1)
+        power += (np.where(servo, tau, 0.0) * qd).sum(axis=1) - (damping * qd**2).sum(axis=1)
+        for force, moment in (("aero", "aero"), ("drag", "drag"), ("thrust", "thrust")):
+            power += np.einsum("ij,ij->i", getattr(r, f"{force}_force_body"), r.velocity_body)
+            power += np.einsum("ij,ij->i", getattr(r, f"{moment}_moment_body"), r.omega_body)
+        power -= (r.joint_moment_aero * qd).sum(axis=1)
+        work = np.concatenate([[0.0], np.cumsum(0.5 * np.diff(r.time) * (power[1:] + power[:-1]))])
+        z_cm = r.position_ned[:, 2] + np.array(
+            [
+                (quaternion_to_matrix(r.attitude[i]) @ ac.mass_properties(q[i]).cm_body)[2]
+                for i in range(len(r))
+            ]
+        )
+        work += mass * G0 * (z_cm - z_cm[0])
+        exchanged = np.abs(energy - energy[0]).max()
+        assert exchanged > 10.0  # J: the flight does exchange energy
+        assert np.abs(tau[:, servo]).max() > 1.0 and np.abs(qd[:, spring]).max() > 0.01  # both drives work
+        residuals.append(np.abs(energy - energy[0] - work).max() / exchanged)
+    assert residuals[0] < 1e-5
+    assert 3.5 < residuals[0] / residuals[1] < 4.5
 
 
 def test_a_servo_motors_electrical_power_is_its_mechanical_power_plus_its_losses():
