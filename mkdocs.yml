@@ -36,7 +36,7 @@ nav:
       - Simulation: api/simulation.md
       - Stability: api/stability.md
       - Sweeps: api/sweep.md
-      - Actuator sizing: api/sizing.md
+      - Actuator sizing and structural modes: api/sizing.md
       - Errors: api/errors.md
 plugins:
   - search

@@ -1,12 +1,12 @@
 """A gull-wing whose wings bend: a virtual deformation on a spring.
 
 The shipped gull-wing with a bending hinge at each wing root, in series with
-the flattening actuator: the actuator turns a light drive body, and the wing
-(with its winglet) hangs from that body on a spring about the same axis, a
-load-driven joint (``[[actuator]] kind = "spring"``, docs/physics.md section
-8). The spring's stiffness comes from a stated first bending frequency,
-k = (2 pi f)^2 I, with I the wing's own inertia about the hinge, and its
-damping from a structural damping ratio. Trimmed (the lift bends the wings
+the flattening actuator (``morphwing.with_bending``): the actuator turns a
+massless drive body, and the wing (with its winglet) hangs from that body on
+a spring about the same axis, a load-driven joint (``[[actuator]] kind =
+"spring"``, docs/physics.md section 8). The spring's stiffness comes from a
+stated first bending frequency, k = (2 pi f)^2 I, with I the wing's own
+inertia about the hinge, and its damping from a structural damping ratio. Trimmed (the lift bends the wings
 up until the springs hold them) and flown through the flattening, the script
 prints and draws the wing-root structural moment (the spring's) over time,
 beside the actuator moment of the rigid aircraft in the same maneuver.
@@ -18,60 +18,18 @@ from __future__ import annotations
 
 import argparse
 import math
-import tomllib
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
 
 import morphwing as mw
-from morphwing.flight.model import joint_inertias
-from morphwing.io.aircraft_file import parse_aircraft
-
-DRIVE_MASS = 0.05  # kg, taken from the wing: the actuator's output body
 
 
 def flexible_gull(frequency_hz: float, damping_ratio: float) -> mw.Aircraft:
     """The gull-wing with a spring of first bending frequency ``frequency_hz``
-    between each wing and its flattening actuator."""
-    data = tomllib.loads((resources.files("morphwing") / "data" / "gull_wing.toml").read_text())
-    bodies = []
-    for b in data["body"]:
-        if b["name"] in ("left_wing", "right_wing"):
-            hinge = b["joint"]
-            drive = {
-                "name": b["name"],  # the actuator keeps its joint's name (the maneuvers command it)
-                "parent": b["parent"],
-                "joint": hinge,
-                "mass": DRIVE_MASS,
-                "cm": hinge["origin"],
-                "inertia": [[1e-5, 0.0, 0.0], [0.0, 1e-5, 0.0], [0.0, 0.0, 1e-5]],
-            }
-            wing = {**b, "name": f"{b['name']}_bending", "parent": b["name"], "mass": b["mass"] - DRIVE_MASS}
-            wing["joint"] = {"type": "revolute", "axis": hinge["axis"], "origin": hinge["origin"]}
-            bodies += [drive, wing]
-        else:
-            bodies.append(dict(b))
-    for b in bodies:
-        if b.get("parent") in ("left_wing", "right_wing") and not b["name"].endswith("_bending"):
-            b["parent"] = f"{b['parent']}_bending"  # the winglets hang from the bending wings
-    data["body"] = bodies
-    for s in data["surface"]:
-        if s.get("body") in ("left_wing", "right_wing"):
-            s["body"] = f"{s['body']}_bending"
-    # The springs' stiffness from the frequency, on the bending joints' own inertia.
-    data["actuator"] += [
-        {"joint": f"{side}_bending", "kind": "spring", "stiffness": 1.0}
-        for side in ("left_wing", "right_wing")
-    ]
-    probe = parse_aircraft(data)
-    own = joint_inertias(probe)
-    for a in data["actuator"]:
-        if a["joint"].endswith("_bending"):
-            inertia = own[probe.joint_names.index(a["joint"])]
-            a["stiffness"] = (2.0 * math.pi * frequency_hz) ** 2 * inertia
-            a["damping"] = 2.0 * damping_ratio * math.sqrt(a["stiffness"] * inertia)
-    return parse_aircraft(data)
+    between each wing and its flattening actuator (``morphwing.with_bending``
+    on the wing-root joints)."""
+    return mw.with_bending(mw.gull_wing(), frequency_hz, ["left_wing", "right_wing"], damping_ratio)
 
 
 def main(argv: list[str] | None = None) -> dict:
@@ -105,7 +63,7 @@ def main(argv: list[str] | None = None) -> dict:
     t_end = 16.0 if args.quick else 25.0
     flex = mw.simulate(ac, "flatten", t_end=t_end, progress=False)
     stiff = mw.simulate(rigid, "flatten", t_end=t_end, progress=False)
-    structural = flex.joint_moment[:, k]  # the spring's moment: the structure's load
+    structural = flex.joint_drive_torque[:, k]  # the spring's moment: the structure's load
     actuator = stiff.joint_moment[:, rigid.joint_names.index("right_wing")]
     drive = flex.joint_moment[:, ac.joint_names.index("right_wing")]
     print(

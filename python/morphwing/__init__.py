@@ -82,6 +82,7 @@ from .io import (
 )
 from .simulation import SimulationResult, load_result, simulate
 from .sizing import ServoSizing, size_servos
+from .structure import with_bending
 from .sweep import SweepResult, sweep
 
 __all__ = [
@@ -153,4 +154,5 @@ __all__ = [
     "stability_derivatives",
     "sweep",
     "trim",
+    "with_bending",
 ]

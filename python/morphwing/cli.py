@@ -267,6 +267,17 @@ def _run_parser(sub: argparse._SubParsersAction) -> None:
         "number, or joint=value pairs, comma-separated (left_wing=150,right_wing=150,...)",
     )
     p.add_argument(
+        "--bending-hz",
+        type=float,
+        help="flexible wings: a bending spring of this first frequency (Hz) in series with the actuator of "
+        "each wing-root joint (the revolute joints on the root body but the trim joints', or "
+        "--bending-joints); the result carries the structural moment at each root",
+    )
+    p.add_argument("--bending-joints", help="with --bending-hz: the joints, comma-separated")
+    p.add_argument(
+        "--bending-damping", type=float, default=0.02, help="with --bending-hz: the damping ratio (0.02)"
+    )
+    p.add_argument(
         "--aero",
         choices=("quasi-steady", "quasi-unsteady", "unsteady", "none"),
         help="aerodynamic model (default: the maneuver's, else quasi-steady); unsteady: a wake shed into "
@@ -342,9 +353,16 @@ def _summary(result) -> dict:
                 # a load-driven joint: how far it stayed from its command, what its motor drew
                 error = np.abs(result.q[:, k] - result.q_command[:, k]).max()
                 s["joints"][n]["drive"] = drives[n]
+                tau = float(np.abs(result.joint_drive_torque[:, k]).max())
                 if drives[n] == "servo":
                     key = "peak_tracking_error_deg" if types[k] == "revolute" else "peak_tracking_error_m"
                     s["joints"][n][key] = float(np.degrees(error) if types[k] == "revolute" else error)
+                    s["joints"][n][f"peak_servo_{load}"] = tau
+                    spans = result.saturation_intervals(n)
+                    s["joints"][n]["saturated_s"] = float(sum(b - a for a, b in spans))
+                    s["joints"][n]["saturation_intervals_s"] = [[a, b] for a, b in spans]
+                elif drives[n] == "spring":
+                    s["joints"][n][f"peak_structural_{load}"] = tau
             if (
                 "joint_electrical_power" in result.data
                 and np.isfinite(result.joint_electrical_power[:, k]).all()
@@ -431,11 +449,20 @@ def _summary_text(s: dict) -> str:
             for key, text, unit in (
                 ("peak_tracking_error_deg", "peak |q - q_command|", "deg"),
                 ("peak_tracking_error_m", "peak |q - q_command|", "m"),
+                ("peak_servo_moment_N_m", "peak |servo torque|", "N m"),
+                ("peak_servo_force_N", "peak |servo force|", "N"),
+                ("peak_structural_moment_N_m", "peak |structural moment|", "N m"),
+                ("peak_structural_force_N", "peak |structural force|", "N"),
                 ("peak_electrical_power_W", "peak electrical power", "W"),
                 ("electrical_energy_J", "electrical energy", "J"),
             ):
                 if key in j:
                     extra.append(f"{text} {j[key]:.3f} {unit}")
+            if "saturation_intervals_s" in j:
+                spans = j["saturation_intervals_s"]
+                shown = ", ".join(f"{a:.2f}-{b:.2f}" for a, b in spans[:4])
+                shown += ", ..." if len(spans) > 4 else ""
+                extra.append(f"saturated {j['saturated_s']:.3f} s" + (f" ({shown} s)" if spans else ""))
             if extra:
                 lines.append(f"{n} ({j.get('drive', 'ideal')}): " + ", ".join(extra))
         for ph in s.get("phases", []):
@@ -499,6 +526,15 @@ def _run(args: argparse.Namespace) -> int:
         aircraft = aircraft.with_servos(_torque_limits(args.torque_max))
     elif args.torque_max is not None:
         raise InputError("--torque-max is a servo's: give it with --actuator-model servo")
+    if args.bending_hz is not None:
+        from .structure import with_bending
+
+        joints = (
+            [j.strip() for j in args.bending_joints.split(",") if j.strip()] if args.bending_joints else None
+        )
+        aircraft = with_bending(aircraft, args.bending_hz, joints, args.bending_damping)
+    elif args.bending_joints is not None:
+        raise InputError("--bending-joints: give the bending frequency too (--bending-hz)")
     maneuver = load_maneuver(args.maneuver)
     out = args.out or Path("results") / maneuver.name
     wake_at: list[float] = []
@@ -929,6 +965,144 @@ def _modes(args: argparse.Namespace) -> int:
     return 0 if not along.failures else 3
 
 
+def _size_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "size",
+        help="the smallest servo torque limits with which a maneuver's joints track within an error",
+        description="Size the servos of an aircraft for a maneuver: the smallest common scale of their "
+        "torque limits with which every sized joint's peak |q - q_command| stays within --max-error-deg, "
+        "found by bisection on whole flights. An aircraft without servos gets them on its ideal "
+        "actuators (but the trim joints'), with their bandwidth and the starting limits of --torque-max "
+        "(default: each joint's peak moment in the maneuver on ideal actuators). Writes sizing.json, "
+        "sizing.txt and sizing.png.",
+    )
+    p.add_argument("maneuver", help="a shipped maneuver name or a maneuver TOML file")
+    p.add_argument("--aircraft", help="aircraft TOML file, or gull-wing (the default: the paper's gull-wing)")
+    g = p.add_mutually_exclusive_group(required=True)
+    g.add_argument(
+        "--max-error-deg", type=float, help="the peak tracking error allowed, deg (revolute joints)"
+    )
+    g.add_argument(
+        "--max-error", type=float, help="the peak tracking error allowed, rad (m for a prismatic joint)"
+    )
+    p.add_argument(
+        "--torque-max",
+        help="the starting torque limits of servos put on ideal actuators, N m (N): one number or "
+        "joint=value pairs (default: the ideal flight's peak moments)",
+    )
+    p.add_argument("--joints", help="comma-separated joints to size (default: every servo)")
+    p.add_argument(
+        "--reference",
+        choices=("unlimited", "command"),
+        default="unlimited",
+        help="what the error is measured against: unlimited (default), the motion with no torque limit, "
+        "so that it is the lag the limit causes (a step command's own error is the step); command",
+    )
+    p.add_argument("--out", type=Path, help="output folder (default: results/size-<maneuver>)")
+    p.add_argument("--dt", type=float, help="RK4 step, s (default: the maneuver's)")
+    p.add_argument("--t-end", type=float, help="duration, s (default: the maneuver's)")
+    p.add_argument("--aero", choices=("quasi-steady", "quasi-unsteady", "none"), help="aerodynamic model")
+    p.add_argument(
+        "--rel-tol", type=float, default=0.02, help="relative tolerance on the scale (default 0.02)"
+    )
+    p.add_argument("--no-plots", action="store_true", help="write no figure")
+    p.add_argument("--json", action="store_true", help="print a JSON object instead of a table")
+    p.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+
+
+def _size(args: argparse.Namespace) -> int:
+    import math
+
+    import numpy as np
+
+    from .io.aircraft_file import gull_wing
+    from .io.maneuver import load_maneuver
+    from .simulation.run import simulate
+    from .sizing import size_servos
+
+    aircraft = _aircraft(args.aircraft) or gull_wing()
+    maneuver = load_maneuver(args.maneuver)
+    kw = {"t_end": args.t_end, "dt": args.dt, "aero": args.aero}
+    start = None
+    if not any(a.kind == "servo" for a in aircraft.actuators):
+        if args.torque_max is not None:
+            limits = _torque_limits(args.torque_max)
+        else:  # the ideal flight's peak moments, as a start
+            ideal = simulate(aircraft, maneuver, progress=False, **kw)
+            trim = {n for n, _ in aircraft.trim_joints}
+            peaks = np.abs(ideal.joint_moment).max(axis=0)
+            limits = {n: float(p) for n, p in zip(aircraft.joint_names, peaks, strict=True) if n not in trim}
+            start = limits
+        aircraft = aircraft.with_servos(limits)
+    elif args.torque_max is not None:
+        raise InputError(
+            "--torque-max: this aircraft has servos already; their torque_max keys are the start"
+        )
+    types = aircraft.joint_types
+    joints = [j.strip() for j in args.joints.split(",") if j.strip()] if args.joints else None
+    if args.max_error_deg is not None:
+        sized = joints or [a.joint for a in aircraft.actuators if a.kind == "servo"]
+        prismatic = [j for j in sized if types.get(j) == "prismatic"]
+        if prismatic:
+            raise InputError(
+                f"--max-error-deg: {', '.join(prismatic)} is prismatic; give --max-error (rad, or m) instead"
+            )
+        max_error = math.radians(args.max_error_deg)
+    else:
+        max_error = args.max_error
+    sizing = size_servos(
+        aircraft,
+        maneuver,
+        max_error,
+        joints=joints,
+        reference=args.reference,
+        rel_tol=args.rel_tol,
+        progress=False if args.no_progress else None,
+        **kw,
+    )
+    out = args.out or Path("results") / f"size-{maneuver.name}"
+    out.mkdir(parents=True, exist_ok=True)
+    data = {"aircraft": aircraft.name, "maneuver": maneuver.name, **sizing.to_dict()}
+    if start is not None:
+        data["start"] = "the ideal flight's peak moments"
+    (out / "sizing.json").write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
+    units = {j: ("deg" if types.get(j) == "revolute" else "m") for j in sizing.joints}
+
+    def shown(j: str, e: float) -> str:
+        return f"{math.degrees(e):10.3f} deg" if units[j] == "deg" else f"{e:10.4g} m  "
+
+    lines = [
+        f"servo sizing for {maneuver.name} on {aircraft.name}: {sizing.flights} flights, scale "
+        f"{sizing.scale:.4g} on the starting limits"
+        + (" (the ideal flight's peak moments)" if start is not None else "")
+        + "; error against "
+        + ("the motion with no torque limit" if sizing.reference == "unlimited" else "the command"),
+        f"{'joint':<16s} {'torque limit':>14s} {'peak error':>14s} {'unlimited':>14s} {'asked':>14s}",
+    ]
+    for j in sizing.joints:
+        load = "N m" if types.get(j) == "revolute" else "N"
+        lines.append(
+            f"{j:<16s} {sizing.torque_max[j]:10.3f} {load:<3s} {shown(j, sizing.error[j])} "
+            f"{shown(j, sizing.unlimited_error[j])} {shown(j, sizing.max_error)}"
+        )
+    text = "\n".join(lines) + "\n"
+    (out / "sizing.txt").write_text(text, encoding="utf-8")
+    written = ["sizing.json", "sizing.txt"]
+    if not args.no_plots:
+        from .plotting import plt
+
+        fig = sizing.plot(f"{aircraft.name}, {maneuver.name}: servo sizing ({sizing.flights} flights)", units)
+        fig.savefig(out / "sizing.png", dpi=110)
+        plt.close(fig)
+        written.append("sizing.png")
+    if args.json:
+        print(json.dumps(data))
+    else:
+        print(text, end="")
+        print(f"wrote {', '.join(str(out / w) for w in written)}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="morphwing",
@@ -945,6 +1119,7 @@ def build_parser() -> argparse.ArgumentParser:
     _plot_aircraft_parser(sub)
     _stability_parser(sub)
     _modes_parser(sub)
+    _size_parser(sub)
     return parser
 
 
@@ -966,6 +1141,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             "plot-aircraft": _plot_aircraft,
             "stability": _stability,
             "modes": _modes,
+            "size": _size,
         }
         return commands[args.command](args)
     except MorphwingError as e:

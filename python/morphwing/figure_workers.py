@@ -22,6 +22,7 @@ FIGURES: dict[str, tuple[float, bool]] = {
     "joint_moments": (2.4, True),
     "joint_moments_paper": (1.2, False),
     "joint_power": (1.2, True),
+    "drives": (1.0, True),
 }
 
 

@@ -252,13 +252,17 @@ def command_events(result, tol: float = 1e-12) -> list[float]:
     """The times at which the joint commands start to change, read from the
     recorded commands: the first recorded time with a new command (for a
     ramp, one output interval after its start), and the start of the run if
-    the joints begin away from their commands."""
+    the prescribed joints begin away from their commands (a load-driven
+    joint starts off its command by its static error under load)."""
     qc = np.asarray(result.q_command)
     t = np.asarray(result.time)
     if len(t) == 0 or qc.ndim != 2 or qc.shape[1] == 0:
         return []
     events = []
-    if np.any(np.abs(qc[0] - np.asarray(result.q)[0]) > tol * (1.0 + np.abs(qc[0]))):
+    drives = result.attrs.get("drives") or {}
+    prescribed = np.array([name not in drives for name in result.joint_names], dtype=bool)
+    away = np.abs(qc[0] - np.asarray(result.q)[0]) > tol * (1.0 + np.abs(qc[0]))
+    if np.any(away & prescribed):
         events.append(float(t[0]))
     if len(t) > 1:
         changing = np.any(np.abs(np.diff(qc, axis=0)) > tol * (1.0 + np.abs(qc[:-1])), axis=1)
@@ -662,6 +666,118 @@ def plot_joint_power(result, t_range: tuple[float, float] | None = None) -> Figu
     return fig
 
 
+def plot_drives(result, t_range: tuple[float, float] | None = None) -> Figure:
+    """The load-driven joints (``result.attrs["drives"]``): a servo's
+    tracking error q - q_command, its torque at the joint against its torque
+    limit (dotted) with the saturated records marked, and its motor's
+    electrical power; a spring's moment, the structural load (its
+    deflection is in the joint angles' figure). One colour per joint pair,
+    left wide and pale, right dashed; a panel only where some joint has
+    it."""
+    t = result.time
+    drives = result.attrs.get("drives", {}) or {}
+    names = list(result.joint_names)
+    styles = joint_styles(names)
+    servos = [names.index(n) for n, kind in drives.items() if kind == "servo" and n in names]
+    springs = [names.index(n) for n, kind in drives.items() if kind == "spring" and n in names]
+    limits = result.attrs.get("servo_torque_max", {}) or {}
+    power = result.data.get("joint_electrical_power")
+    motors = [j for j in servos if power is not None and np.isfinite(power[:, j]).all()]
+    which = (("error", servos), ("torque", servos), ("power", motors), ("spring", springs))
+    panels = [panel for panel, joints in which if joints]
+    if not panels:
+        raise InputError("result: it has no load-driven joint (servo, spring) to draw")
+    fig, axes = _figure(len(panels), 1, 10.0, 2.5, right=_LEGEND_RIGHT)
+    floors = []
+    for ax, panel in zip(axes[:, 0], panels, strict=True):
+        if panel == "error":
+            for j in servos:
+                revolute = result.joint_types[j] == "revolute"
+                err = result.q[:, j] - result.q_command[:, j]
+                ax.plot(t, _deg(err) if revolute else err, label=names[j], **styles[j])
+            unit = "deg" if "prismatic" not in result.joint_types else "deg | m"
+            ax.set_ylabel(f"tracking error q - q_c\n{unit}")
+            floors.append(0.01)
+        elif panel == "torque":
+            for j in servos:
+                tau = result.joint_drive_torque[:, j]
+                ax.plot(t, tau, label=names[j], **styles[j])
+                sat = result.joint_saturated[:, j] > 0.5
+                if sat.any():
+                    ax.plot(t[sat], tau[sat], ls="none", marker="|", ms=5, color=styles[j]["color"])
+                limit = limits.get(names[j])
+                if limit is not None:
+                    for sign in (1.0, -1.0):
+                        ax.axhline(sign * limit, color=styles[j]["color"], lw=0.8, ls=":")
+            ax.set_ylabel("servo torque at the joint\n" + result.unit("joint_moment", names[servos[0]]))
+            ax.plot([], [], ls="none", marker="|", color="0.3", label="saturated")
+            ax.plot([], [], color="0.3", lw=0.8, ls=":", label="torque limit")
+            floors.append(_span_floor([result.joint_drive_torque[:, servos]], floor=1e-3))
+        elif panel == "power":
+            for j in motors:
+                ax.plot(t, power[:, j], label=names[j], **styles[j])  # type: ignore[index]
+            ax.set_ylabel("electrical power, W")
+            floors.append(_span_floor([power[:, motors]], floor=1e-3))  # type: ignore[index]
+        else:
+            for j in springs:
+                ax.plot(t, result.joint_drive_torque[:, j], label=names[j], **styles[j])
+            ax.set_ylabel("spring moment (structural)\n" + result.unit("joint_moment", names[springs[0]]))
+            floors.append(_span_floor([result.joint_drive_torque[:, springs]], floor=1e-3))
+        _legend_beside(ax)
+    _finish(fig, axes, result, f"{result.attrs.get('maneuver', '')}: load-driven joints", floors)
+    if t_range is not None:
+        _zoom_to(fig, *t_range)
+    return fig
+
+
+def plot_servo_sizing(sizing, title: str = "", units: dict[str, str] | None = None) -> Figure:
+    """:meth:`morphwing.ServoSizing.plot`: per joint sized, its peak
+    tracking error (deg for a revolute joint unless ``units`` gives "rad"
+    or "m") against its torque limit over the flights tried, on a log axis;
+    a failed flight marked at the top; the error asked for dashed, each
+    joint's limit found dotted."""
+    units = units or {}
+    base = sizing.base_torque_max or {}
+    fig, axes = _figure(1, 1, 8.0, 3.8, right=_LEGEND_RIGHT)
+    ax = axes[0, 0]
+    styles = joint_styles(sizing.joints)
+    tries = [(sc, e) for sc, e in sizing.tries if sc < 1e5]  # the unlimited flight is the floor line
+
+    def scale_of(j):
+        return 180.0 / math.pi if units.get(j, "deg") == "deg" else 1.0
+
+    top = max((max(e.values()) * scale_of(j) for _, e in tries if e for j in e), default=1.0)
+    for j, st in zip(sizing.joints, styles, strict=True):
+        f = scale_of(j)
+        pts = sorted((sc * base.get(j, 1.0), e[j] * f) for sc, e in tries if e is not None)
+        if pts:
+            x, y = zip(*pts, strict=True)
+            ax.plot(x, y, marker="o", ms=4, label=j, **st)
+        failed = [sc * base.get(j, 1.0) for sc, e in tries if e is None]
+        if failed:
+            ax.plot(failed, [1.05 * top] * len(failed), ls="none", marker="x", color=st["color"])
+        ax.axvline(sizing.torque_max[j], color=st["color"], lw=0.9, ls=":")
+        ax.axhline(sizing.unlimited_error[j] * f, color=st["color"], lw=0.6, ls="-.", alpha=0.6)
+    unit = units.get(sizing.joints[0], "deg")
+    ax.axhline(
+        sizing.max_error * scale_of(sizing.joints[0]), color="k", lw=1.0, ls="--", label="error asked for"
+    )
+    ax.plot([], [], color="0.3", lw=0.9, ls=":", label="limit found")
+    ax.plot([], [], color="0.3", lw=0.6, ls="-.", label="no torque limit")
+    if any(e is None for _, e in tries):
+        ax.plot([], [], ls="none", marker="x", color="0.3", label="flight failed")
+    ax.set_xscale("log")
+    ax.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+    ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+    ax.set_xlabel("torque limit, N m (N)")
+    against = "q_command" if getattr(sizing, "reference", "command") == "command" else "q (no torque limit)"
+    ax.set_ylabel(f"peak |q - {against}|, {unit}")
+    ax.grid(alpha=0.3, which="both")
+    _legend_beside(ax)
+    fig.suptitle(title or f"servo sizing: {sizing.flights} flights", fontsize=11)
+    return fig
+
+
 def plot_peak_power_vs_bandwidth(omega_scale, peak_power, joint_names, fit=None, quantity="abs") -> Figure:
     """Peak actuator power against actuator bandwidth (the paper's Fig. 11):
     ``omega_scale`` (n,), ``peak_power`` (n, n_joints) W, ``quantity`` what
@@ -772,6 +888,8 @@ def result_figures(result, aircraft=None, stems=None):
         makers["joint_moments"] = lambda: plot_joint_moments(result, "exact")
         makers["joint_moments_paper"] = lambda: plot_joint_moments(result, "paper")
         makers["joint_power"] = lambda: plot_joint_power(result)
+        if any(k in ("servo", "spring") for k in (result.attrs.get("drives") or {}).values()):
+            makers["drives"] = lambda: plot_drives(result)
     for stem, (_, zoomed) in FIGURES.items():
         if stem not in makers or (stems is not None and stem not in stems):
             continue

@@ -1,12 +1,14 @@
 """Actuator sizing: the smallest servo torque limits with which a maneuver's
-joints track their commands within a given error (:func:`size_servos`).
+joints track within a given error (:func:`size_servos`).
 
 The servos (``[[actuator]] kind = "servo"``, docs/physics.md section 8) keep
 their gains; their torque limits are scaled by one factor, found by
-bisection on flights of the whole maneuver: the peak tracking error
-|q - q_command| of the joints sized falls as the limits grow (a saturated
-servo lags), down to what the loop leaves with no limit (its static error
-under load, kp and kd's own lag), which no torque can remove.
+bisection on flights of the whole maneuver: the peak tracking error of the
+joints sized falls as the limits grow (a saturated servo lags). Measured
+against the joints' motion with no torque limit (the default), it is what
+the limit costs and falls to zero; measured against the command, it falls to
+what the loop leaves with no limit (its static error under load, kp and kd's
+own lag), which no torque can remove.
 """
 
 from __future__ import annotations
@@ -34,10 +36,18 @@ class ServoSizing:
         joints: the joints sized.
         torque_max: their torque limits, N m (N for a prismatic joint).
         scale: the factor on the aircraft's own limits.
-        error: each joint's peak |q - q_command| with those limits, rad (m).
+        error: each joint's peak tracking error with those limits, rad (m):
+            against the unlimited flight's motion or the command
+            (``reference``).
         max_error: the error asked for, rad (m).
-        unlimited_error: each joint's peak error with no torque limit.
+        unlimited_error: each joint's peak error with no torque limit (zero
+            against the unlimited flight itself).
+        reference: what the error is measured against.
         flights: the flights simulated.
+        tries: ``(scale, error)`` of each flight in the order flown, the
+            error None where the flight (or its trim) failed; the first is
+            the unlimited one, at :data:`UNLIMITED`.
+        base_torque_max: the aircraft's own limits, which ``scale`` multiplies.
     """
 
     joints: tuple[str, ...]
@@ -47,6 +57,32 @@ class ServoSizing:
     max_error: float
     unlimited_error: dict[str, float]
     flights: int
+    tries: tuple[tuple[float, dict[str, float] | None], ...] = ()
+    base_torque_max: dict[str, float] | None = None
+    reference: str = "unlimited"
+
+    def to_dict(self) -> dict:
+        """The sizing as plain data (JSON): limits in N m (N), errors in rad (m)."""
+        return {
+            "joints": list(self.joints),
+            "torque_max": self.torque_max,
+            "scale": self.scale,
+            "error": self.error,
+            "max_error": self.max_error,
+            "unlimited_error": self.unlimited_error,
+            "flights": self.flights,
+            "base_torque_max": self.base_torque_max,
+            "reference": self.reference,
+            "tries": [{"scale": sc, "error": e} for sc, e in self.tries],
+        }
+
+    def plot(self, title: str = "", units: dict[str, str] | None = None):
+        """The peak tracking error of each joint sized against its torque
+        limit over the flights tried (log axis; failed flights marked at the
+        top), the error asked for and the limits found."""
+        from .plotting import plot_servo_sizing
+
+        return plot_servo_sizing(self, title, units)
 
 
 def _with_scale(aircraft: Aircraft, joints: Sequence[str], scale: float) -> Aircraft:
@@ -63,6 +99,7 @@ def size_servos(
     max_error: float,
     *,
     joints: Sequence[str] | None = None,
+    reference: str = "unlimited",
     rel_tol: float = 0.02,
     progress: bool | None = None,
     **simulate_kw: Any,
@@ -70,11 +107,18 @@ def size_servos(
     """The smallest common scale of the servo torque limits of ``joints``
     (default: every servo) with which their peak tracking error through
     ``maneuver`` stays within ``max_error`` (rad, m for a prismatic joint),
-    to ``rel_tol``. Each try is a whole flight (``simulate`` with
-    ``simulate_kw``); a flight that fails, or whose trim does (a servo too
-    weak to hold the trim's load), counts as too weak. Raises
-    InputError if even unlimited torque leaves a larger error (the loop's
-    gains set it then, not the torque)."""
+    to ``rel_tol``. The error is measured against ``reference``:
+    ``"unlimited"`` (the default), the joints' motion in the same flight
+    with no torque limit, so that it is what the limit costs (a step
+    command's own error starts at the step, whatever the torque);
+    ``"command"``, q_command itself (for smooth commands). Each try is a
+    whole flight (``simulate`` with ``simulate_kw``); a flight that fails,
+    or whose trim does (a servo too weak to hold the trim's load), counts as
+    too weak. With ``reference = "command"``, raises InputError if even
+    unlimited torque leaves a larger error (the loop's gains set it then,
+    not the torque)."""
+    if reference not in ("unlimited", "command"):
+        raise InputError(f"reference = {reference!r} is invalid: choose 'unlimited' or 'command'")
     drives = {a.joint: a for a in aircraft.actuators}
     names = tuple(joints) if joints is not None else tuple(j for j, a in drives.items() if a.kind == "servo")
     if not names:
@@ -90,16 +134,32 @@ def size_servos(
         raise InputError("raise_on_failure: size_servos counts a failed flight as too weak; leave it True")
     index = [aircraft.joint_names.index(j) for j in names]
     flights = 0
+    tries: list[tuple[float, dict[str, float] | None]] = []
+
+    free_motion: tuple[np.ndarray, np.ndarray] | None = None  # (t, q) of the unlimited flight
 
     def errors(scale: float) -> dict[str, float] | None:
-        nonlocal flights
+        nonlocal flights, free_motion
         flights += 1
         try:
             r = simulate(_with_scale(aircraft, names, scale), maneuver, progress=False, **simulate_kw)
         except MorphwingError:  # the flight, or its trim, failed: too weak
+            tries.append((float(scale), None))
             return None
-        err = np.abs(r.q[:, index] - r.q_command[:, index]).max(axis=0)
-        return {j: float(e) for j, e in zip(names, err, strict=True)}
+        q = r.q[:, index]
+        if reference == "command":
+            err = np.abs(q - r.q_command[:, index]).max(axis=0)
+        elif free_motion is None:  # this is the unlimited flight: the reference itself
+            free_motion = (np.asarray(r.time), q)
+            err = np.zeros(len(names))
+        else:  # on the unlimited flight's times (a time repeated at an event: its later record)
+            t_ref, q_ref = free_motion
+            keep = np.r_[np.diff(r.time) > 0.0, True]
+            on = np.column_stack([np.interp(t_ref, r.time[keep], q[keep, i]) for i in range(len(names))])
+            err = np.abs(on - q_ref).max(axis=0)
+        found = {j: float(e) for j, e in zip(names, err, strict=True)}
+        tries.append((float(scale), found))
+        return found
 
     def fits(e: dict[str, float] | None) -> bool:
         return e is not None and max(e.values()) <= max_error
@@ -110,6 +170,10 @@ def size_servos(
     try:
         free = errors(UNLIMITED)
         bar.update()
+        if free is None:
+            raise InputError(
+                "with no torque limit the flight fails: the servos' loops, not their torque, cannot fly it"
+            )
         if not fits(free):
             worst = "a failed flight" if free is None else f"{max(free.values()):.4g}"
             raise InputError(
@@ -147,6 +211,9 @@ def size_servos(
         max_error=float(max_error),
         unlimited_error=free,  # type: ignore[arg-type]
         flights=flights,
+        tries=tuple(tries),
+        base_torque_max={j: float(drives[j].torque_max) for j in names},  # type: ignore[arg-type]
+        reference=reference,
     )
 
 

@@ -7,6 +7,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import morphwing as mw
@@ -165,14 +166,88 @@ def test_run_with_servos_reports_their_lag_and_refuses_a_lone_limit(tmp_path, ca
     giving each servo's peak tracking error; --torque-max alone, or a bad
     one, is one line of error."""
     out = tmp_path / "servo"
-    args = ["run", "flatten", "--t-end", "15.1", "--no-plots", "--no-progress", "--out", str(out)]
+    args = ["run", "flatten", "--t-end", "15.2", "--no-progress", "--out", str(out)]
     assert main([*args, "--actuator-model", "servo", "--torque-max", "150,left_winglet=40"]) == 2
     capsys.readouterr()
     limits = "left_wing=150,right_wing=150,left_winglet=40,right_winglet=40"
     assert main([*args, "--actuator-model", "servo", "--torque-max", limits]) == 0
     joints = json.loads((out / "summary.json").read_text())["joints"]
-    assert joints["right_wing"]["drive"] == "servo" and joints["right_wing"]["peak_tracking_error_deg"] > 0.1
-    assert "right_wing (servo): peak |q - q_command|" in (out / "summary.txt").read_text()
+    wing = joints["right_wing"]
+    assert wing["drive"] == "servo" and wing["peak_tracking_error_deg"] > 0.1
+    # the step to flat asks the wing's servo for more than its 150 N m at once
+    assert wing["peak_servo_moment_N_m"] == pytest.approx(150.0) and wing["saturated_s"] > 0.0
+    assert wing["saturation_intervals_s"][0][0] == pytest.approx(15.0)
+    text = (out / "summary.txt").read_text()
+    assert "right_wing (servo): peak |q - q_command|" in text and "saturated" in text
+    assert (out / "drives.png").stat().st_size > 0 and (out / "drives_zoom.png").stat().st_size > 0
     capsys.readouterr()
     assert main([*args, "--torque-max", "100"]) == 2
     assert "--torque-max is a servo's" in capsys.readouterr().err
+
+
+def test_run_with_bending_wings_reports_the_wing_root_structural_moment(tmp_path, capsys):
+    """morphwing run --bending-hz: a bending spring in series with each
+    wing-root actuator (morphwing.with_bending); the summary gives each
+    root's peak structural moment, the spring's (the lift bends the wings up
+    in trim: a moment of the trim's sign), and drives.png draws it."""
+    out = tmp_path / "flexible"
+    args = ["run", "flatten", "--t-end", "15.2", "--no-progress", "--out", str(out), "--bending-hz", "4"]
+    assert main(args) == 0
+    joints = json.loads((out / "summary.json").read_text())["joints"]
+    root = joints["right_wing_bending"]
+    assert root["drive"] == "spring" and root["peak_structural_moment_N_m"] > 10.0
+    assert "right_wing_bending (spring): peak |structural moment|" in (out / "summary.txt").read_text()
+    assert (out / "drives.png").stat().st_size > 0
+    capsys.readouterr()
+    assert main([*args[:-2], "--bending-joints", "left_wing"]) == 2
+    assert "--bending-hz" in capsys.readouterr().err
+    assert main([*args, "--bending-joints", "nose"]) == 2
+    assert "'nose' is not a joint" in capsys.readouterr().err
+
+
+def test_size_finds_the_servo_torque_limit_and_draws_the_tries(tmp_path, capsys):
+    """morphwing size: an arm on a servo, a smooth 1-rad command in vacuum
+    (falling freely: 0.8 s keeps the fall within the divergence check);
+    the limit found keeps the peak error against the unlimited motion within
+    the 3 deg asked for, and sizing.json, sizing.txt and sizing.png are
+    written; a prismatic joint sized in degrees is refused by name."""
+    from morphwing.io.aircraft_file import parse_aircraft
+
+    plate = {
+        "name": "plate",
+        "chordwise": 1,
+        "spanwise": 1,
+        "sections": [{"le": [0.0, -0.1, 0.0], "chord": 0.1}, {"le": [0.0, 0.1, 0.0], "chord": 0.1}],
+    }
+    ac = parse_aircraft(
+        {
+            "name": "arm",
+            "reference": {"area": 1.0, "span": 1.0, "chord": 1.0},
+            "body": [
+                {"name": "base", "mass": 2.0, "cm": [0, 0, 0], "inertia": np.diag([0.5, 0.6, 0.7]).tolist()},
+                {
+                    "name": "arm", "parent": "base", "mass": 1.0, "cm": [0, 0, 0],
+                    "inertia": [[0.1, 0, 0], [0, 0.2, 0], [0, 0, 0.3]],
+                    "joint": {"type": "revolute", "axis": [0.0, 0.0, 1.0], "origin": [0.0, 0.0, 0.0]},
+                },
+            ],
+            "surface": [plate],
+            "actuator": [{"joint": "arm", "kind": "servo", "kp": 400.0, "kd": 18.0, "torque_max": 8.0}],
+        }
+    )  # fmt: skip
+    (tmp_path / "arm.toml").write_text(mw.aircraft_to_toml(ac))
+    (tmp_path / "swing.toml").write_text(
+        'name = "swing"\nt_end = 0.8\ndt = 0.002\n\n[[command]]\njoints = ["arm"]\ntype = "smooth"\n'
+        "t = 0.0\nt1 = 0.5\nq = 1.0\n"
+    )
+    out = tmp_path / "size"
+    args = ["size", str(tmp_path / "swing.toml"), "--aircraft", str(tmp_path / "arm.toml"), "--aero", "none"]
+    assert main([*args, "--max-error-deg", "3", "--out", str(out), "--no-progress"]) == 0
+    data = json.loads((out / "sizing.json").read_text())
+    assert data["reference"] == "unlimited" and 0.0 < data["torque_max"]["arm"] < 8.0
+    assert (
+        data["error"]["arm"]
+        <= 3.0 * np.pi / 180.0
+        < max(t["error"]["arm"] for t in data["tries"] if t["error"] is not None)
+    )
+    assert (out / "sizing.png").stat().st_size > 0 and "arm" in (out / "sizing.txt").read_text()

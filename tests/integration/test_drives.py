@@ -157,9 +157,51 @@ def test_a_torque_limited_servo_follows_its_hand_integration():
         err[dt] = np.abs(r.q[:, 0] - hand.sol(r.time)[0]).max()
     # (RK4 steps across the saturation's kinks: second order there)
     assert err[0.0005] < 1e-5 and err[0.0005] < err[0.001] / 3.0
-    tau = r.joint_moment[:, 0] + gear**2 * j_r * r.qddot[:, 0]  # the drive's torque
+    tau = r.joint_moment[:, 0] + gear**2 * j_r * r.qddot[:, 0]  # the drive's torque: Q + N^2 J_r qddot
+    np.testing.assert_allclose(r.joint_drive_torque[:, 0], tau, rtol=0, atol=1e-9 * t_max)
     assert (np.abs(tau) > 0.999 * t_max).sum() > 50
     assert 0.5 * s_max < np.abs(r.qdot[:, 0]).max() < s_max
+    # saturated where the loop asks for more than the limit or the torque-speed line gives
+    loop = kp * (1.0 - r.q[:, 0]) - kd * r.qdot[:, 0]
+    avail = np.where(
+        loop * r.qdot[:, 0] > 0, t_max * np.maximum(0.0, 1.0 - np.abs(r.qdot[:, 0]) / s_max), t_max
+    )
+    np.testing.assert_array_equal(r.joint_saturated[:, 0] > 0.5, np.abs(loop) > avail)
+    spans = r.saturation_intervals("arm")
+    assert spans and spans[0][0] == 0.0  # the 1-rad step saturates it at once
+    assert sum(b - a for a, b in spans) == pytest.approx(0.001 * r.joint_saturated[:, 0].sum(), abs=1.5e-3)
+
+
+def test_a_servo_too_stiff_for_the_step_is_stepped_within_rk4s_stability():
+    """A servo whose damping kd on a light joint puts the flight's fast
+    eigenvalue at -kd / I_eff ~ -470 1/s (two bodies on one axis through
+    both CMs: I_eff qddot = kp (q_c - q) - kd qdot, I_eff = I1 I2 / (I1 +
+    I2)) flown at a 10-ms step, |lambda| dt ~ 4.7, beyond RK4's stability
+    (2.79 on the real axis): the step sees it from its stages and takes
+    substeps, so the flight follows the closed-form overdamped step response
+    q_c (1 - (s2 e^{s1 t} - s1 e^{s2 t}) / (s2 - s1)) (s1,2 the roots of I_eff
+    s^2 + kd s + kp) to 1e-4 rad, where the plain step would grow without
+    bound; a flight it cannot step within 256 substeps is refused, naming the
+    rate and the step it needs."""
+    kp, kd, qc = 400.0, 100.0, 0.5
+    ac = two_bodies({"kind": "servo", "kp": kp, "kd": kd, "torque_max": 1e6})
+    i_eff = I_BASE * I_ARM / (I_BASE + I_ARM)
+    s1, s2 = np.roots([i_eff, kd, kp])
+    assert abs(min(s1, s2)) * 0.01 > 2.79
+    r = mw.simulate(
+        ac, t_end=1.0, dt=0.01, aero="none", gravity=False, thrust=False, trim=False,
+        commands=lambda t: np.array([qc]), progress=False,
+    )  # fmt: skip
+    t = r.time
+    exact = qc * (1.0 - (s2 * np.exp(s1 * t) - s1 * np.exp(s2 * t)) / (s2 - s1))
+    assert np.abs(r.q[:, 0] - exact).max() < 1e-4
+    assert r.attrs["split_steps"] > 0 and r.attrs["substeps"] >= 2 * r.attrs["split_steps"]
+    stiff = two_bodies({"kind": "servo", "kp": kp, "kd": 1e6, "torque_max": 1e9})
+    with pytest.raises(mw.SimulationError, match=r"needs steps under .* s for RK4's stability"):
+        mw.simulate(
+            stiff, t_end=0.1, dt=0.01, aero="none", gravity=False, thrust=False, trim=False,
+            commands=lambda t: np.array([qc]), progress=False,
+        )  # fmt: skip
 
 
 def test_the_energy_balance_closes_along_a_flight_with_springs_servos_and_the_lattice():
@@ -618,29 +660,46 @@ def test_forward_dynamics_against_the_mass_matrix_assembled_element_by_element()
 
 def test_servo_sizing_finds_the_smallest_torque_that_tracks():
     """size_servos scales the servo's torque limit down to the smallest with
-    which the peak tracking error of a smooth 1-rad step stays within 0.2 rad (a
-    torque-limited servo lags more the weaker it is): at the limit found the
-    error is within it, 3 % below it the error is not; an error below what
-    the loop leaves with unlimited torque is refused, naming the cause."""
+    which the peak tracking error of a smooth 1-rad step stays within 0.2 rad
+    of the command (a torque-limited servo lags more the weaker it is), and
+    within 0.05 rad of the motion with unlimited torque (the default
+    reference): at each limit found the error is within it, 3 % below it the
+    error is not; an error below what the loop leaves with unlimited torque
+    is refused, naming the cause; the tries are kept, in order."""
     ac = two_bodies({"kind": "servo", "kp": 400.0, "kd": 18.0, "torque_max": 8.0})
 
     def smooth(t):  # a 1-rad smooth step over 0.5 s
         return np.array([0.5 * (1.0 - math.cos(math.pi * min(t, 0.5) / 0.5))])
 
     kw = dict(t_end=1.5, dt=0.002, aero="none", gravity=False, thrust=False, trim=False, commands=smooth)
-    sized = mw.size_servos(ac, None, 0.2, rel_tol=0.01, progress=False, **kw)
+
+    def flight(limit):
+        acts = tuple(dataclasses.replace(x, torque_max=limit) for x in ac.actuators)
+        return mw.simulate(dataclasses.replace(ac, actuators=acts), None, progress=False, **kw)
+
+    sized = mw.size_servos(ac, None, 0.2, reference="command", rel_tol=0.01, progress=False, **kw)
     assert sized.error["arm"] <= 0.2 and sized.flights < 20 and sized.unlimited_error["arm"] < 0.2
+    assert len(sized.tries) == sized.flights and sized.tries[0][0] == 1e6
 
     def peak(limit):
-        acts = tuple(dataclasses.replace(x, torque_max=limit) for x in ac.actuators)
-        r = mw.simulate(dataclasses.replace(ac, actuators=acts), None, progress=False, **kw)
+        r = flight(limit)
         return np.abs(r.q[:, 0] - r.q_command[:, 0]).max()
 
     assert peak(sized.torque_max["arm"]) <= 0.2 < peak(0.97 * sized.torque_max["arm"])
+    free = flight(1e9).q[:, 0]
+    lag = mw.size_servos(ac, None, 0.05, rel_tol=0.01, progress=False, **kw)
+    assert lag.reference == "unlimited" and lag.unlimited_error["arm"] == 0.0
+
+    def lag_of(limit):
+        return np.abs(flight(limit).q[:, 0] - free).max()
+
+    assert lag_of(lag.torque_max["arm"]) <= 0.05 < lag_of(0.97 * lag.torque_max["arm"])
     with pytest.raises(mw.InputError, match="no torque limit"):
-        mw.size_servos(ac, None, 1e-4, progress=False, **kw)
+        mw.size_servos(ac, None, 1e-4, reference="command", progress=False, **kw)
     with pytest.raises(mw.InputError, match="raise_on_failure"):
         mw.size_servos(ac, None, 0.2, progress=False, raise_on_failure=False, **kw)
+    with pytest.raises(mw.InputError, match="reference = 'ideal' is invalid"):
+        mw.size_servos(ac, None, 0.2, reference="ideal", progress=False, **kw)
 
 
 def test_with_servos_keeps_the_ideal_actuators_bandwidth():

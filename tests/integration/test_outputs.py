@@ -174,7 +174,8 @@ def test_figures_of_a_symmetric_run(gull, tmp_path):
     serial = plotting.write_result_figures(r, tmp_path / "one")
     assert len(plotting.command_events(r)) == 2
     zoomed = [s for s, (_, z) in FIGURES.items() if z]
-    expected = [[s] + ([f"{s}_zoom", f"{s}_zoom2"] if s in zoomed else []) for s in FIGURES]
+    drawn = [s for s in FIGURES if s != "drives"]  # (drives: a flight with load-driven joints only)
+    expected = [[s] + ([f"{s}_zoom", f"{s}_zoom2"] if s in zoomed else []) for s in drawn]
     assert [p.stem for p in serial] == [s for group in expected for s in group]
     (tmp_path / "two").mkdir()
     with FigureWorkers(2) as workers:

@@ -20,7 +20,7 @@ LAYERS = (
     ("flight",),
     ("integrate",),
     ("simulation",),
-    ("sweep", "sizing"),
+    ("sweep", "sizing", "structure"),
     ("plotting", "figure_workers"),
     ("cli",),
 )
@@ -29,6 +29,7 @@ RANK = {name: k for k, names in enumerate(LAYERS) for name in names}
 #: Documented exceptions: (importing module, imported layer).
 ALLOWED = {
     ("flight.stability", "plotting"),  # ModesAlong.plot(), imported when called
+    ("sizing", "plotting"),  # ServoSizing.plot(), imported when called
     ("description.aircraft", "io"),  # Aircraft.to_avl(), imported when called
 }
 

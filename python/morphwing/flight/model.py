@@ -533,18 +533,30 @@ class FlightModel:
         prescribed joints)."""
         lay = self.layout
         q, qd = x[lay.q], x[lay.qdot]
-        tau = -self._stiffness * (q - self._rest) - self._damping * qd
+        qc = None
         if self.servo.any():
             qc = self.command(t, x) if self.commands_take_state else self.command(t, None)  # type: ignore[arg-type]
-            loop = self._kp * (qc - q) - self._kd * qd
-            driving = loop * qd > 0.0
+        return self.drive_law(q, qd, qc)[0]
+
+    def drive_law(self, q: Vector, qdot: Vector, q_command: Vector | None) -> tuple[Vector, Vector]:
+        """``(tau, saturated)`` of the drives at joint coordinates, rates and
+        commands of any shape (..., n_joints): the drive forces of
+        :meth:`drive_forces` (0 on the prescribed joints) and where a servo's
+        loop asks for more than its torque limit or torque-speed line gives
+        (the torque clipped there)."""
+        tau = -self._stiffness * (q - self._rest) - self._damping * qdot
+        saturated = np.zeros(np.shape(tau), dtype=bool)
+        if self.servo.any():
+            loop = self._kp * (q_command - q) - self._kd * qdot
+            driving = loop * qdot > 0.0
             avail = np.where(
                 driving,
-                self._torque_max * np.maximum(0.0, 1.0 - np.abs(qd) / self._speed_max),
+                self._torque_max * np.maximum(0.0, 1.0 - np.abs(qdot) / self._speed_max),
                 self._torque_max,
             )
+            saturated = self.servo & (np.abs(loop) > avail)
             tau = np.where(self.servo, np.clip(loop, -avail, avail), tau)
-        return np.where(self.driven, tau, 0.0)
+        return np.where(self.driven, tau, 0.0), saturated
 
     def electrical(self, qdot: Vector, qddot: Vector, moment: Vector) -> tuple[Vector, Vector]:
         """``(current, power)`` (n, n_joints) of the servo motors along a

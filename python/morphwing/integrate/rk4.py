@@ -15,6 +15,7 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from ..errors import SolverError
 from ..flight.model import FlightModel
 
 Vector = NDArray[np.float64]
@@ -40,7 +41,13 @@ def joint_step(flight: FlightModel, t: float, y: Vector, dt: float, rates=None):
 
 
 def rk4_step(
-    flight: FlightModel, t: float, x: Vector, dt: float, k1: Vector | None = None, rates=None
+    flight: FlightModel,
+    t: float,
+    x: Vector,
+    dt: float,
+    k1: Vector | None = None,
+    rates=None,
+    stats: dict | None = None,
 ) -> Vector:
     """One classical fourth-order Runge-Kutta step; the quaternion is
     renormalized and the joint limits applied after it.
@@ -53,10 +60,11 @@ def rk4_step(
     step (at t + dt/2 and t + dt) instead of four times, and each shape
     serves two evaluations of the lattice. ``k1``, if given, must be the
     derivative at (t, x); ``rates`` replaces the actuators' rates in the
-    joints' step (as in :func:`joint_step`).
+    joints' step (as in :func:`joint_step`); ``stats`` counts the substeps
+    of :func:`coupled_rk4_step`.
     """
     if flight.commands_take_state or flight.has_driven:
-        return coupled_rk4_step(flight, t, x, dt, k1)
+        return coupled_rk4_step(flight, t, x, dt, k1, stats)
     nj = flight.layout.n_joints
     joints = slice(13, 13 + 2 * nj)  # [q, qdot] (StateLayout.q, .qdot)
     tm, te = t + dt / 2, t + dt * (1.0 - 1e-9)
@@ -187,13 +195,61 @@ def rate_limit_event(flight: FlightModel, t: float, x: Vector, dt: float):
     return h, "engage", engaging, free_rates(flight, engaging)
 
 
-def coupled_rk4_step(flight: FlightModel, t: float, x: Vector, dt: float, k1: Vector | None = None) -> Vector:
+#: The largest lambda h a load-driven flight's RK4 step keeps: RK4's region
+#: of absolute stability reaches 2.79 along the negative real axis and about
+#: 2.6 off it, for the damping ratios of drives and structural modes.
+STIFF_LIMIT = 2.0
+
+#: Stages closer than this (relative) are too close to estimate a rate from.
+NOISE = 1e-9
+
+#: The most substeps a step is split into before the flight is refused as too
+#: stiff for its step.
+MAX_SUBSTEPS = 256
+
+
+def coupled_rk4_step(
+    flight: FlightModel, t: float, x: Vector, dt: float, k1: Vector | None = None, stats: dict | None = None
+) -> Vector:
     """RK4 on the whole state (commands that read the state, or load-driven
-    joints, whose motion depends on the flight's)."""
+    joints, whose motion depends on the flight's). With load-driven joints
+    the step guards its stability: a stiff drive (a servo's loop or a spring
+    on a joint of little effective inertia, which varies with the shape)
+    can put an eigenvalue lambda of the flight far beyond the actuator
+    bandwidth the step was chosen for. Its size is estimated from two stages
+    of the step, which see the state at the same time: |lambda| ~ |k3 - k2|
+    / |y3 - y2| over the joint coordinates and rates, y3 - y2 = dt/2 (k2 -
+    k1) (the dominant eigenvalue, as the stiffness detection of Hairer and
+    Wanner, Solving ODEs II, sec. IV.2, does it). Where |lambda| dt exceeds
+    :data:`STIFF_LIMIT` the step is taken as that many equal RK4 substeps
+    instead (counted in ``stats["substeps"]``)."""
     if k1 is None:
         k1 = flight.derivative(t, x)
     k2 = flight.derivative(t + dt / 2, x + dt / 2 * k1)
     k3 = flight.derivative(t + dt / 2, x + dt / 2 * k2)
+    if flight.has_driven:
+        joints = slice(flight.layout.q.start, flight.layout.qdot.stop)  # [q, qdot]
+        dy = 0.5 * dt * np.linalg.norm(k2[joints] - k1[joints])
+        # (stages a round-off apart, as in steady flight, say nothing of the eigenvalues)
+        if dy > NOISE * (1.0 + float(np.linalg.norm(x[joints]))):
+            rate = float(np.linalg.norm(k3[joints] - k2[joints])) / dy
+            if rate * dt > STIFF_LIMIT:
+                n = math.ceil(rate * dt / (0.5 * STIFF_LIMIT))
+                if n > MAX_SUBSTEPS:
+                    raise SolverError(
+                        f"the flight's fastest load-driven motion, |lambda| ~ {rate:.4g} 1/s, needs steps "
+                        f"under {STIFF_LIMIT / rate:.3g} s for RK4's stability at t = {t:.6g} s (dt = "
+                        f"{dt:g} s): a drive too stiff for its joint's inertia (give the servo a rotor "
+                        "inertia, or softer gains)"
+                    )
+                if stats is not None:
+                    stats["substeps"] = stats.get("substeps", 0) + n
+                    stats["split_steps"] = stats.get("split_steps", 0) + 1
+                h = dt / n
+                y = x
+                for i in range(n):
+                    y = coupled_rk4_step(flight, t + i * h, y, h, k1 if i == 0 else None, stats)
+                return y
     k4 = flight.derivative(t + dt * (1.0 - 1e-9), x + dt * k3)
     x = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
     att = flight.layout.attitude

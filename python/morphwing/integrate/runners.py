@@ -114,6 +114,7 @@ def run_rk4(flight, recorder, x0, t_end, *, dt, output_dt, alpha_limit, v0, prog
     snap_steps = {round(t_w / dt): float(t_w) for t_w in wake_at}
     wakes = {}
     engagements = 0
+    stiff: dict = {}  # the steps a load-driven flight split for stability (rk4.coupled_rk4_step)
     try:
         for k in range(n + 1):
             t = round(k * dt, 12)  # grid times exact to 1e-12 s, so commands at them line up
@@ -166,7 +167,7 @@ def run_rk4(flight, recorder, x0, t_end, *, dt, output_dt, alpha_limit, v0, prog
                     rec.add(t, x, qdd, record, rho)
                     recorded, engagements = True, engagements + 1
                 if reason is None:
-                    x_new = rk4_step(flight, t, x, t_next - t, k1)
+                    x_new = rk4_step(flight, t, x, t_next - t, k1, stats=stiff)
             except MorphwingError as e:
                 reason = f"{type(e).__name__}: {e}"
             else:
@@ -191,6 +192,9 @@ def run_rk4(flight, recorder, x0, t_end, *, dt, output_dt, alpha_limit, v0, prog
         bar.close()
     attrs["lattice_stats"] = dict(flight.kernel.stats())
     attrs["rate_limit_engagements"] = engagements
+    if flight.has_driven:
+        attrs["split_steps"] = stiff.get("split_steps", 0)
+        attrs["substeps"] = stiff.get("substeps", 0)
     result = rec.result(attrs)
     result.wakes = wakes
     if reason is not None:

@@ -114,6 +114,9 @@ class Recorder:
         current, electrical = self.flight.electrical(d["qdot"][:n], d["qddot"][:n], d["joint_moment"][:n])
         d["joint_current"][:n] = current
         d["joint_electrical_power"][:n] = electrical
+        tau, saturated = self.flight.drive_law(d["q"][:n], d["qdot"][:n], d["q_command"][:n])
+        d["joint_drive_torque"][:n] = np.where(self.flight.driven, tau, np.nan)
+        d["joint_saturated"][:n] = saturated
         for name, part in (
             ("joint_energy", p),
             ("joint_energy_drawn", np.maximum(p, 0.0)),

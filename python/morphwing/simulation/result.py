@@ -292,6 +292,24 @@ class SimulationResult:
             )
         return out
 
+    def saturation_intervals(self, joint: str) -> list[tuple[float, float]]:
+        """The intervals (t0, t1), s, over which servo ``joint``'s loop asked
+        for more than its torque limit or torque-speed line gave
+        (``joint_saturated``), from the records: each runs from the first
+        record of a run of saturated ones to the record after its last (to
+        the last record at the end), so that their lengths add up to the
+        output intervals spent saturated. Empty for a joint that never
+        saturated or is no servo."""
+        if joint not in self.joint_names:
+            raise InputError(f"joint = {joint!r} is invalid: the joints are {', '.join(self.joint_names)}")
+        if "joint_saturated" not in self.data:
+            return []
+        flags = np.asarray(self.data["joint_saturated"][:, self.joint_names.index(joint)]) > 0.5
+        edges = np.diff(np.concatenate([[0], flags.astype(np.int8), [0]]))
+        starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
+        t, last = self.time, len(self.time) - 1
+        return [(float(t[a]), float(t[min(b, last)])) for a, b in zip(starts, ends, strict=True)]
+
     def at(self, t: float) -> dict[str, Array]:
         """Every variable at the recorded time closest to ``t``."""
         k = int(np.argmin(np.abs(self.time - t)))

@@ -409,6 +409,7 @@ def simulate(
         "phases": [[p.name, p.t0, p.t1] for p in man.phases] if man is not None else [],
         # the load-driven joints' drives (servo, spring, free), by joint
         "drives": {a.joint: a.kind for a in aircraft.actuators if a.driven},
+        "servo_torque_max": {a.joint: a.torque_max for a in aircraft.actuators if a.kind == "servo"},
     }
     if trimmed is not None:
         attrs["trim"] = trimmed.to_dict()

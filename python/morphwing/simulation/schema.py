@@ -114,6 +114,19 @@ _DERIVED = (
     _derived(
         "joint_electrical_energy", "J", "joints", "running integral of the electrical power (trapezoid)"
     ),
+    _derived(
+        "joint_drive_torque",
+        "N m",
+        "joints",
+        "a load-driven joint's drive force tau_j: a servo's torque at the joint, a spring's moment (the "
+        "structural load), 0 on a free hinge (NaN on a prescribed joint; Q_j = tau_j - N^2 J_r qddot_j)",
+    ),
+    _derived(
+        "joint_saturated",
+        "1",
+        "joints",
+        "1 where a servo's loop asks for more than its torque limit or torque-speed line gives, else 0",
+    ),
     _derived("CL", "1", None, "lift coefficient (lattice and drag, wind axes)"),
     _derived("CD", "1", None, "drag coefficient"),
     _derived("CY", "1", None, "side-force coefficient (body y)"),
