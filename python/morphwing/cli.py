@@ -266,6 +266,7 @@ def _run_parser(sub: argparse._SubParsersAction) -> None:
         help="with --actuator-model servo: the servos' torque limit, N m (N for a prismatic joint): one "
         "number, or joint=value pairs, comma-separated (left_wing=150,right_wing=150,...)",
     )
+    _servo_keys_arg(p)
     p.add_argument(
         "--bending-hz",
         type=float,
@@ -355,8 +356,11 @@ def _summary(result) -> dict:
                 s["joints"][n]["drive"] = drives[n]
                 tau = float(np.abs(result.joint_drive_torque[:, k]).max())
                 if drives[n] == "servo":
-                    key = "peak_tracking_error_deg" if types[k] == "revolute" else "peak_tracking_error_m"
-                    s["joints"][n][key] = float(np.degrees(error) if types[k] == "revolute" else error)
+                    revolute = types[k] == "revolute"
+                    final = abs(result.q[-1, k] - result.q_command[-1, k])
+                    for what, value in (("peak", error), ("final", final)):
+                        key = f"{what}_tracking_error_" + ("deg" if revolute else "m")
+                        s["joints"][n][key] = float(np.degrees(value) if revolute else value)
                     s["joints"][n][f"peak_servo_{load}"] = tau
                     spans = result.saturation_intervals(n)
                     s["joints"][n]["saturated_s"] = float(sum(b - a for a, b in spans))
@@ -449,6 +453,8 @@ def _summary_text(s: dict) -> str:
             for key, text, unit in (
                 ("peak_tracking_error_deg", "peak |q - q_command|", "deg"),
                 ("peak_tracking_error_m", "peak |q - q_command|", "m"),
+                ("final_tracking_error_deg", "at the end", "deg"),
+                ("final_tracking_error_m", "at the end", "m"),
                 ("peak_servo_moment_N_m", "peak |servo torque|", "N m"),
                 ("peak_servo_force_N", "peak |servo force|", "N"),
                 ("peak_structural_moment_N_m", "peak |structural moment|", "N m"),
@@ -492,6 +498,41 @@ def _write_figures(result, out: Path, aircraft=None) -> list[Path]:
         return pool.write(result, out, aircraft)
 
 
+def _servo_keys_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--servo",
+        metavar="KEY=VALUE,...",
+        help="with servos put on the ideal actuators: their other [[actuator]] keys "
+        "(docs/aircraft-format.md): speed_max, gear_ratio, rotor_inertia, torque_constant, resistance, "
+        "efficiency, regeneration (true/false); a torque_constant gives the motor's current, "
+        "electrical power and energy (gear_ratio=100,rotor_inertia=2e-5,torque_constant=0.05,...)",
+    )
+
+
+def _servo_keys(text: str | None) -> dict:
+    """--servo: key=value pairs for Aircraft.with_servos."""
+    if not text:
+        return {}
+    out: dict = {}
+    for item in text.split(","):
+        if not item.strip():
+            continue
+        key, sep, value = item.partition("=")
+        key, value = key.strip(), value.strip()
+        if not sep:
+            raise InputError(f"--servo {text!r} is invalid: {item!r} is not key=value")
+        if key == "regeneration":
+            if value not in ("true", "false"):
+                raise InputError(f"--servo regeneration={value!r} is invalid: give true or false")
+            out[key] = value == "true"
+            continue
+        try:
+            out[key] = float(value)
+        except ValueError:
+            raise InputError(f"--servo {key}={value!r} is invalid: give a number") from None
+    return out
+
+
 def _torque_limits(text: str | None) -> float | dict[str, float]:
     """--torque-max: one number, or joint=value pairs."""
     if text is None:
@@ -523,9 +564,10 @@ def _run(args: argparse.Namespace) -> int:
         raise InputError(f"--format {args.format!r} is invalid: give nc, csv or nc,csv")
     aircraft = _aircraft(args.aircraft) or gull_wing()
     if args.actuator_model == "servo":
-        aircraft = aircraft.with_servos(_torque_limits(args.torque_max))
-    elif args.torque_max is not None:
-        raise InputError("--torque-max is a servo's: give it with --actuator-model servo")
+        aircraft = aircraft.with_servos(_torque_limits(args.torque_max), **_servo_keys(args.servo))
+    elif args.torque_max is not None or args.servo is not None:
+        option = "--torque-max" if args.torque_max is not None else "--servo"
+        raise InputError(f"{option} is a servo's: give it with --actuator-model servo")
     if args.bending_hz is not None:
         from .structure import with_bending
 
@@ -990,6 +1032,7 @@ def _size_parser(sub: argparse._SubParsersAction) -> None:
         help="the starting torque limits of servos put on ideal actuators, N m (N): one number or "
         "joint=value pairs (default: the ideal flight's peak moments)",
     )
+    _servo_keys_arg(p)
     p.add_argument("--joints", help="comma-separated joints to size (default: every servo)")
     p.add_argument(
         "--reference",
@@ -1033,7 +1076,9 @@ def _size(args: argparse.Namespace) -> int:
             peaks = np.abs(ideal.joint_moment).max(axis=0)
             limits = {n: float(p) for n, p in zip(aircraft.joint_names, peaks, strict=True) if n not in trim}
             start = limits
-        aircraft = aircraft.with_servos(limits)
+        aircraft = aircraft.with_servos(limits, **_servo_keys(args.servo))
+    elif args.servo is not None:
+        raise InputError("--servo: this aircraft has servos already; their keys are in its file")
     elif args.torque_max is not None:
         raise InputError(
             "--torque-max: this aircraft has servos already; their torque_max keys are the start"
