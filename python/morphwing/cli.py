@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 import warnings
 from collections.abc import Sequence
@@ -276,7 +277,7 @@ def _run_parser(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--bending-joints", help="with --bending-hz: the joints, comma-separated")
     p.add_argument(
-        "--bending-damping", type=float, default=0.02, help="with --bending-hz: the damping ratio (0.02)"
+        "--bending-damping", type=float, help="with --bending-hz: the damping ratio (default 0.02)"
     )
     p.add_argument(
         "--aero",
@@ -571,12 +572,19 @@ def _run(args: argparse.Namespace) -> int:
     if args.bending_hz is not None:
         from .structure import with_bending
 
+        if not (math.isfinite(args.bending_hz) and args.bending_hz > 0.0):
+            raise InputError(f"--bending-hz {args.bending_hz:g} is invalid: it must be a frequency > 0 Hz")
+        damping = 0.02 if args.bending_damping is None else args.bending_damping
+        if not (math.isfinite(damping) and damping >= 0.0):
+            raise InputError(f"--bending-damping {damping:g} is invalid: it must be a damping ratio >= 0")
+
         joints = (
             [j.strip() for j in args.bending_joints.split(",") if j.strip()] if args.bending_joints else None
         )
-        aircraft = with_bending(aircraft, args.bending_hz, joints, args.bending_damping)
-    elif args.bending_joints is not None:
-        raise InputError("--bending-joints: give the bending frequency too (--bending-hz)")
+        aircraft = with_bending(aircraft, args.bending_hz, joints, damping)
+    elif args.bending_joints is not None or args.bending_damping is not None:
+        option = "--bending-joints" if args.bending_joints is not None else "--bending-damping"
+        raise InputError(f"{option}: give the bending frequency too (--bending-hz)")
     maneuver = load_maneuver(args.maneuver)
     out = args.out or Path("results") / maneuver.name
     wake_at: list[float] = []
@@ -924,8 +932,6 @@ def _modes_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def _parse_along(aircraft, specs: list[str]) -> dict:
-    import math
-
     import numpy as np
 
     names = aircraft.joint_names
@@ -1054,8 +1060,6 @@ def _size_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def _size(args: argparse.Namespace) -> int:
-    import math
-
     import numpy as np
 
     from .io.aircraft_file import gull_wing
@@ -1136,7 +1140,7 @@ def _size(args: argparse.Namespace) -> int:
     if not args.no_plots:
         from .plotting import plt
 
-        fig = sizing.plot(f"{aircraft.name}, {maneuver.name}: servo sizing ({sizing.flights} flights)", units)
+        fig = sizing.plot(f"{aircraft.name}, {maneuver.name}: servo sizing ({sizing.flights} flights)")
         fig.savefig(out / "sizing.png", dpi=110)
         plt.close(fig)
         written.append("sizing.png")

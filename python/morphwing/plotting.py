@@ -693,9 +693,10 @@ def plot_drives(result, t_range: tuple[float, float] | None = None) -> Figure:
         if panel == "error":
             for j in servos:
                 revolute = result.joint_types[j] == "revolute"
-                err = result.q[:, j] - result.q_command[:, j]
+                err = result.q[:, j] - result.q_command[:, j]  # deg for a revolute joint, m for a prismatic
                 ax.plot(t, _deg(err) if revolute else err, label=names[j], **styles[j])
-            unit = "deg" if "prismatic" not in result.joint_types else "deg | m"
+            kinds = {result.joint_types[j] for j in servos}
+            unit = "deg | m" if len(kinds) > 1 else ("m" if kinds == {"prismatic"} else "deg")
             ax.set_ylabel(f"tracking error q - q_c\n{unit}")
             floors.append(0.01)
         elif panel == "torque":
@@ -730,23 +731,26 @@ def plot_drives(result, t_range: tuple[float, float] | None = None) -> Figure:
     return fig
 
 
-def plot_servo_sizing(sizing, title: str = "", units: dict[str, str] | None = None) -> Figure:
+def plot_servo_sizing(sizing, title: str = "") -> Figure:
     """:meth:`morphwing.ServoSizing.plot`: per joint sized, its peak
-    tracking error (deg for a revolute joint unless ``units`` gives "rad"
-    or "m") against its torque limit over the flights tried, on a log axis;
-    a failed flight marked at the top; the error asked for dashed, each
-    joint's limit found dotted."""
-    units = units or {}
+    tracking error (deg for a revolute joint, m for a prismatic one) against
+    its torque limit over the flights tried, on a log axis; a failed flight
+    marked at the top; the error asked for dashed (on a revolute joint's
+    scale where any is sized), each joint's limit found dotted."""
+    from .sizing import UNLIMITED
+
+    types = sizing.joint_types or {}
     base = sizing.base_torque_max or {}
     fig, axes = _figure(1, 1, 8.0, 3.8, right=_LEGEND_RIGHT)
     ax = axes[0, 0]
     styles = joint_styles(sizing.joints)
-    tries = [(sc, e) for sc, e in sizing.tries if sc < 1e5]  # the unlimited flight is the floor line
+    tries = [(sc, e) for sc, e in sizing.tries if sc < UNLIMITED]  # the unlimited flight: the floor line
 
     def scale_of(j):
-        return 180.0 / math.pi if units.get(j, "deg") == "deg" else 1.0
+        return 1.0 if types.get(j) == "prismatic" else 180.0 / math.pi
 
-    top = max((max(e.values()) * scale_of(j) for _, e in tries if e for j in e), default=1.0)
+    errors = [e[j] * scale_of(j) for _, e in tries if e is not None for j in sizing.joints]
+    top = max(errors, default=1.0)
     for j, st in zip(sizing.joints, styles, strict=True):
         f = scale_of(j)
         pts = sorted((sc * base.get(j, 1.0), e[j] * f) for sc, e in tries if e is not None)
@@ -758,10 +762,10 @@ def plot_servo_sizing(sizing, title: str = "", units: dict[str, str] | None = No
             ax.plot(failed, [1.05 * top] * len(failed), ls="none", marker="x", color=st["color"])
         ax.axvline(sizing.torque_max[j], color=st["color"], lw=0.9, ls=":")
         ax.axhline(sizing.unlimited_error[j] * f, color=st["color"], lw=0.6, ls="-.", alpha=0.6)
-    unit = units.get(sizing.joints[0], "deg")
-    ax.axhline(
-        sizing.max_error * scale_of(sizing.joints[0]), color="k", lw=1.0, ls="--", label="error asked for"
-    )
+    kinds = {"m" if types.get(j) == "prismatic" else "deg" for j in sizing.joints}
+    unit = "deg | m" if len(kinds) > 1 else kinds.pop()
+    asked = sizing.max_error * (180.0 / math.pi if "deg" in unit else 1.0)
+    ax.axhline(asked, color="k", lw=1.0, ls="--", label="error asked for")
     ax.plot([], [], color="0.3", lw=0.9, ls=":", label="limit found")
     ax.plot([], [], color="0.3", lw=0.6, ls="-.", label="no torque limit")
     if any(e is None for _, e in tries):
@@ -770,7 +774,7 @@ def plot_servo_sizing(sizing, title: str = "", units: dict[str, str] | None = No
     ax.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
     ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     ax.set_xlabel("torque limit, N m (N)")
-    against = "q_command" if getattr(sizing, "reference", "command") == "command" else "q (no torque limit)"
+    against = "q_command" if sizing.reference == "command" else "q (no torque limit)"
     ax.set_ylabel(f"peak |q - {against}|, {unit}")
     ax.grid(alpha=0.3, which="both")
     _legend_beside(ax)
@@ -888,7 +892,8 @@ def result_figures(result, aircraft=None, stems=None):
         makers["joint_moments"] = lambda: plot_joint_moments(result, "exact")
         makers["joint_moments_paper"] = lambda: plot_joint_moments(result, "paper")
         makers["joint_power"] = lambda: plot_joint_power(result)
-        if any(k in ("servo", "spring") for k in (result.attrs.get("drives") or {}).values()):
+        driven = any(k in ("servo", "spring") for k in (result.attrs.get("drives") or {}).values())
+        if driven and "joint_drive_torque" in result.data:  # (results saved before it had none)
             makers["drives"] = lambda: plot_drives(result)
     for stem, (_, zoomed) in FIGURES.items():
         if stem not in makers or (stems is not None and stem not in stems):

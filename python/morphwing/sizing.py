@@ -43,6 +43,7 @@ class ServoSizing:
         unlimited_error: each joint's peak error with no torque limit (zero
             against the unlimited flight itself).
         reference: what the error is measured against.
+        joint_types: each joint's type (revolute: errors in rad; prismatic: m).
         flights: the flights simulated.
         tries: ``(scale, error)`` of each flight in the order flown, the
             error None where the flight (or its trim) failed; the first is
@@ -60,6 +61,7 @@ class ServoSizing:
     tries: tuple[tuple[float, dict[str, float] | None], ...] = ()
     base_torque_max: dict[str, float] | None = None
     reference: str = "unlimited"
+    joint_types: dict[str, str] | None = None
 
     def to_dict(self) -> dict:
         """The sizing as plain data (JSON): limits in N m (N), errors in rad (m)."""
@@ -76,13 +78,13 @@ class ServoSizing:
             "tries": [{"scale": sc, "error": e} for sc, e in self.tries],
         }
 
-    def plot(self, title: str = "", units: dict[str, str] | None = None):
+    def plot(self, title: str = ""):
         """The peak tracking error of each joint sized against its torque
         limit over the flights tried (log axis; failed flights marked at the
         top), the error asked for and the limits found."""
         from .plotting import plot_servo_sizing
 
-        return plot_servo_sizing(self, title, units)
+        return plot_servo_sizing(self, title)
 
 
 def _with_scale(aircraft: Aircraft, joints: Sequence[str], scale: float) -> Aircraft:
@@ -175,7 +177,7 @@ def size_servos(
                 "with no torque limit the flight fails: the servos' loops, not their torque, cannot fly it"
             )
         if not fits(free):
-            worst = "a failed flight" if free is None else f"{max(free.values()):.4g}"
+            worst = f"{max(free.values()):.4g}"
             raise InputError(
                 f"max_error = {max_error:g}: with no torque limit the joints' peak tracking error is "
                 f"{worst}; the loop's gains (its static error under load, its lag) set it, not the torque"
@@ -214,6 +216,7 @@ def size_servos(
         tries=tuple(tries),
         base_torque_max={j: float(drives[j].torque_max) for j in names},  # type: ignore[arg-type]
         reference=reference,
+        joint_types={j: aircraft.joint_types[j] for j in names},
     )
 
 

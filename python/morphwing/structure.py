@@ -49,7 +49,10 @@ def with_bending(
     each of ``joints`` (revolute; default :func:`bending_joints`): the body
     each moved becomes ``<joint>_bending`` on its spring, its children and
     surfaces with it, hung from a massless drive body that keeps the
-    joint's name, joint and actuator."""
+    joint's name, joint and actuator. The aircraft's mass properties are
+    unchanged. A joint whose drive is load-driven (a servo, spring or free
+    hinge) needs a ``rotor_inertia`` > 0: without it the massless drive body
+    and the bending joint would turn as one."""
     if not (isinstance(frequency_hz, int | float) and math.isfinite(frequency_hz) and frequency_hz > 0):
         raise InputError(f"frequency_hz = {frequency_hz!r} is invalid: it must be a number > 0 Hz")
     if not (isinstance(damping_ratio, int | float) and math.isfinite(damping_ratio) and damping_ratio >= 0):
@@ -65,6 +68,13 @@ def with_bending(
             raise InputError(f"joints: {j!r} is {types[j]}; a bending spring goes on a revolute joint")
         if f"{j}_bending" in types or any(b.name == f"{j}_bending" for b in aircraft.bodies):
             raise InputError(f"joints: {j!r} has a body {j}_bending already")
+        drive = {a.joint: a for a in aircraft.actuators}.get(j)
+        if drive is not None and drive.driven and not drive.rotor_inertia > 0.0:
+            raise InputError(
+                f"joints: {j!r} is load-driven ({drive.kind}) without a rotor_inertia: its massless drive "
+                "body and the bending joint would turn as one (a singular mass matrix); give its drive a "
+                "rotor_inertia > 0, or bend a joint on an ideal actuator"
+            )
     data = aircraft.to_dict()
     bodies = []
     for b in data["body"]:

@@ -251,3 +251,9 @@ def test_size_finds_the_servo_torque_limit_and_draws_the_tries(tmp_path, capsys)
         < max(t["error"]["arm"] for t in data["tries"] if t["error"] is not None)
     )
     assert (out / "sizing.png").stat().st_size > 0 and "arm" in (out / "sizing.txt").read_text()
+    slide = mw.aircraft_to_toml(ac).replace('type = "revolute"', 'type = "prismatic"')
+    (tmp_path / "slide.toml").write_text(slide)
+    args[3] = str(tmp_path / "slide.toml")
+    capsys.readouterr()
+    assert main([*args, "--max-error-deg", "3", "--out", str(out), "--no-progress"]) == 2
+    assert "--max-error-deg: arm is prismatic; give --max-error" in capsys.readouterr().err

@@ -100,6 +100,8 @@ def engine_model(ac: mw.Aircraft, armature) -> pin.Model:
     parent's is the difference of their origins and its axis is the file's;
     each body's inertia about its joint's origin, from its mass, CM and
     inertia (or its point masses); gravity +z, F's z pointing down."""
+    # the engine's joints in the kernel's order, so that q, v and the armature line up
+    assert ac.joint_names == tuple(b.name for b in ac.bodies[1:])
     model = pin.Model()
     model.gravity = pin.Motion(np.array([0.0, 0.0, G]), np.zeros(3))
     base = ac.bodies[0]
@@ -195,7 +197,8 @@ def test_mixed_prescribed_and_load_driven_joints_match_the_engines_equations_of_
     acceleration, gravity in it) on the base's and the load-driven joints'
     rows, and the kernel's exact actuator moments Q_j of the prescribed
     joints are the engine's torques on theirs (Newton-Euler at the full
-    acceleration), to 1e-9 relative."""
+    acceleration), those of the load-driven ones their drives' forces less
+    their rotors' N^2 J_r qddot_j, to 1e-9 relative."""
     rng = np.random.default_rng(seed)
     ac = random_aircraft(rng)
     flight = FlightModel(ac, aero="none", gravity=True)
@@ -226,6 +229,9 @@ def test_mixed_prescribed_and_load_driven_joints_match_the_engines_equations_of_
         size = max(np.abs(torque).max(), 1.0)
         np.testing.assert_allclose(rec[moment][~driven], torque[6:][~driven], rtol=0, atol=1e-9 * size)
         np.testing.assert_allclose(torque[unknown], tau[unknown], rtol=0, atol=1e-9 * size)
+        # a load-driven joint's Q_j is its drive's force less its rotor's N^2 J_r qddot_j
+        rotor = flight.drive_inertia * a[6:]
+        np.testing.assert_allclose(rec[moment][driven], (tau[6:] - rotor)[driven], rtol=0, atol=1e-9 * size)
 
 
 @pytest.mark.parametrize("seed", [11, 12, 13])

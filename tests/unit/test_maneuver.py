@@ -170,6 +170,10 @@ def test_drag_thrust_and_trim_round_trip_through_toml():
             mw.Command(("left_wing",), "table", 0.0, (1.0,), times=(0.0, 1.0)),
             r"command\[0\]\.times = \(0\.0, 1\.0\) is invalid: times and q_deg must be sequences",
         ),
+        (
+            mw.Command(("left_wing",), "table", 0.0, [1.0, math.nan], times=(0.0, 1.0)),
+            r"command\[0\]\.q_deg = \(1\.0, nan\) is invalid: every entry must be a finite number",
+        ),
     ],
 )
 def test_commands_built_in_python_are_checked_as_the_file_is(command, message):
@@ -178,3 +182,20 @@ def test_commands_built_in_python_are_checked_as_the_file_is(command, message):
     man = mw.Maneuver("m", 1.0, (command,))
     with pytest.raises(mw.ConfigError, match=message):
         mw.simulate(mw.gull_wing(), man, progress=False)
+
+
+def test_commands_built_in_python_take_numpy_numbers_and_lists():
+    """numpy scalars and a list of table values pass the checks, and the
+    schedule is the one the same command from a file gives."""
+    made = mw.Maneuver(
+        "m", 2.0,
+        (mw.Command(("left_wing",), "table", np.float64(0.0), [0.0, 10.0], times=(np.int64(0), 1.0)),
+         mw.Command(("right_wing",), "ramp", np.int64(0), np.float32(10.0), t1=np.float64(1.0))),
+    )  # fmt: skip
+    ac = mw.gull_wing()
+    made.check(ac)
+    q = made.schedule(ac, ac.q0)(0.5)
+    k, j = ac.joint_names.index("left_wing"), ac.joint_names.index("right_wing")
+    assert q[k] == pytest.approx(math.radians(5.0)) and q[j] == pytest.approx(
+        0.5 * (ac.q0[j] + math.radians(10.0))
+    )

@@ -218,8 +218,8 @@ def coupled_rk4_step(
     can put an eigenvalue lambda of the flight far beyond the actuator
     bandwidth the step was chosen for. Its size is estimated from two stages
     of the step, which see the state at the same time: |lambda| ~ |k3 - k2|
-    / |y3 - y2| over the joint coordinates and rates, y3 - y2 = dt/2 (k2 -
-    k1) (the dominant eigenvalue, as the stiffness detection of Hairer and
+    / |y3 - y2| over the body's velocities and the joint coordinates and
+    rates, y3 - y2 = dt/2 (k2 - k1) (the dominant eigenvalue, as the stiffness detection of Hairer and
     Wanner, Solving ODEs II, sec. IV.2, does it). Where |lambda| dt exceeds
     :data:`STIFF_LIMIT` the step is taken as that many equal RK4 substeps
     instead (counted in ``stats["substeps"]``)."""
@@ -228,7 +228,9 @@ def coupled_rk4_step(
     k2 = flight.derivative(t + dt / 2, x + dt / 2 * k1)
     k3 = flight.derivative(t + dt / 2, x + dt / 2 * k2)
     if flight.has_driven:
-        joints = slice(flight.layout.q.start, flight.layout.qdot.stop)  # [q, qdot]
+        # the body's velocities and the joints' coordinates and rates: where a stiff drive's
+        # mode lives (the position and attitude only integrate them)
+        joints = slice(flight.layout.velocity_body.start, flight.layout.qdot.stop)
         dy = 0.5 * dt * np.linalg.norm(k2[joints] - k1[joints])
         # (stages a round-off apart, as in steady flight, say nothing of the eigenvalues)
         if dy > NOISE * (1.0 + float(np.linalg.norm(x[joints]))):

@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import bisect
 import math
+import numbers
 import tomllib
 import warnings
 from dataclasses import dataclass, field
@@ -155,7 +156,7 @@ class Maneuver:
                         f"{self.source}: command[{i}].q_deg = {_shown(c.target)} is invalid: joint {j!r} "
                         "is prismatic, its coordinate a length: give q in m"
                     )
-                values = c.target if isinstance(c.target, tuple) else (c.target,)
+                values = c.target if isinstance(c.target, tuple | list) else (c.target,)
                 nums = [float(v) for v in values if not isinstance(v, str)]
                 if not (warn and nums):
                     continue
@@ -305,7 +306,7 @@ def _check_command(where: str, c: Command) -> None:
     finite value each."""
 
     def finite(v: object) -> bool:
-        return isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
+        return isinstance(v, numbers.Real) and not isinstance(v, bool) and math.isfinite(v)
 
     def fail(name: str, value: object, rule: str) -> ConfigError:
         return ConfigError(f"{where}.{name} = {value!r} is invalid: {rule}")
@@ -318,11 +319,12 @@ def _check_command(where: str, c: Command) -> None:
         raise fail("unit", c.unit, 'it must be "deg" (q_deg) or "si" (q: rad, or m)')
     if c.type == "table":
         times, values = tuple(c.times), c.target
-        if not (isinstance(values, tuple) and len(values) == len(times) >= 1):
+        if not (isinstance(values, tuple | list) and len(values) == len(times) >= 1):
             rule = f"times and {c.key} must be sequences of the same length, at least one"
             raise fail("times", times, rule)
-        if not all(finite(x) for x in (*times, *values)):
-            raise fail("times", times, f"every time and every {c.key} value must be a finite number")
+        for name, seq in (("times", times), (c.key, tuple(values))):
+            if not all(finite(x) for x in seq):
+                raise fail(name, seq, "every entry must be a finite number")
         if any(b <= a for a, b in pairwise(times)):
             raise fail("times", times, "times must increase strictly")
         if c.t != times[0]:
@@ -337,7 +339,7 @@ def _check_command(where: str, c: Command) -> None:
 
 
 def _shown(target) -> str:
-    return repr(list(target)) if isinstance(target, tuple) else repr(target)
+    return repr(list(target)) if isinstance(target, tuple | list) else repr(target)
 
 
 def parse_maneuver(data: dict[str, Any], source: str = "<maneuver>") -> Maneuver:
