@@ -285,6 +285,38 @@ def test_the_energy_balance_closes_along_a_flight_with_springs_servos_and_the_la
     assert 3.5 < residuals[0] / residuals[1] < 4.5
 
 
+def test_a_load_driven_flight_is_fourth_order_in_the_step():
+    """The coupled step (classical RK4 on the whole state; Hairer, Norsett
+    and Wanner, Solving ODEs I, sec. II.1: fourth order) on a flight in air
+    with springs and servos moving (a coarse gull-wing, its winglet servos following a smooth
+    command from a trim): halving the step divides the joints' error (against
+    a step sixteen times finer) by 16 +- 3."""
+    data = tomllib.loads((Path(mw.__file__).parent / "data" / "gull_wing.toml").read_text())
+    for surface in data["surface"]:
+        surface["chordwise"] = 3
+        surface["spanwise"] = max(2, surface["spanwise"] // 3)
+    drives = {
+        "wing": {"kind": "spring", "stiffness": 1500.0, "damping": 5.0, "rotor_inertia": 0.01},
+        "winglet": {"kind": "servo", "kp": 60.0, "kd": 2.0, "torque_max": 400.0, "rotor_inertia": 2e-5},
+    }
+
+    def drive(a: dict) -> dict:
+        part = a["joint"].split("_", 1)[1]
+        return {"joint": a["joint"], **drives[part]} if part in drives else a
+
+    data["actuator"] = [drive(a) for a in data["actuator"]]
+    ac = parse_aircraft(data)
+    man = mw.Maneuver("w", 0.4, (mw.Command(("left_winglet", "right_winglet"), "smooth", 0.0, -10.0, 0.3),))
+    trim = mw.trim(ac, speed=70.0, altitude=1000.0)
+    runs = {
+        dt: mw.simulate(ac, man, dt=dt, output_dt=0.008, trim=trim, progress=False)
+        for dt in (0.008, 0.004, 0.0005)
+    }
+    errors = [np.abs(runs[dt].q - runs[0.0005].q).max() for dt in (0.008, 0.004)]
+    assert errors[1] > 1e-9  # above round-off: the ratio is the scheme's
+    assert 13.0 < errors[0] / errors[1] < 19.0
+
+
 def test_a_servo_motors_electrical_power_is_its_mechanical_power_plus_its_losses():
     """The motor model (docs/physics.md section 8): with no winding
     resistance, an ideal gear and regeneration, the electrical power
