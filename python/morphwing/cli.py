@@ -359,7 +359,8 @@ def _summary(result) -> dict:
                 if drives[n] == "servo":
                     revolute = types[k] == "revolute"
                     final = abs(result.q[-1, k] - result.q_command[-1, k])
-                    for what, value in (("peak", error), ("final", final)):
+                    start = abs(result.q[0, k] - result.q_command[0, k])  # the loop's static error under load
+                    for what, value in (("start", start), ("peak", error), ("final", final)):
                         key = f"{what}_tracking_error_" + ("deg" if revolute else "m")
                         s["joints"][n][key] = float(np.degrees(value) if revolute else value)
                     s["joints"][n][f"peak_servo_{load}"] = tau
@@ -425,8 +426,9 @@ def _summary_text(s: dict) -> str:
         prismatic = any(j["type"] == "prismatic" for j in s["joints"].values())
         load, rate = ("N m|N", "deg/s|m/s") if prismatic else ("N m", "deg/s")
         units = (load, load, "W", "W", "W", "J", "J", load, rate)
-        lines.append(f"{'joint':<16s}" + "".join(f"{h:>12s}" for h in head))
-        lines.append(f"{'':<16s}" + "".join(f"{u:>12s}" for u in units))
+        width = max(16, *(len(n) + 3 for n in s["joints"]))
+        lines.append(f"{'joint':<{width}s}" + "".join(f"{h:>12s}" for h in head))
+        lines.append(f"{'':<{width}s}" + "".join(f"{u:>12s}" for u in units))
         lines.append(
             "(power P = Q qdot: drawn when P > 0, returned by the joint to its actuator when P < 0; "
             "returned amounts are positive)"
@@ -448,16 +450,18 @@ def _summary_text(s: dict) -> str:
                 all_rates[n],
             )
             label = n + (" *" if j["type"] == "prismatic" else "")
-            lines.append(f"{label:<16s}" + "".join(f"{round(v, 3) + 0.0:12.3f}" for v in vals))
+            lines.append(f"{label:<{width}s}" + "".join(f"{round(v, 3) + 0.0:12.3f}" for v in vals))
         for n, j in s["joints"].items():
             extra = []
             for key, text, unit in (
-                ("peak_tracking_error_deg", "peak |q - q_command|", "deg"),
-                ("peak_tracking_error_m", "peak |q - q_command|", "m"),
+                ("start_tracking_error_deg", "|q - q_command| at the start (static, under load)", "deg"),
+                ("start_tracking_error_m", "|q - q_command| at the start (static, under load)", "m"),
+                ("peak_tracking_error_deg", "peak", "deg"),
+                ("peak_tracking_error_m", "peak", "m"),
                 ("final_tracking_error_deg", "at the end", "deg"),
                 ("final_tracking_error_m", "at the end", "m"),
-                ("peak_servo_moment_N_m", "peak |servo torque|", "N m"),
-                ("peak_servo_force_N", "peak |servo force|", "N"),
+                ("peak_servo_moment_N_m", "peak |servo torque| (Q plus the rotor's N^2 J_r qddot)", "N m"),
+                ("peak_servo_force_N", "peak |servo force| (Q plus the rotor's N^2 J_r qddot)", "N"),
                 ("peak_structural_moment_N_m", "peak |structural moment|", "N m"),
                 ("peak_structural_force_N", "peak |structural force|", "N"),
                 ("peak_electrical_power_W", "peak electrical power", "W"),
@@ -472,15 +476,25 @@ def _summary_text(s: dict) -> str:
                 extra.append(f"saturated {j['saturated_s']:.3f} s" + (f" ({shown} s)" if spans else ""))
             if extra:
                 lines.append(f"{n} ({j.get('drive', 'ideal')}): " + ", ".join(extra))
+        passive = {n for n, j in s["joints"].items() if j.get("drive") in ("spring", "free")}
+        if passive:
+            lines.append(
+                f"(the phases' energies are the actuators'; {', '.join(sorted(passive))}: a spring's or a "
+                "free hinge's P is the structure's, not an actuator's)"
+            )
         for ph in s.get("phases", []):
             if ph["phase"] == "all":
                 continue
-            drawn = sum(ph["energy_drawn_J"].values())
-            back = sum(ph["energy_returned_J"].values())
-            lines.append(
+            drawn = sum(v for n, v in ph["energy_drawn_J"].items() if n not in passive)
+            back = sum(v for n, v in ph["energy_returned_J"].items() if n not in passive)
+            electrical = ph.get("electrical_energy_J") or {}
+            line = (
                 f"phase {ph['phase']:<12s} {ph['t0']:6.2f}-{ph['t1']:6.2f} s: energy drawn {drawn:9.3f} J, "
-                f"returned {back:9.3f} J (all joints)"
+                f"returned {back:9.3f} J (all actuators)"
             )
+            if electrical:
+                line += f", electrical {sum(electrical.values()):9.3f} J (the servos' motors)"
+            lines.append(line)
     else:
         for key, unit in (("peak_joint_rate_deg_s", "deg/s"), ("peak_joint_rate_m_s", "m/s")):
             if s.get(key):
@@ -547,6 +561,9 @@ def _torque_limits(text: str | None) -> float | dict[str, float]:
         raise InputError(
             f"--torque-max {text!r} is invalid: give a number of N m, or joint=value pairs"
         ) from None
+    values = value.values() if isinstance(value, dict) else [value]
+    if not all(math.isfinite(v) and v > 0.0 for v in values):
+        raise InputError(f"--torque-max {text!r} is invalid: every limit must be a number > 0 N m (N)")
     return value
 
 
@@ -581,6 +598,12 @@ def _run(args: argparse.Namespace) -> int:
         joints = (
             [j.strip() for j in args.bending_joints.split(",") if j.strip()] if args.bending_joints else None
         )
+        unknown = [j for j in joints or [] if j not in aircraft.joint_types]
+        if unknown:
+            raise InputError(
+                f"--bending-joints: {', '.join(map(repr, unknown))} is not a joint "
+                f"(joints: {', '.join(aircraft.joint_names)})"
+            )
         aircraft = with_bending(aircraft, args.bending_hz, joints, damping)
     elif args.bending_joints is not None or args.bending_damping is not None:
         option = "--bending-joints" if args.bending_joints is not None else "--bending-damping"
@@ -1096,8 +1119,12 @@ def _size(args: argparse.Namespace) -> int:
             raise InputError(
                 f"--max-error-deg: {', '.join(prismatic)} is prismatic; give --max-error (rad, or m) instead"
             )
+        if not (math.isfinite(args.max_error_deg) and args.max_error_deg > 0.0):
+            raise InputError(f"--max-error-deg {args.max_error_deg:g} is invalid: it must be > 0 deg")
         max_error = math.radians(args.max_error_deg)
     else:
+        if not (math.isfinite(args.max_error) and args.max_error > 0.0):
+            raise InputError(f"--max-error {args.max_error:g} is invalid: it must be > 0 (rad, or m)")
         max_error = args.max_error
     sizing = size_servos(
         aircraft,

@@ -704,14 +704,15 @@ def plot_drives(result, t_range: tuple[float, float] | None = None) -> Figure:
                 tau = result.joint_drive_torque[:, j]
                 ax.plot(t, tau, label=names[j], **styles[j])
                 sat = result.joint_saturated[:, j] > 0.5
-                if sat.any():
-                    ax.plot(t[sat], tau[sat], ls="none", marker="|", ms=5, color=styles[j]["color"])
+                if sat.any():  # the saturated records, drawn over the line
+                    ax.plot(t[sat], tau[sat], ls="none", marker="o", ms=3.5, mfc="none", mew=0.9,
+                            color=styles[j]["color"], zorder=3)  # fmt: skip
                 limit = limits.get(names[j])
                 if limit is not None:
                     for sign in (1.0, -1.0):
                         ax.axhline(sign * limit, color=styles[j]["color"], lw=0.8, ls=":")
             ax.set_ylabel("servo torque at the joint\n" + result.unit("joint_moment", names[servos[0]]))
-            ax.plot([], [], ls="none", marker="|", color="0.3", label="saturated")
+            ax.plot([], [], ls="none", marker="o", ms=3.5, mfc="none", color="0.3", label="saturated")
             ax.plot([], [], color="0.3", lw=0.8, ls=":", label="torque limit")
             floors.append(_span_floor([result.joint_drive_torque[:, servos]], floor=1e-3))
         elif panel == "power":
@@ -773,7 +774,7 @@ def plot_servo_sizing(sizing, title: str = "") -> Figure:
     ax.set_xscale("log")
     ax.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
     ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
-    ax.set_xlabel("torque limit, N m (N)")
+    ax.set_xlabel("torque limit, " + ("N m" if unit == "deg" else "N" if unit == "m" else "N m | N"))
     against = "q_command" if sizing.reference == "command" else "q (no torque limit)"
     ax.set_ylabel(f"peak |q - {against}|, {unit}")
     ax.grid(alpha=0.3, which="both")

@@ -177,23 +177,30 @@ def size_servos(
                 "with no torque limit the flight fails: the servos' loops, not their torque, cannot fly it"
             )
         if not fits(free):
-            worst = f"{max(free.values()):.4g}"
+            types = aircraft.joint_types
+            j = max(free, key=free.get)  # type: ignore[arg-type]
+            worst = (
+                f"{free[j]:.4g} m"
+                if types[j] == "prismatic"
+                else f"{free[j]:.4g} rad ({math.degrees(free[j]):.3g} deg)"
+            )
             raise InputError(
-                f"max_error = {max_error:g}: with no torque limit the joints' peak tracking error is "
+                f"max_error = {max_error:g}: with no torque limit joint {j!r}'s peak tracking error is "
                 f"{worst}; the loop's gains (its static error under load, its lag) set it, not the torque"
             )
         hi, e_hi = 1.0, errors(1.0)
         bar.update()
+        lo = None  # the largest scale known too weak
         while not fits(e_hi):
-            hi *= 4.0
+            lo, hi = hi, hi * 4.0
             e_hi = errors(hi)
             bar.update()
-        lo = hi
-        e_lo = e_hi
-        while fits(e_lo) and lo > 1e-6:
-            lo /= 4.0
-            e_lo = errors(lo)
-            bar.update()
+        if lo is None:  # 1.0 fits: down to a scale that does not
+            lo, e_lo = hi, e_hi
+            while fits(e_lo) and lo > 1e-6:
+                lo /= 4.0
+                e_lo = errors(lo)
+                bar.update()
         while hi / lo > 1.0 + rel_tol:
             mid = math.sqrt(hi * lo)
             e_mid = errors(mid)

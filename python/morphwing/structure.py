@@ -73,7 +73,8 @@ def with_bending(
             raise InputError(
                 f"joints: {j!r} is load-driven ({drive.kind}) without a rotor_inertia: its massless drive "
                 "body and the bending joint would turn as one (a singular mass matrix); give its drive a "
-                "rotor_inertia > 0, or bend a joint on an ideal actuator"
+                "rotor_inertia > 0 (on the command line: --servo rotor_inertia=...), or bend a joint on an "
+                "ideal actuator"
             )
     data = aircraft.to_dict()
     bodies = []

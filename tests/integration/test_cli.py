@@ -161,28 +161,41 @@ def test_run_on_the_unsteady_lattice_writes_its_wake(tmp_path, capsys):
 
 
 def test_run_with_servos_reports_their_lag_and_refuses_a_lone_limit(tmp_path, capsys):
-    """morphwing run --actuator-model servo --torque-max: the morphing joints
-    on torque-limited servos with their actuators' bandwidth, the summary
-    giving each servo's peak tracking error; --torque-max alone, or a bad
-    one, is one line of error."""
+    """morphwing run --actuator-model servo --torque-max --servo: the morphing
+    joints on torque-limited geared servos with motors and their actuators'
+    bandwidth, the summary giving each servo's static, peak and final
+    tracking error, saturation and electrical energy (per phase too), and
+    drives.png; --torque-max alone, a bad one, an unknown joint or servo key
+    is one line of error."""
     out = tmp_path / "servo"
     args = ["run", "flatten", "--t-end", "15.2", "--no-progress", "--out", str(out)]
     assert main([*args, "--actuator-model", "servo", "--torque-max", "150,left_winglet=40"]) == 2
     capsys.readouterr()
     limits = "left_wing=150,right_wing=150,left_winglet=40,right_winglet=40"
-    assert main([*args, "--actuator-model", "servo", "--torque-max", limits]) == 0
+    motor = "gear_ratio=100,rotor_inertia=2e-5,torque_constant=0.05,resistance=0.3,regeneration=false"
+    assert main([*args, "--actuator-model", "servo", "--torque-max", limits, "--servo", motor]) == 0
     joints = json.loads((out / "summary.json").read_text())["joints"]
     wing = joints["right_wing"]
-    assert wing["drive"] == "servo" and wing["peak_tracking_error_deg"] > 0.1
+    assert wing["drive"] == "servo"
+    assert wing["peak_tracking_error_deg"] > wing["final_tracking_error_deg"] > 0.1
+    assert wing["electrical_energy_J"] > 0.0
     # the step to flat asks the wing's servo for more than its 150 N m at once
     assert wing["peak_servo_moment_N_m"] == pytest.approx(150.0) and wing["saturated_s"] > 0.0
     assert wing["saturation_intervals_s"][0][0] == pytest.approx(15.0)
     text = (out / "summary.txt").read_text()
-    assert "right_wing (servo): peak |q - q_command|" in text and "saturated" in text
+    assert "right_wing (servo): |q - q_command| at the start (static, under load)" in text
+    assert "saturated" in text and "electrical" in text.split("phase trimmed")[1]
+    assert 0.1 < wing["start_tracking_error_deg"] < wing["peak_tracking_error_deg"]
     assert (out / "drives.png").stat().st_size > 0 and (out / "drives_zoom.png").stat().st_size > 0
     capsys.readouterr()
     assert main([*args, "--torque-max", "100"]) == 2
     assert "--torque-max is a servo's" in capsys.readouterr().err
+    assert main([*args, "--actuator-model", "servo", "--torque-max", "100", "--servo", "gear=3"]) == 2
+    assert "gear is not a key it takes" in capsys.readouterr().err
+    assert main([*args, "--actuator-model", "servo", "--torque-max", f"{limits},tail=5"]) == 2
+    assert "'tail' is not a joint that gets a servo here" in capsys.readouterr().err
+    assert main([*args, "--actuator-model", "servo", "--torque-max", "-150"]) == 2
+    assert "--torque-max '-150' is invalid: every limit must be a number > 0" in capsys.readouterr().err
 
 
 def test_run_with_bending_wings_reports_the_wing_root_structural_moment(tmp_path, capsys):

@@ -712,6 +712,8 @@ def test_servo_sizing_finds_the_smallest_torque_that_tracks():
     sized = mw.size_servos(ac, None, 0.2, reference="command", rel_tol=0.01, progress=False, **kw)
     assert sized.error["arm"] <= 0.2 and sized.flights < 20 and sized.unlimited_error["arm"] < 0.2
     assert len(sized.tries) == sized.flights and sized.tries[0][0] == 1e6
+    scales = [sc for sc, _ in sized.tries]
+    assert len(set(scales)) == len(scales)  # no scale flown twice
 
     def peak(limit):
         r = flight(limit)
@@ -747,6 +749,39 @@ def test_with_servos_keeps_the_ideal_actuators_bandwidth():
     assert drives["left_ruddervon"].kind == "ideal"  # a trim joint
     with pytest.raises(mw.InputError, match="kp"):
         mw.gull_wing().with_servos(100.0, kp=3.0)
+    limits = {n: 100.0 for n in ("left_wing", "right_wing", "left_winglet", "right_winglet")}
+    with pytest.raises(mw.InputError, match=r"'tail' is not a joint that gets a servo here"):
+        mw.gull_wing().with_servos(limits | {"tail": 5.0})
+    with pytest.raises(mw.InputError, match=r"'left_ruddervon' is not a joint that gets a servo here"):
+        mw.gull_wing().with_servos(limits | {"left_ruddervon": 5.0})
+    with pytest.raises(mw.InputError, match=r"torque_max = -1.0 for joint 'left_wing' is invalid"):
+        mw.gull_wing().with_servos(limits | {"left_wing": -1.0})
+
+
+def test_a_motor_holding_a_load_draws_steady_power_on_both_sides():
+    """docs/physics.md section 8's motor model at rest: the symmetric
+    gull-wing's servos holding the trim's load (qdot zero up to round-off)
+    draw a constant electrical power, the same on the left and the right (a
+    joint at rest is held by its motor: the rate's round-off does not switch
+    the gear's efficiency), and the phase records carry the electrical
+    energy, a phase beyond the run ending with it."""
+    ac = mw.gull_wing().with_servos(
+        150.0, gear_ratio=100.0, rotor_inertia=2e-5, torque_constant=0.05, resistance=0.3, efficiency=0.8
+    )
+    r = mw.simulate(ac, "flatten", t_end=1.0, progress=False)
+    for side in ("wing", "winglet"):
+        left, right = (ac.joint_names.index(f"{s}_{side}") for s in ("left", "right"))
+        p = r.joint_electrical_power
+        assert p[0, left] > 0.01  # W: holding the load costs power
+        assert np.ptp(p[:, left]) < 1e-9 * p[0, left]
+        np.testing.assert_allclose(p[:, right], p[:, left], rtol=1e-9)
+    phases = {ph["phase"]: ph for ph in r.phase_records()}
+    trimmed = phases["trimmed"]
+    assert trimmed["t1"] == pytest.approx(1.0)  # the phase runs to 15 s; the run ends at 1 s
+    k = ac.joint_names.index("left_wing")
+    assert trimmed["electrical_energy_J"]["left_wing"] == pytest.approx(r.joint_electrical_energy[-1, k])
+    df = r.energy_by_phase()
+    assert np.isnan(df.loc[("trimmed", "left_ruddervon"), "electrical_energy_J"])
 
 
 def test_a_frozen_linear_model_holds_the_load_driven_joints_too():

@@ -498,6 +498,13 @@ class Aircraft:
                 f"with_servos: {', '.join(bad)} is not a key it takes (the loop keeps the ideal actuator's "
                 f"omega and zeta; the others: {', '.join(takes)})"
             )
+        if isinstance(torque_max, Mapping):
+            extra = [j for j in torque_max if j not in names]
+            if extra:
+                raise InputError(
+                    f"torque_max: {', '.join(map(repr, extra))} is not a joint that gets a servo here "
+                    f"(they are: {', '.join(names)}; the trim joints stay ideal)"
+                )
         new = []
         for a in self.actuators:
             if a.joint not in names:
@@ -508,6 +515,11 @@ class Aircraft:
             limit = torque_max.get(a.joint) if isinstance(torque_max, Mapping) else torque_max
             if limit is None:
                 raise InputError(f"torque_max: no limit given for joint {a.joint!r}")
+            if not (isinstance(limit, int | float) and math.isfinite(limit) and limit > 0):
+                raise InputError(
+                    f"torque_max = {limit!r} for joint {a.joint!r} is invalid: it must be a number > 0 "
+                    "N m (N)"
+                )
             new.append(
                 Actuator(joint=a.joint, kind="servo", omega=a.omega, zeta=a.zeta, torque_max=limit, **servo)
             )

@@ -302,6 +302,12 @@ def _takes_state(fn: Callable) -> bool:
     return len(params) >= 2
 
 
+#: A servo joint moving slower than this (rad/s, or m/s) is held by its
+#: motor (the motor model's driving branch), whatever the sign of the rate's
+#: round-off.
+HOLDING_RATE = 1e-9
+
+
 class FlightModel:
     """The state derivative of an aircraft whose joints follow their actuators.
 
@@ -566,13 +572,15 @@ class FlightModel:
         while it drives the joint (Q qdot >= 0) and Q eta / N while the
         joint drives it, plus its rotor's J_r N qddot; its current tau_m /
         K_t and its electrical power I^2 R + tau_m N qdot, clipped at 0
-        without regeneration."""
+        without regeneration. A joint at rest (|qdot| below
+        :data:`HOLDING_RATE`) is held by its motor: the rate's round-off does
+        not switch the gear's efficiency."""
         shape = np.shape(moment)
         current, power = np.full(shape, np.nan), np.full(shape, np.nan)
         for j, a in self._motors:
             n, eta = a.gear_ratio, a.efficiency
             q_load = moment[:, j]
-            drives = q_load * qdot[:, j] >= 0.0
+            drives = (q_load * qdot[:, j] >= 0.0) | (np.abs(qdot[:, j]) < HOLDING_RATE)
             tau_m = np.where(drives, q_load / (n * eta), q_load * eta / n) + a.rotor_inertia * n * qddot[:, j]
             i = tau_m / a.torque_constant  # type: ignore[operator]
             p = i * i * a.resistance + tau_m * n * qdot[:, j]

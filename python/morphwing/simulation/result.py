@@ -243,18 +243,22 @@ class SimulationResult:
         the energy drawn and returned (``energy_drawn_J``,
         ``energy_returned_J``: both >= 0), the peak power drawn and returned
         (``peak_power_drawn_W``, ``peak_power_returned_W``: both >= 0) and the
-        peak |power| (``peak_abs_power_W``, what an actuator is sized for).
-        ``df.xs("left_wing", level="joint")`` is one joint's phases,
+        peak |power| (``peak_abs_power_W``, what an actuator is sized for),
+        and a servo motor's electrical energy (``electrical_energy_J``; NaN
+        on joints without a motor model). A phase that runs past the end of
+        the run ends with it. ``df.xs("left_wing", level="joint")`` is one
+        joint's phases,
         ``df.groupby(level="phase").sum()`` the energies of all joints."""
         import pandas as pd
 
         rows = [
             {"phase": rec["phase"], "joint": joint, "t0": rec["t0"], "t1": rec["t1"]}
             | {key: rec[key][joint] for key in _PHASE_KEYS}
+            | {"electrical_energy_J": rec.get("electrical_energy_J", {}).get(joint, math.nan)}
             for rec in self.phase_records()
             for joint in self.joint_names
         ]
-        columns = ["phase", "joint", "t0", "t1", *_PHASE_KEYS]
+        columns = ["phase", "joint", "t0", "t1", *_PHASE_KEYS, "electrical_energy_J"]
         return pd.DataFrame(rows, columns=columns).set_index(["phase", "joint"])
 
     def phase_records(self) -> list[dict[str, Any]]:
@@ -278,18 +282,24 @@ class SimulationResult:
             def per_joint(values):
                 return dict(zip(self.joint_names, map(float, values), strict=True))
 
-            out.append(
-                {
-                    "phase": name,
-                    "t0": t0,
-                    "t1": t1,
-                    "energy_drawn_J": per_joint(pos),
-                    "energy_returned_J": per_joint(neg),
-                    "peak_power_drawn_W": per_joint(up.max(axis=0)),
-                    "peak_power_returned_W": per_joint(down.max(axis=0)),
-                    "peak_abs_power_W": per_joint(np.abs(p[k]).max(axis=0)),
+            record = {
+                "phase": name,
+                "t0": t0,
+                "t1": min(t1, float(self.time[-1])),
+                "energy_drawn_J": per_joint(pos),
+                "energy_returned_J": per_joint(neg),
+                "peak_power_drawn_W": per_joint(up.max(axis=0)),
+                "peak_power_returned_W": per_joint(down.max(axis=0)),
+                "peak_abs_power_W": per_joint(np.abs(p[k]).max(axis=0)),
+            }
+            electrical = self.data.get("joint_electrical_power")
+            if electrical is not None and np.isfinite(electrical[k]).any(axis=0).any():
+                e = electrical[k]
+                joules = np.sum(0.5 * (e[1:] + e[:-1]) * dt, axis=0)  # NaN without a motor model
+                record["electrical_energy_J"] = {
+                    j: float(v) for j, v in zip(self.joint_names, joules, strict=True) if np.isfinite(v)
                 }
-            )
+            out.append(record)
         return out
 
     def saturation_intervals(self, joint: str) -> list[tuple[float, float]]:
