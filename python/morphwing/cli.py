@@ -1153,13 +1153,16 @@ def _size(args: argparse.Namespace) -> int:
         + (" (the ideal flight's peak moments)" if start is not None else "")
         + "; error against "
         + ("the motion with no torque limit" if sizing.reference == "unlimited" else "the command"),
-        f"{'joint':<16s} {'torque limit':>14s} {'peak error':>14s} {'unlimited':>14s} {'asked':>14s}",
+        # (against the unlimited motion, the unlimited flight's own error is zero: no column)
+        f"{'joint':<16s} {'torque limit':>14s} {'peak error':>14s} {'asked':>14s}"
+        + (f" {'no torque limit':>16s}" if sizing.reference == "command" else ""),
     ]
     for j in sizing.joints:
         load = "N m" if types.get(j) == "revolute" else "N"
         lines.append(
             f"{j:<16s} {sizing.torque_max[j]:10.3f} {load:<3s} {shown(j, sizing.error[j])} "
-            f"{shown(j, sizing.unlimited_error[j])} {shown(j, sizing.max_error)}"
+            f"{shown(j, sizing.max_error)}"
+            + (f"   {shown(j, sizing.unlimited_error[j])}" if sizing.reference == "command" else "")
         )
     text = "\n".join(lines) + "\n"
     (out / "sizing.txt").write_text(text, encoding="utf-8")
