@@ -1101,7 +1101,9 @@ def _size(args: argparse.Namespace) -> int:
             ideal = simulate(aircraft, maneuver, progress=False, **kw)
             trim = {n for n, _ in aircraft.trim_joints}
             peaks = np.abs(ideal.joint_moment).max(axis=0)
-            limits = {n: float(p) for n, p in zip(aircraft.joint_names, peaks, strict=True) if n not in trim}
+            floor = max(1e-6 * float(peaks.max(initial=0.0)), 1e-9)  # (a joint the flight never loads)
+            named = zip(aircraft.joint_names, peaks, strict=True)
+            limits = {n: max(float(p), floor) for n, p in named if n not in trim}
             start = limits
         aircraft = aircraft.with_servos(limits, **_servo_keys(args.servo))
     elif args.servo is not None:
