@@ -45,10 +45,12 @@ class ServoSizing:
         reference: what the error is measured against.
         joint_types: each joint's type (revolute: errors in rad; prismatic: m).
         flights: the flights simulated.
-        tries: ``(scale, error)`` of each flight in the order flown, the
+        tries: ``(scale, error)`` of each flight in the order flown (the
+            scale on ``base_torque_max``, each joint's peak error in rad or m), the
             error None where the flight (or its trim) failed; the first is
             the unlimited one, at :data:`UNLIMITED`.
-        base_torque_max: the aircraft's own limits, which ``scale`` multiplies.
+        base_torque_max: the aircraft's own limits, N m (N), which
+            ``scale`` multiplies.
     """
 
     joints: tuple[str, ...]

@@ -29,6 +29,24 @@ PLATE = {
 }
 
 
+def gull_with_drives(drives: dict, coarse: bool = False) -> mw.Aircraft:
+    """The shipped gull-wing with the actuators of its ``wing``, ``winglet``
+    or ``ruddervon`` joints (both sides) replaced by the drive keys given for
+    that part; ``coarse``: a third of the strips and 3 panels per chord."""
+    data = tomllib.loads((Path(mw.__file__).parent / "data" / "gull_wing.toml").read_text())
+    if coarse:
+        for surface in data["surface"]:
+            surface["chordwise"] = 3
+            surface["spanwise"] = max(2, surface["spanwise"] // 3)
+
+    def drive(a: dict) -> dict:
+        part = a["joint"].split("_", 1)[1]  # wing, winglet, ruddervon
+        return {"joint": a["joint"], **drives[part]} if part in drives else a
+
+    data["actuator"] = [drive(a) for a in data["actuator"]]
+    return parse_aircraft(data)
+
+
 def two_bodies(actuator: dict, arm_cm=(0.0, 0.0, 0.0)) -> mw.Aircraft:
     """A base and an arm on a revolute joint about z through the origin (a
     small plate on the base, unused in vacuum); the arm's CM at ``arm_cm``."""
@@ -221,23 +239,13 @@ def test_the_energy_balance_closes_along_a_flight_with_springs_servos_and_the_la
     ~4 when the step halves, and below 1e-5 of the energy exchanged."""
     from morphwing.flight.model import quaternion_to_matrix
 
-    data = tomllib.loads((Path(mw.__file__).parent / "data" / "gull_wing.toml").read_text())
-    for surface in data["surface"]:  # a third of the strips, 3 panels per chord
-        surface["chordwise"] = 3
-        surface["spanwise"] = max(2, surface["spanwise"] // 3)
     kp, kd, limit = 60.0, 2.0, 40.0
     drives = {
         "wing": {"kind": "spring", "stiffness": 1500.0, "damping": 5.0, "rotor_inertia": 0.01},
         "winglet": {"kind": "servo", "kp": kp, "kd": kd, "torque_max": limit}
         | {"rotor_inertia": 2e-5, "gear_ratio": 50.0},
     }
-
-    def drive(a: dict) -> dict:
-        part = a["joint"].split("_", 1)[1]  # wing, winglet, ruddervon
-        return {"joint": a["joint"], **drives[part]} if part in drives else a
-
-    data["actuator"] = [drive(a) for a in data["actuator"]]
-    ac = parse_aircraft(data)
+    ac = gull_with_drives(drives, coarse=True)
     kinds = [{a.joint: a.kind for a in ac.actuators}[j] for j in ac.joint_names]
     assert kinds.count("spring") == 2 and kinds.count("servo") == 2 and kinds.count("ideal") == 2
     spring = np.array([k == "spring" for k in kinds])
@@ -291,21 +299,11 @@ def test_a_load_driven_flight_is_fourth_order_in_the_step():
     with springs and servos moving (a coarse gull-wing, its winglet servos following a smooth
     command from a trim): halving the step divides the joints' error (against
     a step sixteen times finer) by 16 +- 3."""
-    data = tomllib.loads((Path(mw.__file__).parent / "data" / "gull_wing.toml").read_text())
-    for surface in data["surface"]:
-        surface["chordwise"] = 3
-        surface["spanwise"] = max(2, surface["spanwise"] // 3)
     drives = {
         "wing": {"kind": "spring", "stiffness": 1500.0, "damping": 5.0, "rotor_inertia": 0.01},
         "winglet": {"kind": "servo", "kp": 60.0, "kd": 2.0, "torque_max": 400.0, "rotor_inertia": 2e-5},
     }
-
-    def drive(a: dict) -> dict:
-        part = a["joint"].split("_", 1)[1]
-        return {"joint": a["joint"], **drives[part]} if part in drives else a
-
-    data["actuator"] = [drive(a) for a in data["actuator"]]
-    ac = parse_aircraft(data)
+    ac = gull_with_drives(drives, coarse=True)
     man = mw.Maneuver("w", 0.4, (mw.Command(("left_winglet", "right_winglet"), "smooth", 0.0, -10.0, 0.3),))
     trim = mw.trim(ac, speed=70.0, altitude=1000.0)
     runs = {
@@ -384,18 +382,12 @@ def test_a_free_hinge_in_free_fall_does_not_swing():
 def flexible_gull():
     """The shipped gull-wing with its wing joints on springs (1500 N m/rad,
     a rotor of 0.01 kg m^2) and its winglets on free hinges."""
-    data = tomllib.loads((Path(mw.__file__).parent / "data" / "gull_wing.toml").read_text())
-    drives = {
-        "wing": {"kind": "spring", "stiffness": 1500.0, "damping": 5.0, "rotor_inertia": 0.01},
-        "winglet": {"kind": "free"},
-    }
-
-    def drive(a: dict) -> dict:
-        part = a["joint"].split("_", 1)[1]  # wing, winglet, ruddervon
-        return {"joint": a["joint"], **drives[part]} if part in drives else a
-
-    data["actuator"] = [drive(a) for a in data["actuator"]]
-    return parse_aircraft(data)
+    return gull_with_drives(
+        {
+            "wing": {"kind": "spring", "stiffness": 1500.0, "damping": 5.0, "rotor_inertia": 0.01},
+            "winglet": {"kind": "free"},
+        }
+    )
 
 
 def test_forward_dynamics_inverts_the_inverse_dynamics(flexible_gull):
@@ -453,13 +445,7 @@ def test_a_servo_held_off_its_command_by_the_load_trims_and_holds():
     8): trim finds that rest position and keeps the command it holds
     against (``TrimResult.q_command``), which the flight then starts from,
     so the trimmed flight holds still."""
-    data = tomllib.loads((Path(mw.__file__).parent / "data" / "gull_wing.toml").read_text())
-    for a in data["actuator"]:
-        if a["joint"].endswith("_wing"):
-            joint = a["joint"]
-            a.clear()
-            a.update(joint=joint, kind="servo", kp=2000.0, kd=100.0, torque_max=300.0)
-    ac = parse_aircraft(data)
+    ac = gull_with_drives({"wing": {"kind": "servo", "kp": 2000.0, "kd": 100.0, "torque_max": 300.0}})
     tr = mw.trim(ac, 70.0, 1000.0)
     k = ac.joint_names.index("right_wing")
     offset = tr.q[k] - tr.q_command[k]
@@ -491,13 +477,7 @@ def test_the_sprung_gull_wings_modes_are_named_apart_from_the_flights():
     period, phugoid, roll subsidence, Dutch roll, spiral, each stable here),
     its actuators' modes, and adds the wing springs' two modes, named for
     them, above the flight's frequencies."""
-    data = tomllib.loads((Path(mw.__file__).parent / "data" / "gull_wing.toml").read_text())
-    for a in data["actuator"]:
-        if a["joint"].endswith("_wing"):
-            joint = a["joint"]
-            a.clear()
-            a.update(joint=joint, kind="spring", stiffness=1500.0, damping=5.0)
-    ac = parse_aircraft(data)
+    ac = gull_with_drives({"wing": {"kind": "spring", "stiffness": 1500.0, "damping": 5.0}})
     lm = mw.linearize(ac, mw.trim(ac, 70.0, 1000.0))
     names = {m.name: m for m in lm.modes()}
     for flight_mode in ("short period", "phugoid", "roll subsidence", "Dutch roll", "spiral"):
@@ -789,13 +769,7 @@ def test_a_frozen_linear_model_holds_the_load_driven_joints_too():
     wings on springs, the frozen linear model is the ideal aircraft's frozen
     at the same shape (its A to round-off), and a servo's trim, whose
     command differs from its rest position, linearizes frozen."""
-    data = tomllib.loads((Path(mw.__file__).parent / "data" / "gull_wing.toml").read_text())
-    for a in data["actuator"]:
-        if a["joint"].endswith("_wing"):
-            joint = a["joint"]
-            a.clear()
-            a.update(joint=joint, kind="spring", stiffness=1500.0, damping=5.0)
-    sprung = parse_aircraft(data)
+    sprung = gull_with_drives({"wing": {"kind": "spring", "stiffness": 1500.0, "damping": 5.0}})
     tr = mw.trim(sprung, 70.0, 1000.0)
     frozen = mw.linearize(sprung, tr, commands="frozen")
     ideal = mw.linearize(mw.gull_wing(), tr, commands="frozen")
