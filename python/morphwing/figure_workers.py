@@ -8,6 +8,7 @@ from __future__ import annotations
 import multiprocessing
 import os
 import re
+import threading
 from pathlib import Path
 
 from . import _background
@@ -66,12 +67,36 @@ class FigureWorkers:
 
     def __init__(self, processes: int | None = None) -> None:
         self.processes = max(1, processes or min(2, os.cpu_count() or 1))
-        ctx = multiprocessing.get_context("spawn")
-        self._pool = ctx.Pool(
-            self.processes,
-            initializer=_background.start,
-            initargs=("morphwing.figure_workers", "_warm_up"),
-        )
+        self._pool = None
+        self._failed: BaseException | None = None
+        # Where the system has one, a fork server imports matplotlib once
+        # (morphwing._figure_preload) and forks the processes from it warm:
+        # half the start-up work of spawning each, which would otherwise run
+        # beside the caller's own. The pool is made on a thread, since making
+        # it waits for the server's imports.
+        if "forkserver" in multiprocessing.get_all_start_methods():
+            ctx = multiprocessing.get_context("forkserver")
+            ctx.set_forkserver_preload(["morphwing._figure_preload"])
+        else:
+            ctx = multiprocessing.get_context("spawn")
+        self._starting = threading.Thread(target=self._start, args=(ctx,), daemon=True)
+        self._starting.start()
+
+    def _start(self, ctx) -> None:
+        try:
+            self._pool = ctx.Pool(
+                self.processes,
+                initializer=_background.start,
+                initargs=("morphwing.figure_workers", "_warm_up"),
+            )
+        except BaseException as e:  # raised to the caller by the next call that needs the pool
+            self._failed = e
+
+    def _ready(self):
+        self._starting.join()
+        if self._pool is None:
+            raise RuntimeError(f"the figure processes did not start: {self._failed!r}") from self._failed
+        return self._pool
 
     def write(self, result, out, aircraft=None, dpi: int = 110) -> list[Path]:
         """The figures of ``result`` as PNGs in ``out``, drawn in the
@@ -87,9 +112,8 @@ class FigureWorkers:
             k = load.index(min(load))
             groups[k].append(stem)
             load[k] += FIGURES[stem][0]
-        jobs = [
-            self._pool.apply_async(_draw_group, (result, str(out), aircraft, dpi, g)) for g in groups if g
-        ]
+        pool = self._ready()
+        jobs = [pool.apply_async(_draw_group, (result, str(out), aircraft, dpi, g)) for g in groups if g]
 
         def wait() -> list[Path]:
             return sorted((Path(p) for job in jobs for p in job.get()), key=_order)
@@ -97,12 +121,15 @@ class FigureWorkers:
         return wait
 
     def close(self) -> None:
-        self._pool.close()
-        self._pool.join()
+        pool = self._ready()
+        pool.close()
+        pool.join()
 
     def terminate(self) -> None:
-        self._pool.terminate()
-        self._pool.join()
+        self._starting.join()
+        if self._pool is not None:
+            self._pool.terminate()
+            self._pool.join()
 
     def __enter__(self) -> FigureWorkers:
         return self

@@ -98,3 +98,40 @@ def test_the_nominal_flattening_has_no_engagement():
     r = mw.simulate(mw.gull_wing(), "flatten", t_end=16.0, progress=False)
     assert r.attrs["rate_limit_engagements"] == 0
     np.testing.assert_allclose(np.diff(r.time), 0.01, atol=1e-9)
+
+
+def test_a_held_joint_step_is_reused_bit_for_bit(runs, monkeypatch):
+    """The joints' part of a partitioned step and the rate-limit search
+    depend only on the joints' state, the step and a command constant over
+    it, so a step from a state met before (joints holding, or settled at
+    their command to round-off) is taken from memory. Reference: the same
+    flight with the memory disabled (every step computed), recorded
+    identically bit for bit, while the memory served steps of the held
+    flight before the command."""
+    import importlib
+
+    rk4 = importlib.import_module("morphwing.integrate.rk4")
+    ac, out = runs
+    man = Maneuver(
+        "winglets",
+        0.3,
+        (Command(("left_winglet", "right_winglet"), "step", T_CMD, 0.0),),
+        mw.TrimSpec(70.0, 1000.0),
+        omega_scale=SCALE,
+    )
+    recall = rk4._recall
+    served = []
+
+    def counted(flight, kind, key):
+        found = recall(flight, kind, key)
+        served.append(found[0])
+        return found
+
+    monkeypatch.setattr(rk4, "_recall", counted)
+    remembered = mw.simulate(ac, man, dt=0.01, output_dt=0.01, progress=False)
+    assert sum(served) >= 4, served
+    monkeypatch.setattr(rk4, "_recall", lambda flight, kind, key: (False, None))
+    fresh = mw.simulate(ac, man, dt=0.01, output_dt=0.01, progress=False)
+    for name in ("time", "q", "qdot", "qddot", "velocity_body", "joint_moment"):
+        np.testing.assert_array_equal(getattr(fresh, name), getattr(remembered, name), err_msg=name)
+    np.testing.assert_array_equal(out[0.01].joint_moment, remembered.joint_moment)

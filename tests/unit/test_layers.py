@@ -21,7 +21,7 @@ LAYERS = (
     ("integrate",),
     ("simulation",),
     ("sweep", "sizing", "structure"),
-    ("plotting", "figure_workers"),
+    ("plotting", "figure_workers", "_figure_preload"),
     ("cli",),
 )
 RANK = {name: k for k, names in enumerate(LAYERS) for name in names}

@@ -476,6 +476,18 @@ class FlightModel:
             self._last_command = (self.commands, lo, hi, qc)
         return qc
 
+    def constant_command(self, t: float, dt: float) -> Vector | None:
+        """The command q_c over the step [t, t + dt] of a command of time
+        alone that says it stays constant there (a maneuver's between its
+        events), else None."""
+        if self.commands_take_state:
+            return None
+        qc = self.command(t, None)  # type: ignore[arg-type]
+        last = self._last_command
+        if last is None or last[0] is not self.commands or not (last[1] <= t and t + dt < last[2]):
+            return None
+        return qc
+
     def joint_accelerations(self, t: float, q: Vector, qdot: Vector, x: Vector | None = None) -> Vector:
         """qddot = -2 zeta w qdot - w^2 (q - q_c(t)) (docs/physics.md section 4), with
         the angle and rate limits enforced."""

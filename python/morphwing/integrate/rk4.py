@@ -11,6 +11,7 @@ and the joint limits applied.
 from __future__ import annotations
 
 import math
+import weakref
 
 import numpy as np
 from numpy.typing import NDArray
@@ -38,6 +39,45 @@ def joint_step(flight: FlightModel, t: float, y: Vector, dt: float, rates=None):
     j3 = rates(y + h2 * j2, qcm)
     j4 = rates(y + dt * j3, qce)
     return y + (dt / 6) * (j1 + j4 + 2.0 * (j2 + j3)), j1, (qc0, qcm, qce)
+
+
+#: The joints' part of recent partitioned steps and recent rate-limit
+#: searches of each flight model, by their key (:func:`_held_key`): a few
+#: of each, since the grid's steps t_(k+1) - t_k differ in their last bits.
+_HELD: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+#: Entries kept per flight model and kind.
+_HELD_ENTRIES = 8
+
+
+def _recall(flight: FlightModel, kind: str, key: tuple | None):
+    """``(True, value)`` of a step taken before with ``key``, else ``(False, None)``."""
+    if key is None:
+        return False, None
+    memo = _HELD.get(flight, {}).get(kind, {})
+    return (True, memo[key]) if key in memo else (False, None)
+
+
+def _remember(flight: FlightModel, kind: str, key: tuple | None, value) -> None:
+    if key is None:
+        return
+    memo = _HELD.setdefault(flight, {}).setdefault(kind, {})
+    if len(memo) >= _HELD_ENTRIES:
+        memo.clear()
+    memo[key] = value
+
+
+def _held_key(flight: FlightModel, t: float, y: Vector, dt: float) -> tuple | None:
+    """The key of the joints' step from ``y`` = [q, qdot] over ``dt`` when
+    its outcome is a function of these alone: the command constant over the
+    step (:meth:`~morphwing.flight.model.FlightModel.constant_command`) and
+    the actuators' own rates. Joints that hold, or that have settled at their
+    command to round-off (where RK4 maps the joints' state onto itself), then
+    repeat a step already taken, bit for bit, and it is reused; else None."""
+    qc = flight.constant_command(t, dt)
+    if qc is None:
+        return None
+    return (y.tobytes(), dt, qc.tobytes())
 
 
 def rk4_step(
@@ -68,18 +108,24 @@ def rk4_step(
     nj = flight.layout.n_joints
     joints = slice(13, 13 + 2 * nj)  # [q, qdot] (StateLayout.q, .qdot)
     tm, te = t + dt / 2, t + dt * (1.0 - 1e-9)
+    key = _held_key(flight, t, x[joints], dt) if rates is None else None
     rates = rates or flight.actuators.rates
     h2 = dt / 2
     y = x[joints]
-    yn, j1, (_, qcm, qce) = joint_step(flight, t, y, dt, rates)
-    if flight.limited:
-        yn = flight.actuators.limit_joints(yn)
-    jn = rates(yn, qce)
-    # Cubic-Hermite midpoint: (y0 + y1)/2 + dt/8 (y0' - y1').
-    ym = 0.5 * (y + yn) + (dt / 8) * (j1 - jn)
-    if flight.limited:
-        ym = flight.actuators.limit_joints(ym)
-    am = rates(ym, qcm)[nj:]
+    held, memo = _recall(flight, "joints", key)
+    if held:
+        yn, j1, jn, ym, am = memo
+    else:
+        yn, j1, (_, qcm, qce) = joint_step(flight, t, y, dt, rates)
+        if flight.limited:
+            yn = flight.actuators.limit_joints(yn)
+        jn = rates(yn, qce)
+        # Cubic-Hermite midpoint: (y0 + y1)/2 + dt/8 (y0' - y1').
+        ym = 0.5 * (y + yn) + (dt / 8) * (j1 - jn)
+        if flight.limited:
+            ym = flight.actuators.limit_joints(ym)
+        am = rates(ym, qcm)[nj:]
+        _remember(flight, "joints", key, (yn, j1, jn, ym, am))
     if k1 is None:
         k1 = flight.derivative_at(t, x, j1[nj:])
     xs = x + h2 * k1
@@ -153,6 +199,17 @@ def rate_limit_event(flight: FlightModel, t: float, x: Vector, dt: float):
         return None
     nj = flight.layout.n_joints
     y = x[13 : 13 + 2 * nj]  # [q, qdot] (StateLayout.q, .qdot)
+    key = _held_key(flight, t, y, dt)
+    held, found = _recall(flight, "event", key)
+    if not held:
+        found = _rate_limit_event(flight, t, y, dt)
+        _remember(flight, "event", key, found)
+    return found
+
+
+def _rate_limit_event(flight: FlightModel, t: float, y: Vector, dt: float):
+    """:func:`rate_limit_event` from the joints' state ``y`` = [q, qdot]."""
+    nj = flight.layout.n_joints
     q, qd, limit = y[:nj], y[nj:], flight.rate_max
     riding = np.isfinite(limit) & (np.abs(qd) >= limit * (1.0 - RIDING))
     found = None

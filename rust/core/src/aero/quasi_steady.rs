@@ -432,7 +432,7 @@ pub const SEGMENT_TOLERANCE: f64 = 1e-12;
 
 /// Length of the first segment of a path (rad or m); later ones adapt to
 /// the error of the last.
-const FIRST_SEGMENT: f64 = 0.1;
+const FIRST_SEGMENT: f64 = 0.2;
 
 /// Paths kept, segments per path, and segments rejected in a row after
 /// which a path is given up.
