@@ -7,7 +7,11 @@ Same rectangular flat wing (span 8 m, chord 1 m, both halves, uniform panels;
 Times a cold solve (geometry to coefficients) in each code: the median of
 --repeat runs after one warm-up run (which also triggers the peers' JIT
 compilation). Prints each peer's time, the ratio to morphwing, and the
-difference in CL.
+difference in CL. morphwing is timed three ways: built in code; from the
+file, as a user calls it (``load_aircraft`` of the wing's aircraft file +
+``AeroModel`` + ``analyze``), the time the peers' ratios are taken
+against; and the re-solve, ``AeroModel.analyze`` of a model already made at
+a new angle of attack (the median of 200, alternating between two angles).
 
 Compare like with like: AeroSandbox's VortexLatticeMethod with
 ``align_trailing_vortices_with_wind=False`` sheds its trailing legs along the
@@ -23,8 +27,10 @@ from __future__ import annotations
 import argparse
 import math
 import statistics
+import tempfile
 import time
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 
@@ -43,6 +49,55 @@ def morphwing_cl(nc: int, ns: int, trailing=(-1.0, 0.0, 0.0)) -> float:
     wing = mw.Surface("wing", secs, chordwise=nc, spanwise=ns, mirror=True)
     ac = mw.Aircraft("rect", mw.Reference(SPAN * CHORD, SPAN, CHORD), (wing,))
     return mw.AeroModel(ac, trailing=trailing).analyze(mw.OperatingPoint(SPEED, ALPHA_DEG)).CL
+
+
+def wing_file(nc: int, ns: int, path: Path) -> Path:
+    """The rectangular wing as an aircraft file."""
+    path.write_text(
+        f"""name = "rect"
+
+[reference]
+area = {SPAN * CHORD}
+span = {SPAN}
+chord = {CHORD}
+
+[[surface]]
+name = "wing"
+sections = [
+  {{ le = [0.0, 0.0, 0.0], chord = {CHORD} }},
+  {{ le = [0.0, {SPAN / 2}, 0.0], chord = {CHORD} }},
+]
+chordwise = {nc}
+spanwise = {ns}
+spacing = "uniform"
+mirror = true
+""",
+        encoding="utf-8",
+    )
+    return path
+
+
+def morphwing_file_cl(path: Path) -> float:
+    """The cold solve from the file, as a user calls it."""
+    ac = mw.load_aircraft(path)
+    return mw.AeroModel(ac).analyze(mw.OperatingPoint(SPEED, ALPHA_DEG)).CL
+
+
+def resolve_time(nc: int, ns: int, calls: int = 200) -> float:
+    """Median time of ``AeroModel.analyze`` at a new angle of attack on a
+    model already made (two angles, alternated)."""
+    secs = (mw.Section((0.0, 0.0, 0.0), CHORD), mw.Section((0.0, SPAN / 2, 0.0), CHORD))
+    wing = mw.Surface("wing", secs, chordwise=nc, spanwise=ns, mirror=True)
+    model = mw.AeroModel(mw.Aircraft("rect", mw.Reference(SPAN * CHORD, SPAN, CHORD), (wing,)))
+    points = [mw.OperatingPoint(SPEED, ALPHA_DEG), mw.OperatingPoint(SPEED, ALPHA_DEG + 1.0)]
+    for op in points:
+        model.analyze(op)
+    times = []
+    for k in range(calls):
+        t0 = time.perf_counter()
+        model.analyze(points[k % 2])
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
 
 
 def aerosandbox_cl(nc: int, ns: int) -> float:
@@ -163,20 +218,27 @@ def main() -> None:
     a = math.radians(ALPHA_DEG)
     freestream = (-math.cos(a), 0.0, -math.sin(a))  # direction the air moves, body axes
     peers = {"aerosandbox": aerosandbox_cl, "pterasoftware": pterasoftware_cl}
-    print(f"{'panels':>6} {'code':<14} {'median ms':>10} {'x morphwing':>12} {'CL':>9} {'dCL':>10}")
+    print(f"{'panels':>6} {'code':<18} {'median ms':>10} {'x morphwing':>12} {'CL':>9} {'dCL':>10}")
     for n in args.sizes:
         nc, ns = mesh(n)
-        t_mw, cl_mw = timed(lambda nc=nc, ns=ns: morphwing_cl(nc, ns), args.repeat)
+        t_code, cl_code = timed(lambda nc=nc, ns=ns: morphwing_cl(nc, ns), args.repeat)
+        with tempfile.TemporaryDirectory() as tmp:
+            path = wing_file(nc, ns, Path(tmp) / "rect.toml")
+            t_mw, cl_mw = timed(lambda path=path: morphwing_file_cl(path), args.repeat)
         cl_mw_free = morphwing_cl(nc, ns, trailing=freestream)
-        print(f"{2 * nc * ns:>6} {'morphwing':<14} {1e3 * t_mw:>10.3f} {1.0:>12.1f} {cl_mw:>9.5f}")
+        print(f"{2 * nc * ns:>6} {'morphwing (file)':<18} {1e3 * t_mw:>10.3f} {1.0:>12.1f} {cl_mw:>9.5f}")
+        code = "morphwing (code)"
+        print(f"{'':>6} {code:<18} {1e3 * t_code:>10.3f} {t_code / t_mw:>12.2f} {cl_code:>9.5f}")
+        t_re = resolve_time(nc, ns)
+        print(f"{'':>6} {'morphwing re-solve':<18} {1e3 * t_re:>10.3f} {t_re / t_mw:>12.3f}")
         for name, fn in peers.items():
             try:
                 t, cl = timed(lambda fn=fn, nc=nc, ns=ns: fn(nc, ns), args.repeat)
             except ImportError:
-                print(f"{'':>6} {name:<14} not installed (pip install '.[bench]')")
+                print(f"{'':>6} {name:<18} not installed (pip install '.[bench]')")
                 continue
             ref = cl_mw_free if name == "pterasoftware" else cl_mw
-            print(f"{'':>6} {name:<14} {1e3 * t:>10.3f} {t / t_mw:>12.1f} {cl:>9.5f} {cl - ref:>+10.2e}")
+            print(f"{'':>6} {name:<18} {1e3 * t:>10.3f} {t / t_mw:>12.1f} {cl:>9.5f} {cl - ref:>+10.2e}")
     try:
         agreement_with_aerosandbox()
     except ImportError:

@@ -39,7 +39,7 @@ def main() -> int:
         for mode in times:
             t0 = time.perf_counter()
             runs[mode] = mw.simulate(
-                ac, "flatten", t_end=args.t_end, aero=mode, output_dt=0.005, progress=False
+                ac, "flatten", t_end=args.t_end, aero=mode, dt=0.005, output_dt=0.005, progress=False
             )  # loads recorded at every 5-ms step
             times[mode].append(time.perf_counter() - t0)
     med = {k: statistics.median(v) for k, v in times.items()}
@@ -58,6 +58,7 @@ def main() -> int:
         "flatten",
         t_end=args.t_end,
         aero=LatticeOptions(mode="quasi-unsteady", interpolate=False),
+        dt=0.005,
         output_dt=0.005,
         progress=False,
     )

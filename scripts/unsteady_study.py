@@ -13,7 +13,13 @@ steady flights (trimmed, and held flat at 2.9 s): the part of their
 difference that is not the wake's lag; ``--out`` also writes the figure of
 the joint moments and powers.
 
-    python scripts/unsteady_study.py [--scales 0.5,0.75,1.0] [--out docs/figures]
+``--turn`` flies the shipped ``turn`` instead (the left wing and winglet
+flattened for 1.5 s, an open-loop roll into a turn), commanded at 0.5 s and
+back at 2.0 s of a 6-s flight, on both lattices at the nominal bandwidth:
+the joint loads of all four wing joints and the aircraft's roll response
+(``unsteady_turn.png``).
+
+    python scripts/unsteady_study.py [--scales 0.5,0.75,1.0] [--turn] [--out docs/figures]
 """
 
 from __future__ import annotations
@@ -54,6 +60,92 @@ def maneuver(scale: float) -> mw.Maneuver:
     )
 
 
+TURN_JOINTS = ("left_wing", "left_winglet", "right_wing", "right_winglet")
+
+
+def turn_maneuver() -> mw.Maneuver:
+    """The shipped turn's morphing (left wing and winglet flat for 1.5 s)
+    commanded at 0.5 s of a 6-s flight."""
+    moved = ["left_wing", "left_winglet"]
+    return parse_maneuver(
+        {
+            "name": "turn-early",
+            "t_end": 6.0,
+            "dt": 0.005,
+            "trim": {"speed": 70.0, "altitude": 1000.0},
+            "command": [
+                {"joints": moved, "t": 0.5, "q_deg": 0.0},
+                {"joints": moved, "t": 2.0, "q_deg": "start"},
+            ],
+            "phase": [
+                {"name": "trimmed", "t0": 0.0, "t1": 0.5},
+                {"name": "morphing", "t0": 0.5, "t1": 2.0},
+                {"name": "after", "t0": 2.0, "t1": 6.0},
+            ],
+        }
+    )
+
+
+def turn_peaks(r: mw.SimulationResult) -> dict[str, float]:
+    """Peak |Q_j|, |P_j| and energy drawn of the four wing joints; the
+    peak roll rate (deg/s), the roll angle at 2.0 s and at the end (deg), the
+    heading change (deg) and the height lost (m) over the flight."""
+    out = {}
+    for name in TURN_JOINTS:
+        j = r.joint_names.index(name)
+        out[f"{name} |Q|max"] = float(np.abs(r.joint_moment[:, j]).max())
+        out[f"{name} |P|max"] = float(np.abs(r.joint_power[:, j]).max())
+        out[f"{name} drawn"] = float(r.joint_energy_drawn[-1, j])
+    euler = np.degrees(r.euler_angles)
+    k = int(np.searchsorted(r.time, 2.0))
+    out["roll rate max"] = float(np.degrees(np.abs(r.omega_body[:, 0]).max()))
+    out["roll at 2 s"] = float(euler[k, 0])
+    out["roll at end"] = float(euler[-1, 0])
+    out["heading change"] = float(euler[-1, 2] - euler[0, 2])
+    out["height lost"] = float(r.position_ned[-1, 2] - r.position_ned[0, 2])
+    return out
+
+
+def turn_study(ac, out: Path | None) -> None:
+    """The turn on both lattices: the table and ``unsteady_turn.png``."""
+    runs = {}
+    for aero in ("quasi-steady", "unsteady"):
+        t0 = time.perf_counter()
+        runs[aero] = mw.simulate(ac, turn_maneuver(), aero=aero, progress=None)
+        print(f"turn, {aero}: {time.perf_counter() - t0:.1f} s wall for 6 s of flight")
+    qs, un = turn_peaks(runs["quasi-steady"]), turn_peaks(runs["unsteady"])
+    print(f"{'quantity':28s} {'quasi-steady':>14s} {'unsteady':>14s} {'difference':>12s}")
+    for k in qs:
+        rel = f"{100 * (un[k] - qs[k]) / abs(qs[k]):+.2f} %" if abs(qs[k]) > 1e-9 else ""
+        print(f"{k:28s} {qs[k]:14.4f} {un[k]:14.4f} {rel:>12s}")
+    if out is None:
+        return
+    import matplotlib.pyplot as plt
+
+    out.mkdir(parents=True, exist_ok=True)
+    fig, axes = plt.subplots(2, 3, figsize=(13.0, 6.5), sharex=True)
+    for aero, color in (("quasi-steady", "tab:blue"), ("unsteady", "tab:red")):
+        r = runs[aero]
+        for col, name in enumerate(("left_wing", "left_winglet")):
+            j = r.joint_names.index(name)
+            axes[0, col].plot(r.time, r.joint_moment[:, j], color=color, lw=1.0, label=aero)
+            axes[1, col].plot(r.time, r.joint_power[:, j], color=color, lw=1.0, label=aero)
+            axes[0, col].set_title(f"{name}: joint moment Q_j (N m)")
+            axes[1, col].set_title(f"{name}: joint power P_j (W)")
+        axes[0, 2].plot(r.time, np.degrees(r.euler_angles[:, 0]), color=color, lw=1.0, label=aero)
+        axes[1, 2].plot(r.time, np.degrees(r.omega_body[:, 0]), color=color, lw=1.0, label=aero)
+    axes[0, 2].set_title("roll angle (deg)")
+    axes[1, 2].set_title("roll rate p (deg/s)")
+    for ax in axes.flat:
+        ax.grid(alpha=0.3)
+    for ax in axes[1]:
+        ax.set_xlabel("t (s)")
+    axes[0, 0].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out / "unsteady_turn.png", dpi=110)
+    print(f"wrote {out / 'unsteady_turn.png'}")
+
+
 def peaks(r: mw.SimulationResult) -> dict[str, float]:
     """Peak |Q_j| and |P_j|, energy drawn and returned of the left joints,
     and their moment in the trimmed flight and held flat (at 2.9 s)."""
@@ -75,8 +167,12 @@ def main() -> None:
     p.add_argument("--scales", default="0.5,0.75,1.0", help="actuator bandwidth scales")
     p.add_argument("--out", type=Path, help="write unsteady_flatten.png here")
     p.add_argument("--save", action="store_true", help="also write each run's result.nc to --out")
+    p.add_argument("--turn", action="store_true", help="fly the turn instead of the flattening")
     args = p.parse_args()
     ac = mw.gull_wing()
+    if args.turn:
+        turn_study(ac, args.out)
+        return
     runs = {}
     for scale in (float(s) for s in args.scales.split(",")):
         for aero in ("quasi-steady", "unsteady"):

@@ -1,7 +1,8 @@
 """Processes that draw a simulation result's figures in parallel
 (:class:`FigureWorkers`), and the registry of those figures
 (:data:`FIGURES`). This module does not import matplotlib: the processes
-do, at a lower priority, while the caller is still simulating."""
+(or the fork server they are forked from) do, while the caller is still
+simulating."""
 
 from __future__ import annotations
 
@@ -56,41 +57,65 @@ def _order(path: Path) -> tuple[int, int]:
     return rank, (0 if path.stem == stem else int(zoom) if re.fullmatch(r"\d+", zoom) else 1)
 
 
+def _context():
+    """The figure processes' start method: forked from the fork server, with
+    morphwing's figure modules added to its preload (``_figure_preload``,
+    which imports matplotlib once for all of them), where the system has
+    one; else spawned. A fork server already running in this process keeps
+    its own preload, and the processes then import matplotlib each."""
+    if "forkserver" not in multiprocessing.get_all_start_methods():
+        return multiprocessing.get_context("spawn")
+    from multiprocessing import forkserver
+
+    ctx = multiprocessing.get_context("forkserver")
+    preload = list(getattr(getattr(forkserver, "_forkserver", None), "_preload_modules", ["__main__"]))
+    if "morphwing._figure_preload" not in preload:
+        ctx.set_forkserver_preload([*preload, "morphwing._figure_preload"])
+    return ctx
+
+
 class FigureWorkers:
     """Processes that draw a result's figures in parallel (the work of
     :func:`morphwing.plotting.write_result_figures` split by figure).
     Started ahead of the work that makes the result, they import
-    matplotlib meanwhile at a lower priority; use as a context manager, or
-    call :meth:`close` (or :meth:`terminate`). The processes are spawned
-    (they re-import the calling script), so a script creates them under
-    ``if __name__ == "__main__":``, as for any process pool."""
+    matplotlib meanwhile and run at the lowest priority; use as a context
+    manager, or call :meth:`close` (or :meth:`terminate`). They are forked
+    from the fork server (spawned where the system has none) and re-import
+    the calling script, so a script creates them under
+    ``if __name__ == "__main__":``, as for any process pool. A process's
+    fork server starts with the environment of the first process it forks
+    for; morphwing's figure modules are added to its preload, nothing else
+    of it changes."""
+
+    #: Longest wait (s) for the processes' start when they are terminated.
+    START_TIMEOUT = 30.0
 
     def __init__(self, processes: int | None = None) -> None:
         self.processes = max(1, processes or min(2, os.cpu_count() or 1))
         self._pool = None
         self._failed: BaseException | None = None
-        # Where the system has one, a fork server imports matplotlib once
-        # (morphwing._figure_preload) and forks the processes from it warm:
-        # half the start-up work of spawning each, which would otherwise run
-        # beside the caller's own. The pool is made on a thread, since making
-        # it waits for the server's imports.
-        if "forkserver" in multiprocessing.get_all_start_methods():
-            ctx = multiprocessing.get_context("forkserver")
-            ctx.set_forkserver_preload(["morphwing._figure_preload"])
-        else:
-            ctx = multiprocessing.get_context("spawn")
-        self._starting = threading.Thread(target=self._start, args=(ctx,), daemon=True)
+        self._closing = False
+        self._lock = threading.Lock()
+        # The pool is made on a thread: making it waits for the fork server's
+        # imports, which run beside the caller's work (a simulation).
+        self._starting = threading.Thread(target=self._start, args=(_context(),), daemon=True)
         self._starting.start()
 
     def _start(self, ctx) -> None:
         try:
-            self._pool = ctx.Pool(
+            pool = ctx.Pool(
                 self.processes,
                 initializer=_background.start,
                 initargs=("morphwing.figure_workers", "_warm_up"),
             )
-        except BaseException as e:  # raised to the caller by the next call that needs the pool
+        except BaseException as e:  # raised to the caller by the first call that needs the pool
             self._failed = e
+            return
+        with self._lock:
+            if self._closing:  # terminated while starting
+                pool.terminate()
+            else:
+                self._pool = pool
 
     def _ready(self):
         self._starting.join()
@@ -112,7 +137,15 @@ class FigureWorkers:
             k = load.index(min(load))
             groups[k].append(stem)
             load[k] += FIGURES[stem][0]
-        pool = self._ready()
+        try:
+            pool = self._ready()
+        except RuntimeError as e:
+            failure = e
+
+            def failed() -> list[Path]:
+                raise failure
+
+            return failed
         jobs = [pool.apply_async(_draw_group, (result, str(out), aircraft, dpi, g)) for g in groups if g]
 
         def wait() -> list[Path]:
@@ -121,15 +154,24 @@ class FigureWorkers:
         return wait
 
     def close(self) -> None:
-        pool = self._ready()
-        pool.close()
-        pool.join()
-
-    def terminate(self) -> None:
+        """Wait for the figures submitted, then stop the processes (nothing
+        to do if they never started)."""
         self._starting.join()
         if self._pool is not None:
-            self._pool.terminate()
+            self._pool.close()
             self._pool.join()
+
+    def terminate(self) -> None:
+        """Stop the processes now, waiting at most :attr:`START_TIMEOUT` for
+        their start (a pool that starts later is stopped as it comes)."""
+        with self._lock:
+            self._closing = True
+        self._starting.join(self.START_TIMEOUT)
+        with self._lock:
+            pool = self._pool
+        if pool is not None:
+            pool.terminate()
+            pool.join()
 
     def __enter__(self) -> FigureWorkers:
         return self
