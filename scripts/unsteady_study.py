@@ -101,7 +101,8 @@ def turn_peaks(r: mw.SimulationResult) -> dict[str, float]:
     out["roll rate max"] = float(np.degrees(np.abs(r.omega_body[:, 0]).max()))
     out["roll at 2 s"] = float(euler[k, 0])
     out["roll at end"] = float(euler[-1, 0])
-    out["heading change"] = float(euler[-1, 2] - euler[0, 2])
+    heading = np.degrees(np.unwrap(r.euler_angles[:, 2]))
+    out["heading change"] = float(heading[-1] - heading[0])
     out["height lost"] = float(r.position_ned[-1, 2] - r.position_ned[0, 2])
     return out
 

@@ -245,8 +245,9 @@ def _run_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--output-dt",
         type=float,
-        help="spacing of the recorded times, s (default 0.01; for rk4 the multiple of --dt "
-        "nearest it, and --output-dt equal to --dt records every step)",
+        help="spacing of the recorded times, s (default 0.01, rounded to the multiple of --dt "
+        "nearest it; a value given must be a multiple of --dt for rk4, and --output-dt equal to --dt "
+        "records every step)",
     )
     p.add_argument(
         "--format",
@@ -576,7 +577,7 @@ def _run(args: argparse.Namespace) -> int:
     from .io.maneuver import load_maneuver
     from .simulation.run import simulate
 
-    formats = [f.strip() for f in args.format.split(",") if f.strip()]
+    formats = list(dict.fromkeys(f.strip() for f in args.format.split(",") if f.strip()))
     bad = [f for f in formats if f not in ("nc", "csv")]
     if bad or not formats:
         raise InputError(f"--format {args.format!r} is invalid: give nc, csv or nc,csv")
@@ -1228,6 +1229,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except MorphwingError as e:
         print(f"morphwing {args.command}: error: {e}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print(f"morphwing {args.command}: interrupted", file=sys.stderr)
+        return 130
     finally:
         warnings.showwarning = previous
 

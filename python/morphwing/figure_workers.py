@@ -9,6 +9,7 @@ from __future__ import annotations
 import multiprocessing
 import os
 import re
+import signal
 import threading
 from pathlib import Path
 
@@ -71,6 +72,15 @@ def _context():
     preload = list(getattr(getattr(forkserver, "_forkserver", None), "_preload_modules", ["__main__"]))
     if "morphwing._figure_preload" not in preload:
         ctx.set_forkserver_preload([*preload, "morphwing._figure_preload"])
+    if threading.current_thread() is threading.main_thread():
+        # Start the server now, with Ctrl-C ignored (inherited through its
+        # exec): an interrupt while it starts is the caller's to handle, and
+        # its preload takes Python's default handling back once warm.
+        interrupt = signal.signal(signal.SIGINT, signal.SIG_IGN)
+        try:
+            forkserver.ensure_running()
+        finally:
+            signal.signal(signal.SIGINT, interrupt)
     return ctx
 
 
@@ -130,7 +140,9 @@ class FigureWorkers:
 
     def submit(self, result, out, aircraft=None, dpi: int = 110):
         """:meth:`write` without waiting: returns a function that waits for
-        the figures and returns their paths (or raises a process's error)."""
+        the figures and returns their paths (or raises a process's error).
+        ``out`` is made if it does not exist."""
+        Path(out).mkdir(parents=True, exist_ok=True)
         groups: list[list[str]] = [[] for _ in range(self.processes)]
         load = [0.0] * self.processes
         for stem in sorted(FIGURES, key=lambda s: FIGURES[s][0], reverse=True):

@@ -184,6 +184,31 @@ def test_figures_of_a_symmetric_run(gull, tmp_path):
     assert multiprocessing.active_children() == []
 
 
+def test_the_figure_processes_leave_the_programs_other_processes_alone(tmp_path):
+    """The figure processes run at the idle priority with Ctrl-C left to
+    the caller, and draw into a folder they make; the fork server they are
+    forked from forks the program's other processes too, which keep the
+    normal priority and Python's Ctrl-C handling (reference: a process's
+    scheduling policy and signal handlers, os and signal)."""
+    import os
+    import signal
+
+    r = mw.simulate(mw.gull_wing(), "flatten", t_end=0.05, progress=False)
+    for k in range(2):  # a second pool from the same fork server
+        with FigureWorkers(1) as workers:
+            paths = workers.write(r, tmp_path / f"new{k}" / "figures")
+            assert paths and all(p.exists() for p in paths)
+            if hasattr(os, "SCHED_IDLE") and "forkserver" in multiprocessing.get_all_start_methods():
+                assert workers._ready().apply(os.sched_getscheduler, (0,)) == os.SCHED_IDLE
+                assert workers._ready().apply(signal.getsignal, (signal.SIGINT,)) == signal.SIG_IGN
+    if "forkserver" in multiprocessing.get_all_start_methods():
+        with multiprocessing.get_context("forkserver").Pool(1) as pool:
+            if hasattr(os, "SCHED_OTHER"):
+                assert pool.apply(os.sched_getscheduler, (0,)) == os.SCHED_OTHER
+            assert pool.apply(os.nice, (0,)) == os.nice(0)
+            assert pool.apply(signal.getsignal, (signal.SIGINT,)) is signal.default_int_handler
+
+
 def test_a_failed_run_keeps_its_last_accepted_state_between_output_times(gull):
     """Recording every second step, a run that fails keeps the state of the
     last step it accepted (one step before the failure time), not only the
