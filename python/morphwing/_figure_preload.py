@@ -8,10 +8,10 @@ per process.
 The imports run on a thread of their own at the idle priority (Linux sets
 a scheduling policy per thread), so that they take only a core the
 caller's work leaves free, and with Ctrl-C ignored (the caller stops the
-server); the thread ends before the server forks anything, and the
-server's own priority is left as it was and its Ctrl-C handling is
-Python's default (it forks the program's other processes too). Each figure process lowers its
-own priority as it starts."""
+server); the thread ends before the server forks anything. The server's
+own priority is left as it was and its Ctrl-C handling is Python's
+default, since it forks the program's other processes too. Each figure
+process lowers its own priority as it starts."""
 
 import os
 import signal
