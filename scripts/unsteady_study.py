@@ -36,28 +36,36 @@ from morphwing.io.maneuver import parse_maneuver
 JOINTS = ("left_wing", "left_winglet")
 
 
-def maneuver(scale: float) -> mw.Maneuver:
-    """The flattening at 0.5 s and its return at 3.0 s, actuators at
-    ``scale`` times their natural frequency."""
-    moved = ["left_wing", "right_wing", "left_winglet", "right_winglet"]
+def early(name: str, moved: list[str], t_back: float, t_end: float, phases: tuple[str, str], scale=1.0):
+    """``moved`` commanded flat at 0.5 s and back at ``t_back`` of a
+    ``t_end``-s flight from the trim, actuators at ``scale`` times their
+    natural frequency; the phases trimmed, ``phases[0]`` (0.5 s to
+    ``t_back``), ``phases[1]`` (to the end)."""
     return parse_maneuver(
         {
-            "name": "flatten-early",
-            "t_end": 5.0,
+            "name": name,
+            "t_end": t_end,
             "dt": 0.005,
             "trim": {"speed": 70.0, "altitude": 1000.0},
             "actuators": {"omega_scale": scale},
             "command": [
                 {"joints": moved, "t": 0.5, "q_deg": 0.0},
-                {"joints": moved, "t": 3.0, "q_deg": "start"},
+                {"joints": moved, "t": t_back, "q_deg": "start"},
             ],
             "phase": [
                 {"name": "trimmed", "t0": 0.0, "t1": 0.5},
-                {"name": "flattening", "t0": 0.5, "t1": 3.0},
-                {"name": "return", "t0": 3.0, "t1": 5.0},
+                {"name": phases[0], "t0": 0.5, "t1": t_back},
+                {"name": phases[1], "t0": t_back, "t1": t_end},
             ],
         }
     )
+
+
+def maneuver(scale: float) -> mw.Maneuver:
+    """The flattening at 0.5 s and its return at 3.0 s, actuators at
+    ``scale`` times their natural frequency."""
+    moved = ["left_wing", "right_wing", "left_winglet", "right_winglet"]
+    return early("flatten-early", moved, 3.0, 5.0, ("flattening", "return"), scale)
 
 
 TURN_JOINTS = ("left_wing", "left_winglet", "right_wing", "right_winglet")
@@ -66,24 +74,7 @@ TURN_JOINTS = ("left_wing", "left_winglet", "right_wing", "right_winglet")
 def turn_maneuver() -> mw.Maneuver:
     """The shipped turn's morphing (left wing and winglet flat for 1.5 s)
     commanded at 0.5 s of a 6-s flight."""
-    moved = ["left_wing", "left_winglet"]
-    return parse_maneuver(
-        {
-            "name": "turn-early",
-            "t_end": 6.0,
-            "dt": 0.005,
-            "trim": {"speed": 70.0, "altitude": 1000.0},
-            "command": [
-                {"joints": moved, "t": 0.5, "q_deg": 0.0},
-                {"joints": moved, "t": 2.0, "q_deg": "start"},
-            ],
-            "phase": [
-                {"name": "trimmed", "t0": 0.0, "t1": 0.5},
-                {"name": "morphing", "t0": 0.5, "t1": 2.0},
-                {"name": "after", "t0": 2.0, "t1": 6.0},
-            ],
-        }
-    )
+    return early("turn-early", ["left_wing", "left_winglet"], 2.0, 6.0, ("morphing", "after"))
 
 
 def turn_peaks(r: mw.SimulationResult) -> dict[str, float]:

@@ -16,16 +16,21 @@ SCALE = 1.4  # the winglets' step response then exceeds their 300 deg/s limit
 T_CMD = 0.1
 
 
-@pytest.fixture(scope="module")
-def runs():
-    ac = mw.gull_wing()
-    man = Maneuver(
+def winglets() -> Maneuver:
+    """The winglets stepped flat at T_CMD, their actuators SCALE times faster."""
+    return Maneuver(
         "winglets",
         0.3,
         (Command(("left_winglet", "right_winglet"), "step", T_CMD, 0.0),),
         mw.TrimSpec(70.0, 1000.0),
         omega_scale=SCALE,
     )
+
+
+@pytest.fixture(scope="module")
+def runs():
+    ac = mw.gull_wing()
+    man = winglets()
     out = {dt: mw.simulate(ac, man, dt=dt, output_dt=0.01, progress=False) for dt in (0.01, 0.005, 0.0025)}
     return ac, out
 
@@ -112,13 +117,7 @@ def test_a_held_joint_step_is_reused_bit_for_bit(runs, monkeypatch):
 
     rk4 = importlib.import_module("morphwing.integrate.rk4")
     ac, out = runs
-    man = Maneuver(
-        "winglets",
-        0.3,
-        (Command(("left_winglet", "right_winglet"), "step", T_CMD, 0.0),),
-        mw.TrimSpec(70.0, 1000.0),
-        omega_scale=SCALE,
-    )
+    man = winglets()
     recall = rk4._recall
     served = []
 

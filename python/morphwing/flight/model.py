@@ -477,9 +477,9 @@ class FlightModel:
         return qc
 
     def constant_command(self, t: float, dt: float) -> Vector | None:
-        """The command q_c over the step [t, t + dt] of a command of time
-        alone that says it stays constant there (a maneuver's between its
-        events), else None."""
+        """The command q_c (rad or m, one per joint) over the step [t, t +
+        dt] (s) of a command of time alone that says it stays constant there
+        (a maneuver's between its events), else None."""
         if self.commands_take_state:
             return None
         qc = self.command(t, None)  # type: ignore[arg-type]
