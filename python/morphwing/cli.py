@@ -284,7 +284,7 @@ def _run_parser(sub: argparse._SubParsersAction) -> None:
         "--aero",
         choices=("quasi-steady", "quasi-unsteady", "unsteady", "none"),
         help="aerodynamic model (default: the maneuver's, else quasi-steady); unsteady: a wake shed into "
-        "the air every step (RK4, at a step that sheds rows no longer than half the shortest strip chord)",
+        "the air every step (RK4, at a step that sheds a row per 0.1 rad of the fastest mode)",
     )
     p.add_argument(
         "--wake-at",

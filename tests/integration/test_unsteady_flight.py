@@ -15,6 +15,7 @@ import pytest
 from scipy.special import hankel2
 
 import morphwing as mw
+from morphwing.aero.unsteady import check_flight_wake_step
 from morphwing.errors import InputError
 from morphwing.flight import FlightModel, LatticeOptions
 from morphwing.io.aircraft_file import parse_aircraft
@@ -102,17 +103,20 @@ def test_a_steady_flight_is_the_lattices_steady_limit():
     assert forces[0, 4] / (qbar * wing.reference.chord) == pytest.approx(steady.Cm, rel=2e-3)
 
 
-def _plunge_lift(k: float, chordwise: int, periods: int) -> tuple[complex, complex]:
+def _plunge_lift(
+    k: float, chordwise: int, periods: int, row_phase: float | None = None
+) -> tuple[complex, complex]:
     """The first harmonic of the lift per unit span of a wing of aspect ratio
     1000 plunging through the flight kernel (the body's velocity and
     acceleration given, loads_at) over its last two periods, and
     Theodorsen's: L = -pi rho b^2 hddot - 2 pi rho U b C(k) hdot (h up, b the
-    semichord)."""
+    semichord). A row is shed every ``row_phase`` rad of the motion, else
+    every panel chord of travel."""
     b, h0 = 0.5, 0.01
     om = k * U / b
     wing = flying_wing(1000.0, 1.0, chordwise, 1)
     period = 2 * math.pi / om
-    dt = 1.0 / chordwise / U  # one panel chord shed per step
+    dt = row_phase / om if row_phase else 1.0 / chordwise / U
     n = round(periods * period / dt)
     flight = FlightModel(wing, aero="unsteady", dt=dt, steps=n + 1, gravity=False, density=RHO)
     fields = dict(flight.record_fields())
@@ -162,6 +166,26 @@ def test_plunge_through_the_kernel_at_high_frequency_converges_to_theodorsen(k):
     assert abs(errors[1]) < 0.01
     assert abs(math.degrees(np.angle(got / exact))) < 1.0
     assert abs(errors[0]) / abs(errors[1]) > 1.6
+
+
+@pytest.mark.parametrize("k", [0.02, 0.1])
+def test_plunge_on_rows_of_a_tenth_of_a_radian_is_theodorsens(k):
+    """docs/physics.md section 5, the unsteady lattice in flight: a flight's
+    rows need only resolve its motion. Shed every 0.1 rad of the motion's
+    phase (rows of 2.5 chords at k = 0.02, half a chord at 0.1), a wing of
+    aspect ratio 1000 plunging through the flight kernel lifts as
+    Theodorsen's airfoil (1935, NACA Report 496) to 1.5 % in amplitude and 1
+    degree in phase (measured 0.28 % and 0.21 deg, 1.11 % and 0.01 deg), and
+    its error is first order in the rows' length: rows of 0.05 rad divide it
+    by more than 1.5 (measured 1.65 and 2.1)."""
+    errors = []
+    for phase in (0.1, 0.05):
+        got, exact = _plunge_lift(k, 8, periods=4, row_phase=phase)
+        errors.append(abs(got) / abs(exact) - 1.0)
+        if phase == 0.1:
+            assert abs(errors[0]) < 0.015
+            assert abs(math.degrees(np.angle(got / exact))) < 1.0
+    assert abs(errors[0]) / abs(errors[1]) > 1.5
 
 
 def test_energy_balance_with_the_unsteady_loads(coarse_gull):
@@ -243,13 +267,14 @@ def test_a_trimmed_unsteady_flight_holds_its_trim(coarse_gull):
     """Trimmed on the unsteady lattice's steady flight (its wake laid along
     the flight path), the coarse gull-wing holds its trim on that lattice:
     a fixed point of the coupled flight, accelerations below 1e-9 of g over
-    0.1 s of the default step (the largest that sheds rows of half the
-    shortest strip chord)."""
-    tr = mw.trim(coarse_gull, 70.0, 1000.0, aero="unsteady", dt=1.0 / 600)
+    0.1 s of the default step (5 ms: the actuators, at |lambda| = 10 1/s the
+    fastest mode, allow 10 ms)."""
+    tr = mw.trim(coarse_gull, 70.0, 1000.0, aero="unsteady", dt=0.005)
     held = mw.simulate(coarse_gull, None, t_end=0.1, aero="unsteady", trim=tr, progress=False)
     assert np.abs(held.velocity_dot_body).max() < 1e-9 * 9.81
     assert np.abs(held.omega_dot_body).max() < 1e-9 * 9.81
-    assert held.attrs["aero"] == "unsteady" and held.attrs["dt"] == pytest.approx(1.0 / 600)
+    assert held.attrs["aero"] == "unsteady" and held.attrs["dt"] == pytest.approx(0.005)
+    assert "0.05 rad of the fastest mode, actuator" in held.attrs["wake"]
 
 
 def test_bad_input_is_refused_with_the_rule(coarse_gull):
@@ -257,8 +282,12 @@ def test_bad_input_is_refused_with_the_rule(coarse_gull):
     lattice the unsteady model covers; each refusal names the rule."""
     with pytest.raises(InputError, match="method = 'RK45' is invalid with aero = 'unsteady'"):
         mw.simulate(coarse_gull, "flatten", t_end=0.1, aero="unsteady", method="RK45", progress=False)
-    with pytest.raises(InputError, match=r"dt = 0.005 s is too large for the wake.*use dt <= 0.00175 s"):
-        mw.simulate(coarse_gull, "flatten", t_end=0.1, dt=0.005, aero="unsteady", progress=False)
+    phase = (
+        r"dt = 0.02 s is too large for the wake: each row spans 0.2 rad of the aircraft's fastest mode "
+        r"\(actuator .*, \|lambda\| = 10 1/s\), more than 0.1; use dt <= 0.01 s"
+    )
+    with pytest.raises(InputError, match=phase):
+        mw.simulate(coarse_gull, "flatten", t_end=0.1, dt=0.02, aero="unsteady", progress=False)
     with pytest.raises(InputError, match="the unsteady lattice sheds one wake row per step"):
         FlightModel(coarse_gull, aero="unsteady")
     with pytest.raises(InputError, match="mode = 'unsteadyy' is invalid"):
@@ -274,9 +303,12 @@ def test_bad_input_is_refused_with_the_rule(coarse_gull):
     stepped = LatticeOptions(mode="unsteady", wake=mw.WakeOptions(step=0.0015))
     with pytest.raises(InputError, match=r"wake.step = 0.0015 s is invalid: it must divide t_end = 0.05 s"):
         mw.simulate(coarse_gull, "flatten", t_end=0.05, aero=stepped, progress=False)
-    long_rows = LatticeOptions(mode="unsteady", wake=mw.WakeOptions(step=0.005))
-    with pytest.raises(InputError, match=r"wake.step = 0.005 s is too large for the wake.*use wake.step <="):
+    long_rows = LatticeOptions(mode="unsteady", wake=mw.WakeOptions(step=0.025))
+    with pytest.raises(InputError, match=r"wake.step = 0.025 s is too large.*use wake.step <= 0.01"):
         mw.simulate(coarse_gull, "flatten", t_end=0.05, aero=long_rows, progress=False)
+    # a slow aircraft's rows: at most four shortest strip chords
+    with pytest.raises(InputError, match=r"dt = 0.02 s .* 1.4 m long, more than 4 of the shortest strip"):
+        check_flight_wake_step(0.02, 70.0, np.array([0.3, 0.5]), (1.0, "phugoid"))
     data = tomllib.loads((Path(mw.__file__).parent / "data" / "gull_wing.toml").read_text())
     data["surface"][0]["wake"] = False
     with pytest.raises(InputError, match="wake = false"):
@@ -329,14 +361,14 @@ def test_a_free_wake_sinks_behind_the_flying_aircraft(coarse_gull):
     the flow is the downwash: flown 0.05 s on a free wake, the gull-wing's
     wake rows shed in flight lie below (NED z larger) those of the same
     flight's prescribed wake, the older the lower (by 9 cm after 0.05 s,
-    measured), while the aircraft's
+    measured; 2-ms rows, 25 of them), while the aircraft's
     motion differs by less than 1e-3 of its speed (the downwash moves the
     wake, not the lift)."""
     free = LatticeOptions(mode="unsteady", wake=mw.WakeOptions(free=True))
     runs = {}
     for name, aero in (("free", free), ("prescribed", "unsteady")):
         runs[name] = mw.simulate(
-            coarse_gull, "flatten", t_end=0.05, aero=aero, wake_at=[0.05], progress=False
+            coarse_gull, "flatten", t_end=0.05, dt=0.002, aero=aero, wake_at=[0.05], progress=False
         )
     a, b = runs["free"].wakes[0.05], runs["prescribed"].wakes[0.05]
     # the rows shed in flight, within 0.05 s of travel of the shedding line

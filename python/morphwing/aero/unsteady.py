@@ -44,6 +44,18 @@ VectorFn = Callable[[float], Any]
 #: measured against the step).
 MAX_SHED_CHORDS = 0.5
 
+#: In flight, the largest phase of the aircraft's fastest mode per wake row,
+#: rad (a step of at most MAX_ROW_PHASE / |lambda|max): a flight that starts
+#: from a steady flight sheds vorticity no faster than its modes and its
+#: actuators move it, so its rows need only resolve their wavelength
+#: (docs/physics.md, section 5, the unsteady lattice in flight, gives the
+#: error measured against the row's phase).
+MAX_ROW_PHASE = 0.1
+
+#: In flight, the longest wake row, in shortest strip chords: the shedding
+#: lines lie a quarter of a row behind the trailing edges.
+MAX_FLIGHT_ROW_CHORDS = 4.0
+
 
 @dataclass(frozen=True)
 class WakeOptions:
@@ -306,26 +318,67 @@ def wake_core_radius(aircraft: Aircraft, wake: WakeOptions, q: Vector | None = N
     return 0.05 * float(strip_chords(aircraft, q).mean()) if wake.free else 0.0
 
 
-def largest_wake_step(speed: float, chords: Vector) -> float:
+def largest_wake_step(speed: float, chords: Vector, most_chords: float = MAX_SHED_CHORDS) -> float:
     """The largest step (s) at which a flight at ``speed`` (m/s) sheds rows no
-    longer than :data:`MAX_SHED_CHORDS` of the shortest of ``chords``
-    (m), rounded down to three digits."""
-    most = MAX_SHED_CHORDS * float(np.min(chords)) / speed
+    longer than ``most_chords`` (default :data:`MAX_SHED_CHORDS`) of the
+    shortest of ``chords`` (m), rounded down to three digits."""
+    return _three_digits(most_chords * float(np.min(chords)) / speed)
+
+
+def _three_digits(most: float) -> float:
+    """``most`` rounded down to three significant digits (its last bits'
+    round-off forgiven: 0.1 / 10.000000000000004 is 0.01)."""
+    most *= 1.0 + 1e-9
     e = 10.0 ** (math.floor(math.log10(most)) - 2)
     return math.floor(most / e) * e
 
 
-def check_wake_step(dt: float, speed: float, chords: Vector, name: str = "dt") -> None:
+def check_wake_step(
+    dt: float, speed: float, chords: Vector, name: str = "dt", most_chords: float = MAX_SHED_CHORDS
+) -> None:
     """Refuse a step ``dt`` (s; the key ``name``) whose wake rows at
-    ``speed`` (m/s) are longer than :data:`MAX_SHED_CHORDS` of the shortest
-    strip chord (``chords``, m), naming the step to use."""
+    ``speed`` (m/s) are longer than ``most_chords`` (default
+    :data:`MAX_SHED_CHORDS`) of the shortest strip chord (``chords``, m),
+    naming the step to use."""
     shed = speed * dt
-    if shed > MAX_SHED_CHORDS * float(np.min(chords)):
+    if shed > most_chords * float(np.min(chords)) * (1.0 + 1e-9):
         raise InputError(
             f"{name} = {dt:g} s is too large for the wake: each step sheds a row |V| {name} = {shed:.4g} m "
-            f"long, more than {MAX_SHED_CHORDS:g} of the shortest strip chord ({float(np.min(chords)):.4g} "
-            f"m); use {name} <= {largest_wake_step(speed, chords):.4g} s"
+            f"long, more than {most_chords:g} of the shortest strip chord ({float(np.min(chords)):.4g} "
+            f"m); use {name} <= {largest_wake_step(speed, chords, most_chords):.4g} s"
         )
+
+
+def largest_flight_wake_step(speed: float, chords: Vector, fastest: float | None) -> float:
+    """The largest wake step (s) of a flight at ``speed`` (m/s) whose
+    fastest mode is ``fastest`` (|lambda|, 1/s): :data:`MAX_ROW_PHASE` of
+    it per row and rows no longer than :data:`MAX_FLIGHT_ROW_CHORDS` of the
+    shortest of ``chords`` (m); without a mode (``None`` or 0), the
+    impulsive start's rule, :func:`largest_wake_step`. Rounded down to three
+    digits."""
+    if not fastest:
+        return largest_wake_step(speed, chords)
+    return _three_digits(min(MAX_ROW_PHASE / fastest, MAX_FLIGHT_ROW_CHORDS * float(np.min(chords)) / speed))
+
+
+def check_flight_wake_step(
+    dt: float, speed: float, chords: Vector, fastest: tuple[float, str] | None, name: str = "dt"
+) -> None:
+    """Refuse a flight's wake step ``dt`` (s; the key ``name``) at ``speed``
+    (m/s) longer than :func:`largest_flight_wake_step` allows, ``fastest``
+    the fastest mode (|lambda| in 1/s, its name) or ``None`` (then
+    :func:`check_wake_step`), naming the rule and the step to use."""
+    if not fastest or not fastest[0]:
+        check_wake_step(dt, speed, chords, name)
+        return
+    lam, mode = fastest
+    use = f"use {name} <= {largest_flight_wake_step(speed, chords, lam):.4g} s"
+    if lam * dt > MAX_ROW_PHASE * (1.0 + 1e-9):
+        raise InputError(
+            f"{name} = {dt:g} s is too large for the wake: each row spans {lam * dt:.3g} rad of the "
+            f"aircraft's fastest mode ({mode}, |lambda| = {lam:.4g} 1/s), more than {MAX_ROW_PHASE:g}; {use}"
+        )
+    check_wake_step(dt, speed, chords, name, MAX_FLIGHT_ROW_CHORDS)
 
 
 def fly_prescribed(

@@ -28,7 +28,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..aero.steady import ALPHA_LIMIT_DEG
-from ..aero.unsteady import check_wake_step, strip_chords
+from ..aero.unsteady import MAX_FLIGHT_ROW_CHORDS, check_wake_step, strip_chords
 from ..description.aircraft import Aircraft
 from ..description.atmosphere import G0, isa
 from ..errors import ConfigError, InputError, TrimError
@@ -142,7 +142,9 @@ def trim(
             ``"unsteady"``, the unsteady lattice's steady flight (its wake
             laid along the flight path, rings instead of horseshoes: the
             state an unsteady flight starts from at rest), with ``dt`` the
-            wake's step (its rows' length) and ``wake`` its
+            wake's step (its rows' length, at most four shortest strip
+            chords; the flight to come must take the same step for the trim
+            to be its fixed point) and ``wake`` its
             :class:`~morphwing.WakeOptions` (those of the flight to come).
     """
     if aero not in ("quasi-steady", "unsteady"):
@@ -188,7 +190,11 @@ def trim(
             raise InputError(
                 f"dt = {dt!r} is invalid: the unsteady lattice's trim needs its wake step, > 0 s"
             )
-        check_wake_step(float(dt), float(speed), strip_chords(aircraft, q0))
+        # a steady wake's rows all carry their strip's circulation: only the
+        # shedding lines, a quarter of a row behind the trailing edges, move
+        # with dt, as a flight's may
+        chords = strip_chords(aircraft, q0)
+        check_wake_step(float(dt), float(speed), chords, most_chords=MAX_FLIGHT_ROW_CHORDS)
         lattice = (
             "unsteady" if wake is None else LatticeOptions(mode="unsteady", wake=replace(wake, step=None))
         )

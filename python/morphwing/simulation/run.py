@@ -40,6 +40,7 @@ the result up to that time, otherwise the result is returned with
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import warnings
 from collections.abc import Callable, Mapping, Sequence
@@ -48,11 +49,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..aero.unsteady import check_wake_step, largest_wake_step, strip_chords
+from ..aero.unsteady import check_flight_wake_step, largest_flight_wake_step, strip_chords
 from ..description.aircraft import FLIGHT_AERO_MODES, Aircraft
 from ..description.commands import JointCommands
 from ..errors import InputError, MorphwingWarning, SimulationError
 from ..flight.model import FlightModel, LatticeOptions
+from ..flight.stability import linearize
 from ..flight.trim import ALPHA_LIMIT_DEG, TrimResult
 from ..flight.trim import trim as trim_aircraft
 from ..integrate.rk4 import rk4_stable_step
@@ -136,13 +138,53 @@ def _check_step(aircraft: Aircraft, dt: float, omega_scale: float) -> None:
         )
 
 
-def _wake_attr(aero: str | LatticeOptions) -> str:
-    """How the run's wake is modelled, for its attributes."""
+def _fastest_mode(
+    aircraft: Aircraft, start: Any, omega_scale: float, alpha_limit_deg: float
+) -> tuple[float, str] | None:
+    """The largest |eigenvalue| (1/s) of the aircraft linearized on the
+    quasi-steady lattice at ``start`` (a ``TrimSpec``, trimmed there, a
+    ``TrimResult`` or a state mapping), its actuators' frequencies times
+    ``omega_scale``, and that mode's name; None when there is no such point
+    (no trim, no airspeed): the wake's rows then follow the impulsive
+    start's rule."""
+    if omega_scale != 1.0:  # the frequencies the flight's actuators have
+        aircraft = dataclasses.replace(
+            aircraft,
+            actuators=tuple(
+                dataclasses.replace(a, omega=a.omega * omega_scale)
+                if a.omega is not None and (a.kind == "ideal" or (a.kind == "servo" and a.kp is None))
+                else a
+                for a in aircraft.actuators
+            ),
+        )
+    try:
+        if isinstance(start, TrimSpec):
+            start = trim_aircraft(aircraft, start.speed, start.altitude, alpha_limit_deg=alpha_limit_deg)
+        modes = linearize(aircraft, start).modes()
+    except (InputError, SimulationError, np.linalg.LinAlgError):
+        return None
+    if not modes:
+        return None
+    fastest = max(modes, key=lambda m: abs(m.eigenvalue))
+    lam = abs(fastest.eigenvalue)
+    return (lam, fastest.name) if math.isfinite(lam) and lam > 0.0 else None
+
+
+def _wake_attr(
+    aero: str | LatticeOptions, step: float = 0.0, fastest: tuple[float, str] | None = None
+) -> str:
+    """How the run's wake is modelled, for its attributes: shed every
+    ``step`` s against the fastest mode ``fastest``."""
     mode = aero if isinstance(aero, str) else aero.mode
     if mode != "unsteady":
         return "along -x of the body frame"
     free = isinstance(aero, LatticeOptions) and aero.wake is not None and aero.wake.free
-    return "shed into the air every step, " + (
+    against = (
+        f"{fastest[0] * step:.3g} rad of the fastest mode, {fastest[1]} at |lambda| {fastest[0]:.4g} 1/s"
+        if fastest
+        else "no mode known: rows of at most half the shortest strip chord"
+    )
+    return f"shed into the air every {step:g} s ({against}), " + (
         "free (moved by the induced velocity)" if free else "prescribed"
     )
 
@@ -178,8 +220,10 @@ def simulate(
         t_end: duration, s (default: the maneuver's).
         dt: RK4 step, s (default: the maneuver's, else 0.005; with
             ``aero="unsteady"`` that step divided by the smallest whole number
-            that sheds wake rows no longer than half the shortest strip chord
-            at the starting speed).
+            that sheds a wake row per 0.1 rad of the aircraft's fastest mode,
+            linearized at the start, and rows of at most four shortest strip
+            chords; half a strip chord when no mode is known:
+            docs/physics.md section 5, the unsteady lattice in flight).
         aero: ``"quasi-steady"`` (default), ``"quasi-unsteady"``,
             ``"unsteady"`` (a wake shed into the air every step, RK4 only),
             ``"none"``, or :class:`~morphwing.flight.LatticeOptions` (the
@@ -275,13 +319,17 @@ def simulate(
     wake = aero.wake if isinstance(aero, LatticeOptions) else None
     shed_step = wake.step if wake is not None else None
 
-    def wake_step(speed: float, q: Vector) -> None:
+    fastest: tuple[float, str] | None = None  # the start's fastest mode, for the wake's step
+
+    def wake_step(speed: float, q: Vector, start: Any) -> None:
         """The unsteady lattice's step at ``speed``: the given one checked,
-        else the maneuver's divided until its rows are short enough."""
-        nonlocal dt, output_dt, stepped
+        else the maneuver's divided until its rows are short enough, against
+        the fastest mode of the aircraft linearized at ``start``."""
+        nonlocal dt, output_dt, stepped, fastest
         chords = strip_chords(aircraft, q)
+        fastest = _fastest_mode(aircraft, start, man.omega_scale if man is not None else 1.0, alpha_limit_deg)
         if shed_step is not None:
-            check_wake_step(shed_step, speed, chords, name="wake.step")
+            check_flight_wake_step(shed_step, speed, chords, fastest, name="wake.step")
             k = t_end / shed_step
             if abs(k - round(k)) > 1e-9 * max(k, 1.0):
                 raise InputError(
@@ -293,16 +341,16 @@ def simulate(
                 if not output_given:
                     output_dt = dt * max(1, round(OUTPUT_DT / dt))
         elif dt_given:
-            check_wake_step(dt, speed, chords)
+            check_flight_wake_step(dt, speed, chords, fastest)
         elif speed > 0.0:
-            dt /= math.ceil(dt / largest_wake_step(speed, chords) - 1e-9)
+            dt /= math.ceil(dt / largest_flight_wake_step(speed, chords, fastest and fastest[0]) - 1e-9)
             if not output_given:
                 output_dt = dt * max(1, round(OUTPUT_DT / dt))
         stepped = True
 
     if isinstance(spec, TrimSpec):
         if mode == "unsteady":
-            wake_step(spec.speed, aircraft.q0)
+            wake_step(spec.speed, aircraft.q0, spec)
         trimmed = trim_aircraft(
             aircraft,
             spec.speed,
@@ -370,12 +418,16 @@ def simulate(
     if mode == "unsteady":
         speed = float(np.linalg.norm(state["velocity_body"]))
         if not stepped:
-            wake_step(speed, q_start)
+            keys = ("attitude", "velocity_body", "omega_body", "q", "qdot", "position_ned")
+            start = {k: state[k] for k in keys}
+            start["thrust"] = 0.0 if callable(thrust_value) else float(thrust_value)
+            wake_step(speed, q_start, start)
         else:  # chosen at the trim; the state may differ from it (initial=)
-            check_wake_step(
+            check_flight_wake_step(
                 shed_step or dt,
                 speed,
                 strip_chords(aircraft, q_start),
+                fastest,
                 name="wake.step" if shed_step else "dt",
             )
     flight = FlightModel(
@@ -404,7 +456,7 @@ def simulate(
         "t_end": t_end,
         "gravity": int(bool(gravity)),
         "hessian": int(bool(hessian)),
-        "wake": _wake_attr(aero),
+        "wake": _wake_attr(aero, shed_step or dt, fastest),
         "omega_scale": man.omega_scale if man is not None else 1.0,
         "phases": [[p.name, p.t0, p.t1] for p in man.phases] if man is not None else [],
         # the load-driven joints' drives (servo, spring, free), by joint
