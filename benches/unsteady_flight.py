@@ -2,8 +2,9 @@
 in one process: the shipped ``flatten`` maneuver's first ``--t-end`` seconds
 of a held, trimmed flight and ``--t-end`` seconds of the flattening (the
 maneuver with its commands moved to 0.1 s), each on both lattices at their
-default steps (5 ms quasi-steady; the unsteady lattice's step sheds rows of
-half the shortest strip chord, 1.25 ms at 70 m/s). Prints the wall time per
+default step (the maneuver's 10 ms, which the unsteady lattice keeps for the
+gull-wing: a wake row per 0.1 rad of its fastest mode, the actuators at 10
+rad/s). Prints the wall time per
 second of flight, its ratio to the quasi-steady one, and the time per RK4
 step and per evaluation of the unsteady kernel (each trim, on its own
 lattice, timed apart). Medians of alternating runs.
@@ -27,7 +28,7 @@ def flattening(t_end: float) -> mw.Maneuver:
         {
             "name": "flattening",
             "t_end": t_end,
-            "dt": 0.005,
+            "dt": 0.01,
             "trim": {"speed": 70.0, "altitude": 1000.0},
             "command": [{"joints": moved, "t": 0.1, "q_deg": 0.0}],
         }
@@ -43,7 +44,7 @@ def main() -> None:
     t0 = time.perf_counter()
     trims = {"quasi-steady": mw.trim(ac, 70.0, 1000.0)}
     t1 = time.perf_counter()
-    trims["unsteady"] = mw.trim(ac, 70.0, 1000.0, aero="unsteady", dt=0.00125)
+    trims["unsteady"] = mw.trim(ac, 70.0, 1000.0, aero="unsteady", dt=0.01)
     t2 = time.perf_counter()
     print(f"trim: quasi-steady {t1 - t0:.2f} s, unsteady {t2 - t1:.2f} s (not in the times below)")
     cases = {"held": "flatten", "flattening": flattening(args.t_end)}

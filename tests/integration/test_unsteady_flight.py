@@ -360,8 +360,8 @@ def test_a_free_wake_sinks_behind_the_flying_aircraft(coarse_gull):
     """Helmholtz: a free wake moves with the flow, and behind a lifting wing
     the flow is the downwash: flown 0.05 s on a free wake, the gull-wing's
     wake rows shed in flight lie below (NED z larger) those of the same
-    flight's prescribed wake, the older the lower (by 9 cm after 0.05 s,
-    measured; 2-ms rows, 25 of them), while the aircraft's
+    flight's prescribed wake, the older the lower (by 10 cm after 0.05 s
+    on 2-ms rows, measured), while the aircraft's
     motion differs by less than 1e-3 of its speed (the downwash moves the
     wake, not the lift)."""
     free = LatticeOptions(mode="unsteady", wake=mw.WakeOptions(free=True))

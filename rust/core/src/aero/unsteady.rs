@@ -51,6 +51,16 @@ pub struct UnsteadyOptions {
 /// along the joints' motion, in shortest bound-leg lengths.
 const SHIFT: f64 = 1e-5;
 
+/// Joints whose lattice points move, and change their speed over a wake
+/// step, by less than this fraction of the air's speed have settled: the
+/// motion's share of the circulations and of their rate is below 1e-9 of
+/// the air's.
+const STILL: f64 = 1e-9;
+
+/// A settled shape is held until a lattice point has moved from it by more
+/// than this many shortest bound legs (each new shape is factored afresh).
+const SETTLED: f64 = 1e-9;
+
 /// The unsteady lattice as the flight kernel's aerodynamic stage.
 #[derive(Debug)]
 pub struct Unsteady {
@@ -73,6 +83,8 @@ pub struct Unsteady {
     /// instant with its joints moved on.
     corners: [Vec<f64>; 2],
     rates: [Vec<f64>; 2],
+    /// The corners of the shape settled joints hold (empty while they move).
+    settled: Vec<f64>,
     /// The last evaluation: the potential-jump rates at zero body
     /// acceleration (`n`) and per unit acceleration (`n x 6`), the density,
     /// the Kutta-Joukowski forces and the bound circulations.
@@ -178,6 +190,7 @@ impl Unsteady {
             poses,
             corners: [vec![0.0; 12 * n], vec![0.0; 12 * n]],
             rates: [vec![0.0; 12 * n], vec![0.0; 12 * n]],
+            settled: Vec::new(),
             jump0: vec![0.0; n],
             jump_units: vec![0.0; 6 * n],
             density: None,
@@ -227,6 +240,38 @@ impl Unsteady {
     fn solve(&mut self, m: &Motion<'_>, rate: bool) -> CoreResult<()> {
         let nj = m.q.len();
         self.pose_corners(0, m.q, m.qdot)?;
+        let fastest = |rates: &[f64]| {
+            rates
+                .chunks(3)
+                .map(|u| dot([u[0], u[1], u[2]], [u[0], u[1], u[2]]).sqrt())
+                .fold(0.0f64, f64::max)
+        };
+        let speed = fastest(&self.rates[0]);
+        // the lattice points' accelerations along the joints' (slot 1 is
+        // the shifted shape's scratch)
+        let accel = if m.qddot.iter().any(|&v| v != 0.0) {
+            self.pose_corners(1, m.q, m.qddot)?;
+            fastest(&self.rates[1])
+        } else {
+            0.0
+        };
+        // joints that have settled move no lattice point by what a solve
+        // resolves: held, at the shape they settled at until it moves on
+        let still = STILL * dot(m.velocity, m.velocity).sqrt();
+        let moving = speed > still || accel * self.options.dt > still;
+        if moving {
+            self.settled.clear();
+        } else if self.settled.len() == self.corners[0].len()
+            && self
+                .settled
+                .iter()
+                .zip(&self.corners[0])
+                .all(|(a, b)| (a - b).abs() <= SETTLED * self.shortest)
+        {
+            self.corners[0].copy_from_slice(&self.settled);
+        } else {
+            self.settled.clone_from(&self.corners[0]);
+        }
         if self.offsets.is_empty() {
             let pose = make_pose(&self.corners[0], &self.rates[0], m, m.rotation, m.position);
             let offsets = self.lattice.shed_offsets(&pose, self.options.dt)?;
@@ -255,15 +300,10 @@ impl Unsteady {
             )
         };
         let a1 = advance(1.0);
-        let moving = m.qdot.iter().chain(m.qddot).any(|&v| v != 0.0);
         let mut h = 0.0;
         if moving {
             // no lattice point moving more than SHIFT shortest legs (joints
             // at rest but accelerating: the difference is exact for any h)
-            let speed = self.rates[0]
-                .chunks(3)
-                .map(|u| dot([u[0], u[1], u[2]], [u[0], u[1], u[2]]).sqrt())
-                .fold(0.0f64, f64::max);
             h = if speed > 0.0 {
                 SHIFT * self.shortest / speed
             } else {
@@ -421,6 +461,7 @@ impl Aerodynamics for Unsteady {
     fn restart(&mut self) {
         self.offsets.clear();
         self.density = None;
+        self.settled.clear();
     }
 
     fn wake(&self) -> Option<(Vec<f64>, Vec<f64>, usize)> {
