@@ -240,7 +240,12 @@ def _run_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("maneuver", help="a shipped maneuver name or a maneuver TOML file")
     p.add_argument("--aircraft", help="aircraft TOML file, or gull-wing (the default: the paper's gull-wing)")
     p.add_argument("--out", type=Path, help="output folder (default: results/<maneuver>)")
-    p.add_argument("--dt", type=float, help="RK4 step, s (default: the maneuver's, else 0.005)")
+    p.add_argument(
+        "--dt",
+        type=float,
+        help="RK4 step, s (default: the maneuver's, else 0.005; with --aero unsteady divided until the "
+        "wake sheds a row per 0.1 rad of the fastest mode)",
+    )
     p.add_argument("--t-end", type=float, help="duration, s (default: the maneuver's)")
     p.add_argument(
         "--output-dt",
