@@ -243,8 +243,8 @@ def _run_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--dt",
         type=float,
-        help="RK4 step, s (default: the maneuver's, else 0.005; with --aero unsteady divided until the "
-        "wake sheds a row per 0.1 rad of the fastest mode)",
+        help="RK4 step, s (default: the maneuver's, else 0.005; with --aero unsteady that default divided "
+        "until the wake sheds a row per 0.1 rad of the fastest mode)",
     )
     p.add_argument("--t-end", type=float, help="duration, s (default: the maneuver's)")
     p.add_argument(

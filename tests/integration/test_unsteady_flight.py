@@ -19,6 +19,7 @@ from morphwing.aero.unsteady import check_flight_wake_step
 from morphwing.errors import InputError
 from morphwing.flight import FlightModel, LatticeOptions
 from morphwing.io.aircraft_file import parse_aircraft
+from morphwing.io.maneuver import parse_maneuver
 from reference.dynamics import element_masses, kinetic_energy
 
 RHO = 1.2
@@ -277,6 +278,74 @@ def test_a_trimmed_unsteady_flight_holds_its_trim(coarse_gull):
     assert "0.05 rad of the fastest mode, actuator" in held.attrs["wake"]
 
 
+def test_settled_joints_hold_their_shape(coarse_gull):
+    """docs/physics.md section 5, the unsteady lattice in flight: joints
+    whose lattice points move slower than 1e-9 of the air's speed have
+    settled, and their shape is factored once. The wings commanded flat at
+    0 s settle within 3 s (an actuator at 10 rad/s, zeta 0.8): flown on to
+    3.5 s the flight factors no new shape after 3 s, where a moving shape
+    factors one at each evaluation or two (measured: 510 shapes by 3 s, and
+    by 3.5 s)."""
+    man = parse_maneuver(
+        {
+            "name": "settle",
+            "t_end": 3.5,
+            "dt": 0.01,
+            "trim": {"speed": 70.0, "altitude": 1000.0},
+            "command": [{"joints": ["left_wing", "right_wing"], "t": 0.0, "q_deg": 0.0}],
+        }
+    )
+    shapes = {}
+    for t_end in (3.0, 3.5):
+        r = mw.simulate(coarse_gull, man, t_end=t_end, aero="unsteady", progress=False)
+        shapes[t_end] = r.attrs["lattice_stats"]["factorizations"]
+    assert shapes[3.0] > 300  # the 300 steps' moving shapes
+    assert shapes[3.5] == shapes[3.0]
+
+
+def test_the_wake_is_paced_by_the_fastest_mode_at_the_maneuvers_bandwidth():
+    """docs/physics.md section 5: the wake's step follows the fastest mode
+    of the aircraft linearized at its start, the actuators at the maneuver's
+    bandwidth (section 4: lambda = omega (-zeta +- i sqrt(1 - zeta^2)),
+    |lambda| = omega). The gull-wing's actuators at 10 rad/s outpace its
+    short period; at half their bandwidth (5 rad/s) the short period, |lambda|
+    6.5 1/s (modes_table at 70 m/s), does. Its 0.1 rad would allow 15 ms,
+    rows of 1.07 m at 70 m/s: four shortest strip chords (0.2283 m) cap
+    them at 13 ms."""
+    from morphwing.aero.unsteady import largest_flight_wake_step, strip_chords
+    from morphwing.io.maneuver import TrimSpec
+    from morphwing.simulation.run import _fastest_mode
+
+    ac = mw.gull_wing()
+    lam, name = _fastest_mode(ac, TrimSpec(70.0, 1000.0), 1.0, 20.0)
+    assert lam == pytest.approx(10.0, rel=1e-12) and name.startswith("actuator")
+    lam, name = _fastest_mode(ac, TrimSpec(70.0, 1000.0), 0.5, 20.0)
+    assert name == "short period" and 5.0 < lam < 8.0
+    assert 0.1 / lam > 0.015
+    chords = strip_chords(ac)
+    assert largest_flight_wake_step(70.0, chords, lam) == pytest.approx(0.013)
+    assert 4.0 * chords.min() / 70.0 == pytest.approx(0.013, abs=5e-5)
+
+
+def test_without_airspeed_the_rows_follow_the_chord(coarse_gull):
+    """docs/physics.md section 5: with no airspeed there is no flight mode
+    to pace the wake, and the step keeps the impulsive start's rule (the
+    attributes say which rule chose it). The aircraft then falls, and the
+    run stops at the lattice's range in alpha."""
+    r = mw.simulate(
+        coarse_gull,
+        None,
+        aero="unsteady",
+        trim=False,
+        initial={"altitude": 100.0},
+        t_end=0.02,
+        progress=False,
+        raise_on_failure=False,
+    )
+    assert "no mode known: rows of at most half the shortest strip chord" in r.attrs["wake"]
+    assert r.status == "failed" and "angle of attack" in r.failure_reason
+
+
 def test_bad_input_is_refused_with_the_rule(coarse_gull):
     """An unsteady flight needs a fixed step that sheds short rows and a
     lattice the unsteady model covers; each refusal names the rule."""
@@ -307,7 +376,7 @@ def test_bad_input_is_refused_with_the_rule(coarse_gull):
     with pytest.raises(InputError, match=r"wake.step = 0.025 s is too large.*use wake.step <= 0.01"):
         mw.simulate(coarse_gull, "flatten", t_end=0.05, aero=long_rows, progress=False)
     # a slow aircraft's rows: at most four shortest strip chords
-    with pytest.raises(InputError, match=r"dt = 0.02 s .* 1.4 m long, more than 4 of the shortest strip"):
+    with pytest.raises(InputError, match=r"dt = 0.02 s .* 1.4 m long, more than 4 times the shortest"):
         check_flight_wake_step(0.02, 70.0, np.array([0.3, 0.5]), (1.0, "phugoid"))
     data = tomllib.loads((Path(mw.__file__).parent / "data" / "gull_wing.toml").read_text())
     data["surface"][0]["wake"] = False

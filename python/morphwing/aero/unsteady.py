@@ -344,7 +344,7 @@ def check_wake_step(
     if shed > most_chords * float(np.min(chords)) * (1.0 + 1e-9):
         raise InputError(
             f"{name} = {dt:g} s is too large for the wake: each step sheds a row |V| {name} = {shed:.4g} m "
-            f"long, more than {most_chords:g} of the shortest strip chord ({float(np.min(chords)):.4g} "
+            f"long, more than {most_chords:g} times the shortest strip chord ({float(np.min(chords)):.4g} "
             f"m); use {name} <= {largest_wake_step(speed, chords, most_chords):.4g} s"
         )
 
@@ -358,7 +358,10 @@ def largest_flight_wake_step(speed: float, chords: Vector, fastest: float | None
     digits."""
     if not fastest:
         return largest_wake_step(speed, chords)
-    return _three_digits(min(MAX_ROW_PHASE / fastest, MAX_FLIGHT_ROW_CHORDS * float(np.min(chords)) / speed))
+    most = MAX_ROW_PHASE / fastest
+    if speed > 0.0:
+        most = min(most, MAX_FLIGHT_ROW_CHORDS * float(np.min(chords)) / speed)
+    return _three_digits(most)
 
 
 def check_flight_wake_step(
@@ -372,11 +375,11 @@ def check_flight_wake_step(
         check_wake_step(dt, speed, chords, name)
         return
     lam, mode = fastest
-    use = f"use {name} <= {largest_flight_wake_step(speed, chords, lam):.4g} s"
     if lam * dt > MAX_ROW_PHASE * (1.0 + 1e-9):
         raise InputError(
             f"{name} = {dt:g} s is too large for the wake: each row spans {lam * dt:.3g} rad of the "
-            f"aircraft's fastest mode ({mode}, |lambda| = {lam:.4g} 1/s), more than {MAX_ROW_PHASE:g}; {use}"
+            f"aircraft's fastest mode ({mode}, |lambda| = {lam:.4g} 1/s), more than {MAX_ROW_PHASE:g}; use "
+            f"{name} <= {largest_flight_wake_step(speed, chords, lam):.4g} s"
         )
     check_wake_step(dt, speed, chords, name, MAX_FLIGHT_ROW_CHORDS)
 

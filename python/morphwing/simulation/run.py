@@ -52,7 +52,7 @@ from numpy.typing import NDArray
 from ..aero.unsteady import check_flight_wake_step, largest_flight_wake_step, strip_chords
 from ..description.aircraft import FLIGHT_AERO_MODES, Aircraft
 from ..description.commands import JointCommands
-from ..errors import InputError, MorphwingWarning, SimulationError
+from ..errors import InputError, MorphwingError, MorphwingWarning, SimulationError
 from ..flight.model import FlightModel, LatticeOptions
 from ..flight.stability import linearize
 from ..flight.trim import ALPHA_LIMIT_DEG, TrimResult
@@ -142,11 +142,11 @@ def _fastest_mode(
     aircraft: Aircraft, start: Any, omega_scale: float, alpha_limit_deg: float
 ) -> tuple[float, str] | None:
     """The largest |eigenvalue| (1/s) of the aircraft linearized on the
-    quasi-steady lattice at ``start`` (a ``TrimSpec``, trimmed there, a
-    ``TrimResult`` or a state mapping), its actuators' frequencies times
-    ``omega_scale``, and that mode's name; None when there is no such point
-    (no trim, no airspeed): the wake's rows then follow the impulsive
-    start's rule."""
+    quasi-steady lattice at ``start`` (a ``TrimSpec``: the quasi-steady
+    trim there; a ``TrimResult`` or a state mapping: that state), its
+    actuators' frequencies times ``omega_scale``, and that mode's name; None
+    when there is no such point (no airspeed, a trim or a linearization that
+    fails): the wake's rows then follow the impulsive start's rule."""
     if omega_scale != 1.0:  # the frequencies the flight's actuators have
         aircraft = dataclasses.replace(
             aircraft,
@@ -157,12 +157,14 @@ def _fastest_mode(
                 for a in aircraft.actuators
             ),
         )
+    if isinstance(start, Mapping) and not np.linalg.norm(start["velocity_body"]) > 0.0:
+        return None  # no airspeed, no flight modes
     try:
         if isinstance(start, TrimSpec):
             start = trim_aircraft(aircraft, start.speed, start.altitude, alpha_limit_deg=alpha_limit_deg)
         modes = linearize(aircraft, start).modes()
-    except (InputError, SimulationError, np.linalg.LinAlgError):
-        return None
+    except (MorphwingError, ArithmeticError, np.linalg.LinAlgError):
+        return None  # (a trim that fails fails again, on the unsteady lattice, with its own message)
     if not modes:
         return None
     fastest = max(modes, key=lambda m: abs(m.eigenvalue))
