@@ -321,6 +321,9 @@ def test_the_wake_is_paced_by_the_fastest_mode_at_the_maneuvers_bandwidth():
     assert lam == pytest.approx(10.0, rel=1e-12) and name.startswith("actuator")
     lam, name = _fastest_mode(ac, TrimSpec(70.0, 1000.0), 0.5, 20.0)
     assert name == "short period" and 5.0 < lam < 8.0
+    half = mw.linearize(ac, mw.trim(ac, 70.0, 1000.0), omega_scale=0.5).modes()
+    actuators = [abs(m.eigenvalue) for m in half if m.name.startswith("actuator")]
+    assert len(actuators) == 6 and max(abs(a / 5.0 - 1.0) for a in actuators) < 1e-9
     assert 0.1 / lam > 0.015
     chords = strip_chords(ac)
     assert largest_flight_wake_step(70.0, chords, lam) == pytest.approx(0.013)

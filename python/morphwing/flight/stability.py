@@ -824,6 +824,7 @@ class _Plant:
         gravity: bool,
         loads: Callable | None,
         density: float | None,
+        omega_scale: float = 1.0,
     ) -> None:
         check_instant_aero(aero)
         if commands not in ("inputs", "frozen"):
@@ -869,6 +870,7 @@ class _Plant:
             thrust=1.0 if ok_thrust else 0.0,
             density=density,
             loads=loads,
+            omega_scale=omega_scale,
         )
         flight.thrust_fn = lambda t: self._thrust
         self.flight = flight
@@ -1121,6 +1123,7 @@ def linearize(
     gravity: bool = True,
     loads: Callable | None = None,
     density: float | None = None,
+    omega_scale: float = 1.0,
 ) -> LinearModel:
     """The flight model linearized about a trim or a state.
 
@@ -1151,6 +1154,8 @@ def linearize(
         loads: further external loads ``(t, state, q, qdot) -> (force N,
             moment N m about O)``, body axes, as in ``FlightModel``.
         density: a constant air density, kg/m^3 (default: ISA at the altitude).
+        omega_scale: multiplies the actuators' natural frequencies (rad/s),
+            as a maneuver's ``[actuators] omega_scale`` does in a flight.
     """
     plant = _Plant(
         aircraft,
@@ -1161,6 +1166,7 @@ def linearize(
         gravity=gravity,
         loads=loads,
         density=density,
+        omega_scale=omega_scale,
     )
     z0, u0 = plant.z0, plant.u0
     f0, y0 = plant(z0, u0)

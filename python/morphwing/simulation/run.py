@@ -40,7 +40,6 @@ the result up to that time, otherwise the result is returned with
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import warnings
 from collections.abc import Callable, Mapping, Sequence
@@ -147,22 +146,12 @@ def _fastest_mode(
     actuators' frequencies times ``omega_scale``, and that mode's name; None
     when there is no such point (no airspeed, a trim or a linearization that
     fails): the wake's rows then follow the impulsive start's rule."""
-    if omega_scale != 1.0:  # the frequencies the flight's actuators have
-        aircraft = dataclasses.replace(
-            aircraft,
-            actuators=tuple(
-                dataclasses.replace(a, omega=a.omega * omega_scale)
-                if a.omega is not None and (a.kind == "ideal" or (a.kind == "servo" and a.kp is None))
-                else a
-                for a in aircraft.actuators
-            ),
-        )
     if isinstance(start, Mapping) and not np.linalg.norm(start["velocity_body"]) > 0.0:
         return None  # no airspeed, no flight modes
     try:
         if isinstance(start, TrimSpec):
             start = trim_aircraft(aircraft, start.speed, start.altitude, alpha_limit_deg=alpha_limit_deg)
-        modes = linearize(aircraft, start).modes()
+        modes = linearize(aircraft, start, omega_scale=omega_scale).modes()
     except (MorphwingError, ArithmeticError, np.linalg.LinAlgError):
         return None  # (a trim that fails fails again, on the unsteady lattice, with its own message)
     if not modes:

@@ -247,18 +247,16 @@ impl Unsteady {
                 .fold(0.0f64, f64::max)
         };
         let speed = fastest(&self.rates[0]);
-        // the lattice points' accelerations along the joints' (slot 1 is
-        // the shifted shape's scratch)
-        let accel = if m.qddot.iter().any(|&v| v != 0.0) {
-            self.pose_corners(1, m.q, m.qddot)?;
-            fastest(&self.rates[1])
-        } else {
-            0.0
-        };
         // joints that have settled move no lattice point by what a solve
         // resolves: held, at the shape they settled at until it moves on
+        // (the points' accelerations along the joints', asked only of
+        // joints that barely move, into slot 1, the shifted shape's scratch)
         let still = STILL * dot(m.velocity, m.velocity).sqrt();
-        let moving = speed > still || accel * self.options.dt > still;
+        let moving = speed > still
+            || (m.qddot.iter().any(|&v| v != 0.0) && {
+                self.pose_corners(1, m.q, m.qddot)?;
+                fastest(&self.rates[1]) * self.options.dt > still
+            });
         if moving {
             self.settled.clear();
         } else if self.settled.len() == self.corners[0].len()
